@@ -1,0 +1,32 @@
+#pragma once
+// The dependency graph of TRLB/ORLA*: over the objects not at their goal, an edge g -> s when
+// the goal of g overlaps the start of s (s must leave before g can be placed). Radii may
+// differ: the test is disksCollide(goal_g, r_g, start_s, r_s).
+#include <vector>
+
+#include "rearrange/tabletop/instance.h"
+
+namespace rearrange::tabletop {
+
+struct DependencyGraph {
+  // Object indices that are not at their goal, in index order; graph vertices are these.
+  std::vector<int> objects;
+  // successors[i]: object indices s with an edge objects-index i -> s; indexed by object index
+  // (empty for objects at goal).
+  std::vector<std::vector<int>> successors;
+
+  bool dependsOn(int g, int s) const;
+};
+
+// From an arbitrary current arrangement (object index -> centre) toward the goal.
+DependencyGraph buildDependencyGraph(const Instance& instance, const Arrangement& current);
+inline DependencyGraph buildDependencyGraph(const Instance& instance) {
+  return buildDependencyGraph(instance, instance.startArrangement());
+}
+
+// Strongly connected components (Tarjan) in the order they are to be solved: when g -> s and
+// the two lie in different components, s's component comes first (s must leave before g is
+// placed). Each component lists object indices.
+std::vector<std::vector<int>> stronglyConnectedComponents(const DependencyGraph& graph);
+
+}  // namespace rearrange::tabletop

@@ -1,0 +1,36 @@
+#pragma once
+// Random instances. Tabletop: n disks of one radius r = sqrt(D * W * H / (pi * n)) at density D,
+// start and goal each an independent random valid arrangement. Works up to D = 0.6: random
+// sequential placement first and, where that stalls, a relaxation that pushes overlapping disks
+// apart (see docs/formats.md). Reproducible from the caller's generator.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rearrange/common/rng.h"
+#include "rearrange/tabletop/instance.h"
+
+namespace rearrange::tabletop {
+
+struct GeneratorDef {
+  int objects = 10;                   // n
+  double density = 0.2;               // D: total disk area / table area, in (0, 0.7]
+  Table table;                        // [m]
+  RobotType robot = RobotType::kStationary;
+  std::optional<Vec2> robot_start;    // default: the middle of the side y = 0
+  double manipulation_cost = 0.001;   // the papers' MC = 1 unit on a 1000-unit table
+  // Centres are kept at least separation * (r_i + r_j) apart and separation * r from the
+  // edges, like the public TRLB suite (1.04); 1.0 allows touching.
+  double separation = 1.04;
+  std::string name;
+};
+
+// Throws InputError for out-of-range definitions, and when no arrangement could be found
+// (density too high for the separation).
+Instance generateInstance(const GeneratorDef& def, Rng& rng);
+
+// One random valid arrangement of disks with the given radii.
+Arrangement randomArrangement(const Table& table, const std::vector<double>& radii,
+                              double separation, Rng& rng);
+
+}  // namespace rearrange::tabletop

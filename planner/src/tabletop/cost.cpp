@@ -1,0 +1,67 @@
+#include "rearrange/tabletop/cost.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rearrange::tabletop {
+
+Vec2 closestBoundaryPoint(const Table& t, const Vec2& p) {
+  const double W = t.width, H = t.height;
+  const bool inside = p.x() >= 0 && p.x() <= W && p.y() >= 0 && p.y() <= H;
+  if (!inside) return Vec2(std::clamp(p.x(), 0.0, W), std::clamp(p.y(), 0.0, H));
+  // nearest side; ties resolved in the order bottom, right, top, left
+  const double d[4] = {p.y(), W - p.x(), H - p.y(), p.x()};
+  int side = 0;
+  for (int s = 1; s < 4; ++s)
+    if (d[s] < d[side]) side = s;
+  switch (side) {
+    case 0: return Vec2(p.x(), 0.0);
+    case 1: return Vec2(W, p.y());
+    case 2: return Vec2(p.x(), H);
+    default: return Vec2(0.0, p.y());
+  }
+}
+
+double perimeterCoordinate(const Table& t, const Vec2& b) {
+  const double W = t.width, H = t.height;
+  // counter-clockwise from the origin: bottom, right, top, left
+  if (b.y() <= 0.0) return b.x();
+  if (b.x() >= W) return W + b.y();
+  if (b.y() >= H) return W + H + (W - b.x());
+  return 2.0 * W + H + (H - b.y());
+}
+
+double perimeterDistance(const Table& t, const Vec2& a, const Vec2& b) {
+  const double sa = perimeterCoordinate(t, closestBoundaryPoint(t, a));
+  const double sb = perimeterCoordinate(t, closestBoundaryPoint(t, b));
+  const double d = std::fabs(sa - sb);
+  return std::min(d, t.perimeter() - d);
+}
+
+PlanCost planCost(const Instance& instance, const std::vector<Action>& actions) {
+  const TravelModel tc(instance);
+  PlanCost c;
+  Vec2 at = instance.robot().start;
+  for (const Action& a : actions) {
+    c.travel += tc(at, a.pick) + tc(a.pick, a.place);
+    at = a.place;
+  }
+  c.manipulation = instance.manipulationCost() * static_cast<double>(actions.size());
+  c.total = c.travel + c.manipulation;
+  return c;
+}
+
+double lowerBound(const Instance& instance, const Arrangement& current) {
+  const TravelModel tc(instance);
+  double h = 0;
+  for (std::size_t i = 0; i < instance.size(); ++i) {
+    const Vec2& goal = instance.disk(i).goal;
+    if (samePose(current[i], goal)) continue;
+    h += instance.manipulationCost() + tc(current[i], goal);
+  }
+  return h;
+}
+
+double lowerBound(const Instance& instance) { return lowerBound(instance, instance.startArrangement()); }
+
+}  // namespace rearrange::tabletop

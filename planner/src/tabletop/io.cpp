@@ -1,0 +1,208 @@
+#include "rearrange/tabletop/io.h"
+
+#include <cmath>
+
+#include "rearrange/common/file_io.h"
+
+namespace rearrange::tabletop {
+namespace {
+
+Vec2 readPoint(const Json& j, const std::string& path) {
+  requireArray(j, path, 2);
+  return Vec2(readFiniteNumber(j[0], path + "[0]"), readFiniteNumber(j[1], path + "[1]"));
+}
+
+Json pointJson(const Vec2& p) { return Json::array({p.x(), p.y()}); }
+
+int readId(const Json& j, const std::string& path) {
+  const std::int64_t id = readInteger(j, path);
+  if (id < 0) throwFieldValue(path, "must be non-negative", j);
+  if (id > INT32_MAX) throwFieldValue(path, "is too large", j);
+  return static_cast<int>(id);
+}
+
+void requireType(JsonObjectReader& r, const char* expected) {
+  const Json& t = r.required("type");
+  const std::string got = readString(t, r.fieldPath("type"));
+  if (got != expected) throwFieldValue(r.fieldPath("type"), std::string("must be \"") + expected + "\"", t);
+}
+
+PlanCost readCost(const Json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  PlanCost c;
+  c.travel = readFiniteNumber(r.required("travel"), r.fieldPath("travel"));
+  c.manipulation = readFiniteNumber(r.required("manipulation"), r.fieldPath("manipulation"));
+  c.total = readFiniteNumber(r.required("total"), r.fieldPath("total"));
+  r.finish();
+  return c;
+}
+
+double readOptionalNumber(JsonObjectReader& r, const char* key, double fallback) {
+  const Json* v = r.optional(key);
+  return v ? readFiniteNumber(*v, r.fieldPath(key)) : fallback;
+}
+
+PlanStats readStats(const Json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  PlanStats s;
+  if (const Json* v = r.optional("seed")) {
+    if (!v->is_number_unsigned() && !(v->is_number_integer() && v->get<std::int64_t>() >= 0))
+      throwFieldValue(r.fieldPath("seed"), "must be a non-negative integer", *v);
+    s.seed = v->get<std::uint64_t>();
+  }
+  s.planning_time_s = readOptionalNumber(r, "planning_time_s", 0);
+  s.time_to_first_s = readOptionalNumber(r, "time_to_first_s", -1);
+  s.time_to_best_s = readOptionalNumber(r, "time_to_best_s", -1);
+  if (const Json* v = r.optional("iterations")) {
+    const std::int64_t it = readInteger(*v, r.fieldPath("iterations"));
+    if (it < 0) throwFieldValue(r.fieldPath("iterations"), "must be non-negative", *v);
+    s.iterations = static_cast<std::uint64_t>(it);
+  }
+  s.lower_bound = readOptionalNumber(r, "lower_bound", 0);
+  if (const Json* v = r.optional("trace")) {
+    requireArray(*v, r.fieldPath("trace"));
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const std::string p = r.elementPath("trace", i);
+      const Json& e = requireArray((*v)[i], p, 3);
+      TracePoint t;
+      t.seconds = readFiniteNumber(e[0], p + "[0]");
+      const std::int64_t it = readInteger(e[1], p + "[1]");
+      if (it < 0) throwFieldValue(p + "[1]", "must be non-negative", e[1]);
+      t.iteration = static_cast<std::uint64_t>(it);
+      t.cost = readFiniteNumber(e[2], p + "[2]");
+      s.trace.push_back(t);
+    }
+  }
+  if (const Json* v = r.optional("counters")) {
+    JsonObjectReader c(*v, r.fieldPath("counters"));
+    for (auto it = v->begin(); it != v->end(); ++it)
+      s.counters[it.key()] = readFiniteNumber(c.required(it.key().c_str()), c.fieldPath(it.key().c_str()));
+  }
+  if (const Json* v = r.optional("message")) s.message = readString(*v, r.fieldPath("message"));
+  r.finish();
+  return s;
+}
+
+}  // namespace
+
+Instance instanceFromJson(const Json& j) {
+  JsonObjectReader r(j, "");
+  requireType(r, "tabletop");
+  InstanceDef def;
+  if (const Json* v = r.optional("name")) def.name = readString(*v, "name");
+
+  {
+    JsonObjectReader t(r.required("table"), "table");
+    const Vec2 size = readPoint(t.required("size"), "table.size");
+    def.table.width = size.x();
+    def.table.height = size.y();
+    t.finish();
+  }
+  {
+    JsonObjectReader rb(r.required("robot"), "robot");
+    def.robot.type = parseRobotType(readString(rb.required("type"), "robot.type"), "robot.type");
+    def.robot.start = readPoint(rb.required("start"), "robot.start");
+    rb.finish();
+  }
+  def.manipulation_cost = readFiniteNumber(r.required("manipulation_cost"), "manipulation_cost");
+
+  const Json& objects = requireArray(r.required("objects"), "objects");
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const std::string p = "objects[" + std::to_string(i) + "]";
+    JsonObjectReader o(objects[i], p);
+    Disk d;
+    d.id = readId(o.required("id"), o.fieldPath("id"));
+    d.radius = readFiniteNumber(o.required("radius"), o.fieldPath("radius"));
+    d.start = readPoint(o.required("start"), o.fieldPath("start"));
+    d.goal = readPoint(o.required("goal"), o.fieldPath("goal"));
+    o.finish();
+    def.disks.push_back(d);
+  }
+  r.finish();
+  return Instance::create(std::move(def));
+}
+
+Json instanceToJson(const Instance& inst) {
+  Json j;
+  j["type"] = "tabletop";
+  if (!inst.name().empty()) j["name"] = inst.name();
+  j["table"] = {{"size", {inst.table().width, inst.table().height}}};
+  j["robot"] = {{"type", robotTypeName(inst.robot().type)}, {"start", pointJson(inst.robot().start)}};
+  j["manipulation_cost"] = inst.manipulationCost();
+  Json objects = Json::array();
+  for (const Disk& d : inst.disks())
+    objects.push_back({{"id", d.id}, {"radius", d.radius}, {"start", pointJson(d.start)}, {"goal", pointJson(d.goal)}});
+  j["objects"] = std::move(objects);
+  return j;
+}
+
+Instance readInstanceFile(const std::string& path) {
+  const Json j = readJsonFile(path);
+  try {
+    return instanceFromJson(j);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+Plan planFromJson(const Json& j) {
+  JsonObjectReader r(j, "");
+  requireType(r, "tabletop-plan");
+  Plan plan;
+  if (const Json* v = r.optional("planner")) plan.planner = readString(*v, "planner");
+  if (const Json* v = r.optional("status")) plan.status = parseSolveStatus(readString(*v, "status"), "status");
+  const Json& actions = requireArray(r.required("actions"), "actions");
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    const std::string p = "actions[" + std::to_string(i) + "]";
+    JsonObjectReader a(actions[i], p);
+    Action act;
+    act.object = readId(a.required("object"), a.fieldPath("object"));
+    act.pick = readPoint(a.required("pick"), a.fieldPath("pick"));
+    act.place = readPoint(a.required("place"), a.fieldPath("place"));
+    a.finish();
+    plan.actions.push_back(act);
+  }
+  if (const Json* v = r.optional("cost")) plan.cost = readCost(*v, "cost");
+  if (const Json* v = r.optional("stats")) plan.stats = readStats(*v, "stats");
+  r.finish();
+  return plan;
+}
+
+Json planToJson(const Plan& plan) {
+  Json j;
+  j["type"] = "tabletop-plan";
+  j["planner"] = plan.planner;
+  j["status"] = solveStatusName(plan.status);
+  Json actions = Json::array();
+  for (const Action& a : plan.actions)
+    actions.push_back({{"object", a.object}, {"pick", pointJson(a.pick)}, {"place", pointJson(a.place)}});
+  j["actions"] = std::move(actions);
+  j["cost"] = {{"travel", plan.cost.travel}, {"manipulation", plan.cost.manipulation}, {"total", plan.cost.total}};
+  const PlanStats& s = plan.stats;
+  Json trace = Json::array();
+  for (const TracePoint& t : s.trace) trace.push_back(Json::array({t.seconds, t.iteration, t.cost}));
+  Json stats = {{"seed", s.seed},
+                {"planning_time_s", s.planning_time_s},
+                {"time_to_first_s", s.time_to_first_s},
+                {"time_to_best_s", s.time_to_best_s},
+                {"iterations", s.iterations},
+                {"lower_bound", s.lower_bound},
+                {"trace", std::move(trace)}};
+  if (!s.counters.empty()) stats["counters"] = s.counters;
+  if (!s.message.empty()) stats["message"] = s.message;
+  j["stats"] = std::move(stats);
+  return j;
+}
+
+Plan readPlanFile(const std::string& path) {
+  const Json j = readJsonFile(path);
+  try {
+    return planFromJson(j);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+std::string toText(const Json& j) { return j.dump(2) + "\n"; }
+
+}  // namespace rearrange::tabletop

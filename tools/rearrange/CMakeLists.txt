@@ -1,0 +1,7 @@
+add_executable(rearrange
+  main.cpp
+  args.cpp
+  tabletop_commands.cpp
+  lattice_commands.cpp
+)
+target_link_libraries(rearrange PRIVATE rearrange::planner)

@@ -1,0 +1,21 @@
+#pragma once
+// The rearrange subcommands. Each takes the arguments after its name and returns the exit
+// code: 0 success, 1 a negative outcome (invalid plan, no plan within the limit), 2 bad input
+// or usage (InputError, reported by main()).
+#include <string>
+#include <vector>
+
+namespace rearrange::cli {
+
+using ArgList = std::vector<std::string>;
+
+int generateCommand(const ArgList& args);
+int importTrlbCommand(const ArgList& args);
+int validateCommand(const ArgList& args);
+int planCommand(const ArgList& args);
+int latticeCommand(const ArgList& args);  // lattice generate | validate | plan | analyze
+
+// Writes text to `path` atomically, or to stdout when path is empty.
+void emit(const std::string& text, const std::string& path);
+
+}  // namespace rearrange::cli

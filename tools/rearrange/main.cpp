@@ -1,0 +1,68 @@
+// rearrange: the command-line front end of the testbed.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "commands.h"
+#include "rearrange/common/file_io.h"
+#include "rearrange/common/input_error.h"
+
+namespace rearrange::cli {
+
+void emit(const std::string& text, const std::string& path) {
+  if (path.empty() || path == "-") {
+    std::cout << text << std::flush;
+  } else {
+    writeFileAtomically(path, text);
+  }
+}
+
+}  // namespace rearrange::cli
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: rearrange COMMAND [ARGS] [--help]
+
+Tabletop rearrangement (disks on a table):
+  generate     --objects N --density D [--table W,H] [--robot stationary|mobile] [--seed S] [-o FILE]
+  import-trlb  START.json GOAL.json [--scale S] [--robot stationary|mobile] [-o FILE]
+  validate     INSTANCE PLAN
+  plan         INSTANCE --planner NAME|list [--time-limit SEC] [--seed S] [--option K=V] [-o PLAN]
+
+Lattice rearrangement with pick-n-swaps and k buffers:
+  lattice generate | validate | plan | analyze   (rearrange lattice --help)
+
+Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input or usage.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rearrange::cli;
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  const ArgList args(argv + 2, argv + argc);
+  try {
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (cmd == "generate") return generateCommand(args);
+    if (cmd == "import-trlb") return importTrlbCommand(args);
+    if (cmd == "validate") return validateCommand(args);
+    if (cmd == "plan") return planCommand(args);
+    if (cmd == "lattice") return latticeCommand(args);
+    std::cerr << "rearrange: unknown command '" << cmd << "'\n" << kUsage;
+    return 2;
+  } catch (const rearrange::InputError& e) {
+    std::cerr << "rearrange " << cmd << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rearrange " << cmd << ": internal error: " << e.what() << "\n";
+    return 3;
+  }
+}

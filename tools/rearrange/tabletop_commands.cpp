@@ -1,0 +1,159 @@
+// Tabletop subcommands: generate, import-trlb, validate, plan.
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include "args.h"
+#include "commands.h"
+#include "rearrange/common/input_error.h"
+#include "rearrange/common/json_reader.h"
+#include "rearrange/tabletop/cost.h"
+#include "rearrange/tabletop/generator.h"
+#include "rearrange/tabletop/io.h"
+#include "rearrange/tabletop/planner.h"
+#include "rearrange/tabletop/trlb_import.h"
+#include "rearrange/tabletop/validator.h"
+
+namespace rearrange::cli {
+namespace tt = rearrange::tabletop;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void onInterrupt(int) { g_stop.store(true); }
+
+Json costJson(const tt::PlanCost& c) {
+  return Json{{"travel", c.travel}, {"manipulation", c.manipulation}, {"total", c.total}};
+}
+
+}  // namespace
+
+int generateCommand(const ArgList& argv) {
+  const char* usage =
+      "rearrange generate --objects N --density D [--table W,H] [--robot stationary|mobile]\n"
+      "                   [--manipulation-cost MC] [--separation K] [--seed S] [-o FILE]\n"
+      "  n equal disks of radius sqrt(D*W*H/(pi*n)); start and goal each a random valid\n"
+      "  arrangement. Defaults: --table 1,1 --robot stationary --manipulation-cost 0.001\n"
+      "  (the papers' 1 unit on a 1000-unit table) --separation 1.04 --seed 1.";
+  Args a(argv, {"--objects", "--density", "--table", "--robot", "--manipulation-cost", "--separation",
+                "--seed", "-o", "--name"});
+  if (a.help()) {
+    std::cout << usage << "\n";
+    return 0;
+  }
+  a.requirePositional(0, 0, usage);
+  if (!a.has("--objects")) throw InputError("--objects: is required");
+  if (!a.has("--density")) throw InputError("--density: is required");
+  tt::GeneratorDef def;
+  def.objects = static_cast<int>(std::clamp<std::int64_t>(a.integer("--objects", 0), -1, 1 << 30));
+  def.density = a.number("--density", 0);
+  const auto [w, h] = a.pair("--table", {1.0, 1.0}, ',');
+  def.table = tt::Table{w, h};
+  def.robot = tt::parseRobotType(a.text("--robot", "stationary"), "--robot");
+  def.manipulation_cost = a.number("--manipulation-cost", def.manipulation_cost);
+  def.separation = a.number("--separation", def.separation);
+  const std::uint64_t seed = a.seed("--seed", 1);
+  def.name = a.text("--name", "generated n=" + std::to_string(def.objects) + " D=" +
+                                  a.text("--density", "") + " seed=" + std::to_string(seed));
+  Rng rng(seed);
+  const tt::Instance inst = tt::generateInstance(def, rng);
+  emit(tt::toText(tt::instanceToJson(inst)), a.text("-o", ""));
+  return 0;
+}
+
+int importTrlbCommand(const ArgList& argv) {
+  const char* usage =
+      "rearrange import-trlb START.json GOAL.json [--scale S] [--robot stationary|mobile] [-o FILE]\n"
+      "  Two files of the public TRLB disk suite -> one instance; S units = 1 m (default 1000).";
+  Args a(argv, {"--scale", "--robot", "-o"});
+  if (a.help()) {
+    std::cout << usage << "\n";
+    return 0;
+  }
+  a.requirePositional(2, 2, usage);
+  tt::TrlbImportDef def;
+  def.units_per_metre = a.number("--scale", def.units_per_metre);
+  def.robot = tt::parseRobotType(a.text("--robot", "stationary"), "--robot");
+  const tt::Instance inst = tt::importTrlbPair(a.positional()[0], a.positional()[1], def);
+  emit(tt::toText(tt::instanceToJson(inst)), a.text("-o", ""));
+  return 0;
+}
+
+int validateCommand(const ArgList& argv) {
+  const char* usage =
+      "rearrange validate INSTANCE PLAN\n"
+      "  Replays PLAN on INSTANCE; prints {valid, reason, actions, cost}.\n"
+      "  Exit 0 valid, 1 invalid plan, 2 bad input.";
+  Args a(argv, {});
+  if (a.help()) {
+    std::cout << usage << "\n";
+    return 0;
+  }
+  a.requirePositional(2, 2, usage);
+  const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
+  const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
+  const tt::ValidationResult v = tt::validatePlan(inst, plan.actions);
+  Json out{{"valid", v.valid}, {"reason", v.reason}, {"actions", v.actions}};
+  if (v.valid) {
+    out["cost"] = costJson(v.cost);
+  } else {
+    out["cost"] = nullptr;
+    out["violation"] = tt::violationName(v.violation);
+    out["action_index"] = v.action_index;
+  }
+  std::cout << out.dump() << "\n";
+  return v.valid ? 0 : 1;
+}
+
+int planCommand(const ArgList& argv) {
+  const char* usage =
+      "rearrange plan INSTANCE --planner NAME [--time-limit SEC] [--iterations N] [--seed S]\n"
+      "               [--option NAME=VALUE]... [-o PLAN]\n"
+      "rearrange plan --planner list\n"
+      "  Exit 0 solved, 1 no plan within the limit, 2 bad input. Ctrl-C stops the planner and\n"
+      "  keeps the best plan so far.";
+  Args a(argv, {"--planner", "--time-limit", "--iterations", "--seed", "--option", "-o"}, {},
+         {"--option"});
+  if (a.help()) {
+    std::cout << usage << "\n";
+    return 0;
+  }
+  const auto& registry = tt::tabletopPlanners();
+  const std::string name = a.text("--planner", "");
+  if (name == "list") {
+    for (const auto& e : registry.entries()) {
+      std::cout << e.name << "  " << e.summary << "\n";
+      for (const auto& o : e.options)
+        std::cout << "    --option " << o.name << "=" << o.default_value << "  (" << optionTypeName(o.type)
+                  << ") " << o.help << "\n";
+    }
+    return 0;
+  }
+  a.requirePositional(1, 1, usage);
+  if (name.empty()) throw InputError("--planner: is required (--planner list shows them)");
+  const double limit = a.number("--time-limit", 10.0);
+  if (!(limit > 0)) throw InputError("--time-limit: must be positive, got " + a.text("--time-limit", ""));
+  const std::int64_t iterations = a.integer("--iterations", -1);
+  if (a.has("--iterations") && iterations < 1)
+    throw InputError("--iterations: must be a positive integer, got " + a.text("--iterations", ""));
+  const std::uint64_t seed = a.seed("--seed", 1);
+  const std::string out_path = a.text("-o", "");
+  const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
+  auto planner = registry.create(name, a.all("--option"));
+
+  Termination term = Termination::timeLimit(limit).withStopFlag(&g_stop);
+  if (iterations > 0) term = term.withIterations(static_cast<std::uint64_t>(iterations));
+  std::signal(SIGINT, onInterrupt);
+  Rng rng(seed);
+  tt::Plan plan = planner->solve(inst, term, rng);
+  std::signal(SIGINT, SIG_DFL);
+  plan.stats.seed = seed;
+  emit(tt::toText(tt::planToJson(plan)), out_path);
+  std::cerr << name << ": " << tt::solveStatusName(plan.status) << ", " << plan.actions.size()
+            << " actions, cost " << plan.cost.total << " (lower bound " << plan.stats.lower_bound << ") in "
+            << plan.stats.planning_time_s << " s\n";
+  return plan.status == tt::SolveStatus::kSolved ? 0 : 1;
+}
+
+}  // namespace rearrange::cli
