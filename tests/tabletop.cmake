@@ -1,1 +1,6 @@
 # Tabletop family tests.
+rearrange_add_test(tabletop_cost_test tabletop_cost_test.cpp)
+rearrange_add_test(tabletop_validator_test tabletop_validator_test.cpp)
+rearrange_add_test(tabletop_io_test tabletop_io_test.cpp)
+rearrange_add_test(tabletop_generator_test tabletop_generator_test.cpp)
+rearrange_add_test(cli_test cli_test.cpp)

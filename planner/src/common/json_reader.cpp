@@ -10,7 +10,8 @@ namespace rearrange {
 Json parseJson(const std::string& text, const std::string& what) {
   try {
     return Json::parse(text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
+    // parse errors, and numbers out of double range such as 1e999
     throw InputError(what + ": not valid JSON (" + e.what() + ")");
   }
 }
