@@ -1,1 +1,8 @@
+# Benchmark programs: they print their figures; none of them is a test.
+function(rearrange_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE rearrange::planner benchmark::benchmark Threads::Threads)
+  target_compile_definitions(${name} PRIVATE REARRANGE_SHARED_DATA="${REARRANGE_SHARED_DATA}")
+endfunction()
 
+rearrange_add_benchmark(validator_bench validator_bench.cpp)

@@ -13,6 +13,7 @@ int generateCommand(const ArgList& args);
 int importTrlbCommand(const ArgList& args);
 int validateCommand(const ArgList& args);
 int planCommand(const ArgList& args);
+int infoCommand(const ArgList& args);
 int latticeCommand(const ArgList& args);  // lattice generate | validate | plan | analyze
 
 // Writes text to `path` atomically, or to stdout when path is empty.

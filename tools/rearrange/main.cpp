@@ -28,6 +28,7 @@ Tabletop rearrangement (disks on a table):
   generate     --objects N --density D [--table W,H] [--robot stationary|mobile] [--seed S] [-o FILE]
   import-trlb  START.json GOAL.json [--scale S] [--robot stationary|mobile] [-o FILE]
   validate     INSTANCE PLAN
+  info         INSTANCE [PLAN]
   plan         INSTANCE --planner NAME|list [--time-limit SEC] [--seed S] [--option K=V] [-o PLAN]
 
 Lattice rearrangement with pick-n-swaps and k buffers:
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
     if (cmd == "import-trlb") return importTrlbCommand(args);
     if (cmd == "validate") return validateCommand(args);
     if (cmd == "plan") return planCommand(args);
+    if (cmd == "info") return infoCommand(args);
     if (cmd == "lattice") return latticeCommand(args);
     std::cerr << "rearrange: unknown command '" << cmd << "'\n" << kUsage;
     return 2;

@@ -3,12 +3,14 @@
 #include <atomic>
 #include <csignal>
 #include <iostream>
+#include <sstream>
 
 #include "args.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/common/json_reader.h"
 #include "rearrange/tabletop/cost.h"
+#include "rearrange/tabletop/dependency_graph.h"
 #include "rearrange/tabletop/generator.h"
 #include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/planner.h"
@@ -104,6 +106,72 @@ int validateCommand(const ArgList& argv) {
   }
   std::cout << out.dump() << "\n";
   return v.valid ? 0 : 1;
+}
+
+int infoCommand(const ArgList& argv) {
+  const char* usage =
+      "rearrange info INSTANCE [PLAN] [--summary]\n"
+      "  One JSON line about an instance (objects, density, robot, lower bound) and, with a plan,\n"
+      "  its validity, actions, cost and cost / lower bound; --summary prints one line of text.\n"
+      "  Exit 0, or 1 when the plan is invalid.";
+  Args a(argv, {}, {"--summary"});
+  if (a.help()) {
+    std::cout << usage << "\n";
+    return 0;
+  }
+  a.requirePositional(1, 2, usage);
+  const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
+  double area = 0;
+  std::size_t away = 0;
+  for (const tt::Disk& d : inst.disks()) {
+    area += 3.14159265358979323846 * d.radius * d.radius;
+    if (!tt::samePose(d.start, d.goal)) ++away;
+  }
+  const double lb = tt::lowerBound(inst);
+  const tt::DependencyGraph dg = tt::buildDependencyGraph(inst);
+  std::size_t edges = 0, largest_scc = 0;
+  for (const auto& succ : dg.successors) edges += succ.size();
+  for (const auto& c : tt::stronglyConnectedComponents(dg)) largest_scc = std::max(largest_scc, c.size());
+  Json out{{"name", inst.name()},
+           {"robot", tt::robotTypeName(inst.robot().type)},
+           {"objects", inst.size()},
+           {"objects_away_from_goal", away},
+           {"density", area / inst.table().area()},
+           {"dependency_edges", edges},
+           {"largest_strongly_connected_component", largest_scc},
+           {"lower_bound", lb}};
+  bool valid = true;
+  if (a.positional().size() == 2) {
+    const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
+    const tt::ValidationResult v = tt::validatePlan(inst, plan.actions);
+    valid = v.valid;
+    out["plan"] = {{"planner", plan.planner}, {"valid", v.valid}, {"reason", v.reason}, {"actions", v.actions}};
+    if (v.valid) {
+      out["plan"]["cost"] = costJson(v.cost);
+      out["plan"]["cost_over_lower_bound"] = lb > 0 ? v.cost.total / lb : 1.0;
+    }
+  }
+  if (a.flag("--summary")) {
+    std::ostringstream line;
+    line.precision(4);
+    line << out["robot"].get<std::string>() << ", " << inst.size() << " objects (" << away
+         << " away from goal), density " << out["density"].get<double>() << ", " << edges
+         << " dependencies, lower bound " << lb;
+    if (out.contains("plan")) {
+      const Json& p = out["plan"];
+      if (p["valid"].get<bool>())
+        line << "; plan: valid, " << p["actions"].get<std::size_t>() << " actions, cost "
+             << p["cost"]["total"].get<double>() << " (travel " << p["cost"]["travel"].get<double>()
+             << " + manipulation " << p["cost"]["manipulation"].get<double>() << "), "
+             << p["cost_over_lower_bound"].get<double>() << " x lower bound";
+      else
+        line << "; plan: INVALID, " << p["reason"].get<std::string>();
+    }
+    std::cout << line.str() << "\n";
+  } else {
+    std::cout << out.dump() << "\n";
+  }
+  return valid ? 0 : 1;
 }
 
 int planCommand(const ArgList& argv) {
