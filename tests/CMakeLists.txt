@@ -15,3 +15,4 @@ endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/tabletop.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/lattice.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)

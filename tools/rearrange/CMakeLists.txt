@@ -3,5 +3,6 @@ add_executable(rearrange
   args.cpp
   tabletop_commands.cpp
   lattice_commands.cpp
+  render_commands.cpp
 )
-target_link_libraries(rearrange PRIVATE rearrange::planner)
+target_link_libraries(rearrange PRIVATE rearrange::planner rearrange::render)

@@ -14,6 +14,7 @@ int importTrlbCommand(const ArgList& args);
 int validateCommand(const ArgList& args);
 int planCommand(const ArgList& args);
 int infoCommand(const ArgList& args);
+int renderCommand(const ArgList& args);  // pictures (sim/render)
 int latticeCommand(const ArgList& args);  // lattice generate | validate | plan | analyze
 
 // Writes text to `path` atomically, or to stdout when path is empty.

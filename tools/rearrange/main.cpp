@@ -29,6 +29,7 @@ Tabletop rearrangement (disks on a table):
   import-trlb  START.json GOAL.json [--scale S] [--robot stationary|mobile] [-o FILE]
   validate     INSTANCE PLAN
   info         INSTANCE [PLAN]
+  render       INSTANCE [PLAN] -o FILE.png [--view top|perspective]
   plan         INSTANCE --planner NAME|list [--time-limit SEC] [--seed S] [--option K=V] [-o PLAN]
 
 Lattice rearrangement with pick-n-swaps and k buffers:
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
     if (cmd == "validate") return validateCommand(args);
     if (cmd == "plan") return planCommand(args);
     if (cmd == "info") return infoCommand(args);
+    if (cmd == "render") return renderCommand(args);
     if (cmd == "lattice") return latticeCommand(args);
     std::cerr << "rearrange: unknown command '" << cmd << "'\n" << kUsage;
     return 2;

@@ -45,12 +45,13 @@ Plan Planner::solve(const Instance& instance, const Termination& termination, Rn
   } else {
     status = doSolve(ctx);
   }
+  const bool has_solution = ctx.hasSolution();  // before best_ is moved out
   Plan out = std::move(ctx.best_);
   out.stats.planning_time_s = ctx.elapsedSeconds();
   out.stats.iterations = ctx.iterations_;
   out.stats.counters = std::move(ctx.counters_);
   if (status != SolveStatus::kInvalidInput) {
-    if (ctx.hasSolution()) status = SolveStatus::kSolved;
+    if (has_solution) status = SolveStatus::kSolved;
     else if (status == SolveStatus::kSolved) status = SolveStatus::kTimedOut;
   }
   out.status = status;

@@ -1,0 +1,89 @@
+#pragma once
+// Pictures of tabletop scenes: the table, the disks (one colour per object, the same in every
+// image), goal outlines, pick -> place arrows, and any robot meshes the caller adds. Three uses:
+// evidence frames (Phong, top-down or three-quarter perspective), plan diagrams, and the ID
+// render that locates every disk from pixels alone.
+#include <optional>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "rearrange/render/renderer.h"
+#include "rearrange/tabletop/instance.h"
+#include "rearrange/tabletop/plan.h"
+
+namespace rearrange::render {
+
+// Colour of the object at this index of the instance (golden-ratio hues, stable forever).
+Rgb objectColour(std::size_t index);
+
+struct DiskPose {
+  std::size_t index = 0;  // index in the instance (colour and ID)
+  double radius = 0.05;
+  double height = 0.04;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // cylinder centre; table top is z = 0
+};
+
+struct Outline {
+  Eigen::Vector2d centre;
+  double radius = 0.05;
+  Rgb colour;
+  bool dashed = false;  // buffer poses
+};
+
+struct Arrow {
+  Eigen::Vector2d from, to;
+  Rgb colour;
+  bool to_buffer = false;  // drawn thinner and paler
+};
+
+struct TabletopFrame {
+  tabletop::Table table;
+  std::vector<DiskPose> disks;
+  std::vector<Outline> outlines;
+  std::vector<Arrow> arrows;
+  std::vector<DrawItem> robot;  // meshes uploaded by the caller through renderer()
+};
+
+// Disks resting on the table at an arrangement (object index -> centre).
+std::vector<DiskPose> restingDisks(const tabletop::Instance& instance, const tabletop::Arrangement& at,
+                                   double height = 0.04);
+// Goal outlines of every object, in its colour.
+std::vector<Outline> goalOutlines(const tabletop::Instance& instance);
+// The plan as arrows (buffer moves marked) and dashed outlines at buffer poses.
+void addPlanDiagram(const tabletop::Instance& instance, const std::vector<tabletop::Action>& actions,
+                    TabletopFrame& frame);
+
+struct LocatedObject {
+  std::size_t index = 0;
+  bool seen = false;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // pixel centroid in table coordinates
+  std::size_t pixels = 0;
+};
+
+class TabletopRenderer {
+ public:
+  explicit TabletopRenderer(std::unique_ptr<GlContext> context = createOffscreenContext());
+
+  Renderer& renderer() { return renderer_; }
+
+  // Orthographic view of the table with a margin; the height follows from the aspect.
+  Image topDown(const TabletopFrame& frame, int width, double margin = 0.04, int supersample = 2);
+  static Camera topDownCamera(const tabletop::Table& table, int width, double margin);
+  // Three-quarter perspective view from the front-left corner, robot included.
+  Image perspective(const TabletopFrame& frame, int width, int height, int supersample = 2);
+  static Camera perspectiveCamera(const tabletop::Table& table, int width, int height);
+
+  // ID render of the disks only (robot hidden, unlit unique colours), exactly over the table at
+  // px_per_mm pixels per millimetre, and every disk's pixel centroid in table coordinates.
+  std::vector<LocatedObject> locate(const TabletopFrame& frame, std::size_t objects, double px_per_mm = 1.0,
+                                    Image* id_image = nullptr);
+
+ private:
+  // overlays (outlines, arrows) at height overlay_z; none without it
+  std::vector<DrawItem> items(const TabletopFrame& frame, bool with_robot, std::optional<double> overlay_z) const;
+  Renderer renderer_;
+  MeshId table_, disk_, ring_, ring_dash_, arrow_, buffer_arrow_;
+};
+
+}  // namespace rearrange::render

@@ -1,0 +1,48 @@
+// OSMesa back end of GlContext. Binaries that use it must not link libGL: gl* calls would bind
+// to glvnd with no current context and every frame would come out black.
+#include <GL/osmesa.h>
+
+#include <stdexcept>
+#include <vector>
+
+#include "rearrange/render/gl_context.h"
+
+namespace rearrange::render {
+namespace {
+
+class OsMesaContext final : public GlContext {
+ public:
+  OsMesaContext() {
+    const int attribs[] = {OSMESA_FORMAT,     OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
+                           OSMESA_ACCUM_BITS, 0,           OSMESA_PROFILE,    OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,   3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (!ctx_) throw std::runtime_error("OSMesa: cannot create a GL 3.3 core context");
+  }
+  ~OsMesaContext() override { OSMesaDestroyContext(ctx_); }
+
+  void makeCurrent(int width, int height) override {
+    if (width != width_ || height != height_) {
+      buffer_.assign(static_cast<std::size_t>(width) * height * 4, 0);
+      width_ = width;
+      height_ = height;
+    }
+    if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, width, height))
+      throw std::runtime_error("OSMesa: cannot make the context current");
+    // rows top first, as images are stored
+    OSMesaPixelStore(OSMESA_Y_UP, 0);
+  }
+  const std::uint8_t* rgba() const override { return buffer_.data(); }
+  std::string description() const override { return "OSMesa (llvmpipe), GL 3.3 core"; }
+
+ private:
+  OSMesaContext ctx_ = nullptr;
+  std::vector<std::uint8_t> buffer_;
+  int width_ = 0, height_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<GlContext> createOffscreenContext() { return std::make_unique<OsMesaContext>(); }
+
+}  // namespace rearrange::render

@@ -1,0 +1,218 @@
+#include "rearrange/render/tabletop_view.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rearrange::render {
+namespace {
+
+constexpr double kTableThickness = 0.03;
+
+Rgb hsv(double h, double s, double v) {
+  const double c = v * s, hp = h * 6.0, x = c * (1 - std::fabs(std::fmod(hp, 2.0) - 1));
+  double r = 0, g = 0, b = 0;
+  if (hp < 1) r = c, g = x;
+  else if (hp < 2) r = x, g = c;
+  else if (hp < 3) g = c, b = x;
+  else if (hp < 4) g = x, b = c;
+  else if (hp < 5) r = x, b = c;
+  else r = c, b = x;
+  const double m = v - c;
+  const auto q = [&](double u) { return static_cast<std::uint8_t>(std::lround(255 * (u + m))); };
+  return {q(r), q(g), q(b)};
+}
+
+Rgb pale(Rgb c) {
+  return {static_cast<std::uint8_t>((c.r + 255) / 2), static_cast<std::uint8_t>((c.g + 255) / 2),
+          static_cast<std::uint8_t>((c.b + 255) / 2)};
+}
+
+// Unique ID colour of object index i (index + 1 in 24 bits; 0 is the background).
+Rgb idColour(std::size_t i) {
+  const std::uint32_t code = static_cast<std::uint32_t>(i + 1);
+  return {static_cast<std::uint8_t>(code & 0xff), static_cast<std::uint8_t>((code >> 8) & 0xff),
+          static_cast<std::uint8_t>((code >> 16) & 0xff)};
+}
+
+Eigen::Matrix4f placed(double x, double y, double z, double sx, double sy, double sz, double yaw = 0) {
+  Eigen::Affine3d t = Eigen::Affine3d::Identity();
+  t.translate(Eigen::Vector3d(x, y, z));
+  t.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  t.scale(Eigen::Vector3d(sx, sy, sz));
+  return t.matrix().cast<float>();
+}
+
+// Dashed ring: every other segment of a ring.
+Mesh dashedRing(float inner, float outer, int dashes) {
+  Mesh m;
+  const Eigen::Vector3f n(0, 0, 1);
+  const int per = 6;
+  for (int d = 0; d < dashes; ++d) {
+    const float a0 = 6.2831853f * (2 * d) / (2 * dashes), a1 = 6.2831853f * (2 * d + 1) / (2 * dashes);
+    const unsigned base = static_cast<unsigned>(m.positions.size());
+    for (int k = 0; k <= per; ++k) {
+      const float a = a0 + (a1 - a0) * k / per;
+      m.positions.emplace_back(inner * std::cos(a), inner * std::sin(a), 0.f);
+      m.positions.emplace_back(outer * std::cos(a), outer * std::sin(a), 0.f);
+      m.normals.push_back(n);
+      m.normals.push_back(n);
+    }
+    for (int k = 0; k < per; ++k) {
+      const unsigned b = base + 2 * k;
+      m.indices.insert(m.indices.end(), {b, b + 1, b + 3, b, b + 3, b + 2});
+    }
+  }
+  return m;
+}
+
+double overlayHeight(const TabletopFrame& f) {
+  double top = 0;
+  for (const DiskPose& d : f.disks) top = std::max(top, d.pose.translation().z() + d.height / 2);
+  return top + 0.002;
+}
+
+}  // namespace
+
+Rgb objectColour(std::size_t index) {
+  const double h = std::fmod(0.02 + 0.61803398875 * static_cast<double>(index), 1.0);
+  const double s = index % 3 == 1 ? 0.55 : 0.75, v = index % 2 == 0 ? 0.90 : 0.72;
+  return hsv(h, s, v);
+}
+
+std::vector<DiskPose> restingDisks(const tabletop::Instance& inst, const tabletop::Arrangement& at, double height) {
+  std::vector<DiskPose> out;
+  for (std::size_t i = 0; i < inst.size(); ++i) {
+    DiskPose d;
+    d.index = i;
+    d.radius = inst.radius(i);
+    d.height = height;
+    d.pose.translation() = Eigen::Vector3d(at[i].x(), at[i].y(), height / 2);
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::vector<Outline> goalOutlines(const tabletop::Instance& inst) {
+  std::vector<Outline> out;
+  for (std::size_t i = 0; i < inst.size(); ++i) out.push_back({inst.disk(i).goal, inst.radius(i), objectColour(i), false});
+  return out;
+}
+
+void addPlanDiagram(const tabletop::Instance& inst, const std::vector<tabletop::Action>& actions, TabletopFrame& frame) {
+  for (const tabletop::Action& a : actions) {
+    const int i = inst.indexOf(a.object);
+    if (i < 0) continue;
+    const bool to_goal = tabletop::samePose(a.place, inst.disk(i).goal);
+    frame.arrows.push_back({a.pick, a.place, objectColour(i), !to_goal});
+    if (!to_goal) frame.outlines.push_back({a.place, inst.radius(i), objectColour(i), true});
+  }
+}
+
+TabletopRenderer::TabletopRenderer(std::unique_ptr<GlContext> context) : renderer_(std::move(context)) {
+  table_ = renderer_.upload(boxMesh(Eigen::Vector3f(1, 1, 1)));
+  disk_ = renderer_.upload(cylinderMesh(1.0f, 1.0f, 96));
+  ring_ = renderer_.upload(ringMesh(0.86f, 1.0f, 96));
+  ring_dash_ = renderer_.upload(dashedRing(0.86f, 1.0f, 12));
+  arrow_ = renderer_.upload(arrowMesh(1.0f, 0.012f, 0.04f, 0.04f));
+  buffer_arrow_ = renderer_.upload(arrowMesh(1.0f, 0.006f, 0.03f, 0.03f));
+}
+
+std::vector<DrawItem> TabletopRenderer::items(const TabletopFrame& f, bool with_robot, std::optional<double> overlay_z) const {
+  std::vector<DrawItem> out;
+  const double W = f.table.width, H = f.table.height;
+  out.push_back({table_, placed(W / 2, H / 2, -kTableThickness / 2, W, H, kTableThickness), Rgb{222, 206, 178}, false});
+  for (const DiskPose& d : f.disks) {
+    Eigen::Affine3d t(d.pose);
+    t.scale(Eigen::Vector3d(d.radius, d.radius, d.height));
+    out.push_back({disk_, t.matrix().cast<float>(), objectColour(d.index), false});
+  }
+  if (overlay_z) {
+    const double z = *overlay_z;
+    for (const Outline& o : f.outlines)
+      out.push_back({o.dashed ? ring_dash_ : ring_, placed(o.centre.x(), o.centre.y(), z, o.radius, o.radius, 1), o.colour, true});
+    for (const Arrow& a : f.arrows) {
+      const Eigen::Vector2d d = a.to - a.from;
+      const double len = d.norm();
+      if (len < 1e-6) continue;
+      const double yaw = std::atan2(d.y(), d.x());
+      // arrow meshes are 1 long; widths are in metres, so scale only along the arrow
+      out.push_back({a.to_buffer ? buffer_arrow_ : arrow_, placed(a.from.x(), a.from.y(), z + 0.001, len, 1, 1, yaw),
+                     a.to_buffer ? pale(a.colour) : a.colour, true});
+    }
+  }
+  if (with_robot) out.insert(out.end(), f.robot.begin(), f.robot.end());
+  return out;
+}
+
+Camera TabletopRenderer::topDownCamera(const tabletop::Table& t, int width, double margin) {
+  const double mx = margin * std::max(t.width, t.height);
+  const double w = t.width + 2 * mx, h = t.height + 2 * mx;
+  const int height = std::max(1, static_cast<int>(std::lround(width * h / w)));
+  // widen the view so pixels stay square after rounding the height
+  const double view_h = w * height / width;
+  const double cy = t.height / 2;
+  return Camera::topDown(-mx, cy - view_h / 2, t.width + mx, cy + view_h / 2, width, height);
+}
+
+Image TabletopRenderer::topDown(const TabletopFrame& frame, int width, double margin, int supersample) {
+  RenderOptions o;
+  o.supersample = supersample;
+  return renderer_.render(items(frame, true, overlayHeight(frame)), topDownCamera(frame.table, width, margin), o);
+}
+
+Camera TabletopRenderer::perspectiveCamera(const tabletop::Table& t, int width, int height) {
+  const float W = static_cast<float>(t.width), H = static_cast<float>(t.height), s = std::max(W, H);
+  const Eigen::Vector3f target(W / 2, H * 0.45f, 0.0f);
+  const Eigen::Vector3f eye(W / 2 - 0.55f * s, -0.75f * s, 0.95f * s);
+  return Camera::perspective(eye, target, 45.0f, width, height);
+}
+
+Image TabletopRenderer::perspective(const TabletopFrame& frame, int width, int height, int supersample) {
+  RenderOptions o;
+  o.supersample = supersample;
+  o.background = Rgb{236, 240, 245};
+  // seen from the side, outlines lie on the table rather than float above the disks
+  return renderer_.render(items(frame, true, 0.0005), perspectiveCamera(frame.table, width, height), o);
+}
+
+std::vector<LocatedObject> TabletopRenderer::locate(const TabletopFrame& frame, std::size_t objects, double px_per_mm,
+                                                    Image* id_image) {
+  const tabletop::Table& t = frame.table;
+  const int w = std::max(1, static_cast<int>(std::ceil(t.width * 1000.0 * px_per_mm)));
+  const int h = std::max(1, static_cast<int>(std::ceil(t.height * 1000.0 * px_per_mm)));
+  // exactly over the table; the view grows by the rounding so pixels stay square
+  const double pixel = t.width / (t.width * 1000.0 * px_per_mm);
+  const Camera cam = Camera::topDown(0, 0, w * pixel, h * pixel, w, h);
+  std::vector<DrawItem> disks;
+  for (const DiskPose& d : frame.disks) {
+    Eigen::Affine3d tr(d.pose);
+    tr.scale(Eigen::Vector3d(d.radius, d.radius, d.height));
+    disks.push_back({disk_, tr.matrix().cast<float>(), idColour(d.index), true});
+  }
+  RenderOptions o;
+  o.shading = Shading::kFlatId;
+  o.background = Rgb{0, 0, 0};
+  const Image img = renderer_.render(disks, cam, o);
+  std::vector<double> sx(objects, 0), sy(objects, 0);
+  std::vector<LocatedObject> out(objects);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const Rgb c = img.at(x, y);
+      const std::uint32_t code = c.r | (c.g << 8) | (c.b << 16);
+      if (code == 0 || code > objects) continue;
+      const std::size_t i = code - 1;
+      sx[i] += x + 0.5;
+      sy[i] += y + 0.5;
+      ++out[i].pixels;
+    }
+  for (std::size_t i = 0; i < objects; ++i) {
+    out[i].index = i;
+    if (out[i].pixels == 0) continue;
+    out[i].seen = true;
+    out[i].centre = cam.pixelToTable(sx[i] / out[i].pixels, sy[i] / out[i].pixels);
+  }
+  if (id_image) *id_image = img;
+  return out;
+}
+
+}  // namespace rearrange::render

@@ -1,0 +1,167 @@
+// The renderer: pixel checks on synthetic scenes (no golden images), image-based location of
+// disks, PNG/GIF encodings, determinism, and the render command.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "rearrange/common/input_error.h"
+#include "rearrange/render/tabletop_view.h"
+#include "rearrange/tabletop/generator.h"
+#include "support/cli_runner.h"
+
+namespace rearrange::render {
+namespace {
+
+namespace tt = rearrange::tabletop;
+
+// One renderer for the whole suite: creating GL contexts is the slow part.
+TabletopRenderer& sharedRenderer() {
+  static TabletopRenderer r;
+  return r;
+}
+
+TabletopFrame oneDisk(const Eigen::Vector2d& centre, double radius) {
+  TabletopFrame f;
+  f.table = tt::Table{1.0, 1.0};
+  DiskPose d;
+  d.index = 0;
+  d.radius = radius;
+  d.pose.translation() = Eigen::Vector3d(centre.x(), centre.y(), 0.02);
+  f.disks.push_back(d);
+  return f;
+}
+
+TEST(RenderTest, ADiskLandsOnTheExpectedPixelsWithinOnePixel) {
+  const Eigen::Vector2d c(0.3137, 0.6021);
+  const double r = 0.05;
+  Image img;
+  sharedRenderer().locate(oneDisk(c, r), 1, 1.0, &img);
+  ASSERT_EQ(img.width, 1000);
+  ASSERT_EQ(img.height, 1000);
+  const Rgb id{1, 0, 0};
+  // 1 px per mm: table point (x, y) is at column x * 1000, row (1 - y) * 1000
+  const auto pixel = [&](double x, double y) {
+    return img.at(static_cast<int>(std::floor(x * 1000)), static_cast<int>(std::floor((1.0 - y) * 1000)));
+  };
+  EXPECT_EQ(pixel(c.x(), c.y()), id);
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2 * 3.14159265358979 * k / 16;
+    const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+    const Eigen::Vector2d inside = c + (r - 0.0015) * dir, outside = c + (r + 0.0015) * dir;
+    EXPECT_EQ(pixel(inside.x(), inside.y()), id) << "angle " << a;
+    EXPECT_EQ(pixel(outside.x(), outside.y()), (Rgb{0, 0, 0})) << "angle " << a;
+  }
+}
+
+TEST(RenderTest, ImageCentroidsAreWithinHalfAMillimetre) {
+  tt::GeneratorDef def;
+  def.objects = 20;
+  def.density = 0.35;
+  double worst = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    Rng rng(seed);
+    const tt::Instance inst = tt::generateInstance(def, rng);
+    TabletopFrame f;
+    f.table = inst.table();
+    f.disks = restingDisks(inst, inst.startArrangement());
+    const auto located = sharedRenderer().locate(f, inst.size(), 1.0);
+    for (std::size_t i = 0; i < inst.size(); ++i) {
+      ASSERT_TRUE(located[i].seen);
+      worst = std::max(worst, (located[i].centre - inst.disk(i).start).norm());
+    }
+  }
+  EXPECT_LT(worst * 1000, 0.5) << "worst centroid error " << worst * 1000 << " mm";
+}
+
+TEST(RenderTest, HiddenRobotAndOverlaysDoNotDisturbTheIdRender) {
+  TabletopFrame f = oneDisk({0.5, 0.5}, 0.04);
+  f.outlines.push_back({{0.5, 0.5}, 0.04, Rgb{255, 0, 0}, false});
+  f.arrows.push_back({{0.5, 0.5}, {0.9, 0.9}, Rgb{0, 255, 0}, false});
+  const MeshId box = sharedRenderer().renderer().upload(boxMesh(Eigen::Vector3f(0.3, 0.3, 0.3)));
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  m(0, 3) = 0.5f;
+  m(1, 3) = 0.5f;
+  m(2, 3) = 0.3f;
+  f.robot.push_back({box, m, Rgb{10, 10, 10}, false});
+  const auto located = sharedRenderer().locate(f, 1, 1.0);
+  ASSERT_TRUE(located[0].seen);
+  EXPECT_LT((located[0].centre - Eigen::Vector2d(0.5, 0.5)).norm(), 0.0002);
+}
+
+TEST(RenderTest, EvidenceImagesAreNotBlankAndAreDeterministic) {
+  tt::GeneratorDef def;
+  def.objects = 12;
+  def.density = 0.3;
+  Rng rng(4);
+  const tt::Instance inst = tt::generateInstance(def, rng);
+  TabletopFrame f;
+  f.table = inst.table();
+  f.disks = restingDisks(inst, inst.startArrangement());
+  f.outlines = goalOutlines(inst);
+  for (int view = 0; view < 2; ++view) {
+    const Image a = view == 0 ? sharedRenderer().topDown(f, 320) : sharedRenderer().perspective(f, 320, 240);
+    const Image b = view == 0 ? sharedRenderer().topDown(f, 320) : sharedRenderer().perspective(f, 320, 240);
+    EXPECT_EQ(a.rgb, b.rgb);
+    std::set<std::uint32_t> colours;
+    for (int y = 0; y < a.height; y += 3)
+      for (int x = 0; x < a.width; x += 3) {
+        const Rgb c = a.at(x, y);
+        colours.insert(c.r | (c.g << 8) | (c.b << 16));
+      }
+    EXPECT_GT(colours.size(), 20u) << "view " << view;
+  }
+}
+
+TEST(RenderTest, ObjectColoursAreDistinct) {
+  std::set<std::uint32_t> seen;
+  for (std::size_t i = 0; i < 64; ++i) {
+    const Rgb c = objectColour(i);
+    seen.insert(c.r | (c.g << 8) | (c.b << 16));
+  }
+  EXPECT_EQ(seen.size(), 64u);
+}
+
+TEST(ImageFilesTest, PngAndGifRoundTrip) {
+  testing::ScratchDir dir;
+  Image img(40, 30, Rgb{20, 40, 60});
+  img.set(3, 4, Rgb{255, 0, 0});
+  writePng(dir.file("a.png"), img);
+  const Image back = readPng(dir.file("a.png"));
+  EXPECT_EQ(back.width, 40);
+  EXPECT_EQ(back.height, 30);
+  EXPECT_EQ(back.rgb, img.rgb);
+  GifAnimation gif(10);
+  gif.add(img);
+  img.set(5, 5, Rgb{0, 255, 0});
+  gif.add(img);
+  gif.write(dir.file("a.gif"));
+  const GifInfo info = readGifInfo(dir.file("a.gif"));
+  EXPECT_EQ(info.width, 40);
+  EXPECT_EQ(info.frames, 2);
+  EXPECT_EQ(dir.count(), 2u);
+  EXPECT_THROW(readPng(dir.file("a.gif")), rearrange::InputError);
+}
+
+TEST(RenderCliTest, DrawsInstancesAndPlanDiagrams) {
+  testing::ScratchDir dir;
+  const std::string scenes = REARRANGE_SCENES;
+  auto r = testing::runCli("render " + scenes + "/swap4.json " + scenes + "/swap4.plan.json -o " + dir.file("p.png") +
+                           " --width 300");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Image img = readPng(dir.file("p.png"));
+  EXPECT_EQ(img.width, 300);
+  r = testing::runCli("render " + scenes + "/default.json -o " + dir.file("q.png") + " --view perspective --width 200 --height 150");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(readPng(dir.file("q.png")).height, 150);
+  r = testing::runCli("render " + scenes + "/default.json -o " + dir.file("x.png") + " --view sideways");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--view"), std::string::npos);
+  r = testing::runCli("render " + scenes + "/default.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
+}
+
+}  // namespace
+}  // namespace rearrange::render
