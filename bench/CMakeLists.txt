@@ -6,3 +6,6 @@ function(rearrange_add_benchmark name)
 endfunction()
 
 rearrange_add_benchmark(validator_bench validator_bench.cpp)
+rearrange_add_benchmark(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE rearrange::render)
+target_compile_definitions(render_bench PRIVATE REARRANGE_SCENES="${REARRANGE_SCENES}")
