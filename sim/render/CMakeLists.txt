@@ -5,17 +5,20 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 find_package(PNG REQUIRED)
 find_package(GIF REQUIRED)
+find_package(Freetype REQUIRED)
 
 add_library(rearrange_render
+  src/annotate.cpp
   src/camera.cpp
   src/image.cpp
   src/mesh.cpp
   src/osmesa_context.cpp
   src/renderer.cpp
   src/tabletop_view.cpp
+  src/text.cpp
 )
 add_library(rearrange::render ALIAS rearrange_render)
 target_include_directories(rearrange_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rearrange_render
   PUBLIC rearrange::planner Eigen3::Eigen
-  PRIVATE PkgConfig::OSMESA PkgConfig::ASSIMP PNG::PNG GIF::GIF)
+  PRIVATE PkgConfig::OSMESA PkgConfig::ASSIMP PNG::PNG GIF::GIF Freetype::Freetype)

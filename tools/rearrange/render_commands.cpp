@@ -1,9 +1,12 @@
 // rearrange render: pictures of an instance or a plan diagram, without physics.
+#include <algorithm>
 #include <iostream>
+#include <sstream>
 
 #include "args.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
+#include "rearrange/render/annotate.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/validator.h"
@@ -37,16 +40,49 @@ int renderCommand(const ArgList& argv) {
   frame.table = inst.table();
   frame.disks = render::restingDisks(inst, inst.startArrangement());
   frame.outlines = render::goalOutlines(inst);
-  if (a.positional().size() == 2) {
+  std::string title = inst.name().empty() ? a.positional()[0] : inst.name();
+  std::vector<int> moves(inst.size(), 0), buffered(inst.size(), 0);
+  const bool with_plan = a.positional().size() == 2;
+  if (with_plan) {
     const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
     const tt::ValidationResult v = tt::validatePlan(inst, plan.actions);
     if (!v.valid) std::cerr << "rearrange render: warning: the plan is invalid: " << v.reason << "\n";
     render::addPlanDiagram(inst, plan.actions, frame);
+    for (const tt::Action& act : plan.actions) {
+      const int i = inst.indexOf(act.object);
+      if (i < 0) continue;
+      ++moves[i];
+      if (!tt::samePose(act.place, inst.disk(i).goal)) ++buffered[i];
+    }
+    std::ostringstream t;
+    t.precision(4);
+    t << " | " << (plan.planner.empty() ? "plan" : plan.planner) << ": " << plan.actions.size() << " actions";
+    if (v.valid) t << ", cost " << v.cost.total;
+    else t << ", INVALID";
+    title += t.str();
   }
   render::TabletopRenderer renderer;
-  const render::Image img = view == "top" ? renderer.topDown(frame, static_cast<int>(width))
-                                          : renderer.perspective(frame, static_cast<int>(width), static_cast<int>(height));
-  render::writePng(out, img);
+  render::Image img;
+  if (view == "top") {
+    img = renderer.topDown(frame, static_cast<int>(width));
+    const render::Camera cam = render::TabletopRenderer::topDownCamera(inst.table(), static_cast<int>(width), 0.04);
+    render::TextPainter text;
+    const int size = std::max(9, static_cast<int>(cam.width * inst.radius(0) / (cam.x1 - cam.x0) * 0.7));
+    for (std::size_t i = 0; i < inst.size(); ++i)
+      render::labelAt(text, img, cam, inst.disk(i).start, std::to_string(inst.disk(i).id), size);
+  } else {
+    img = renderer.perspective(frame, static_cast<int>(width), static_cast<int>(height));
+  }
+  std::vector<render::LegendEntry> legend;
+  for (std::size_t i = 0; i < inst.size(); ++i) {
+    std::string e = "object " + std::to_string(inst.disk(i).id);
+    if (with_plan)
+      e += ": " + std::to_string(moves[i]) + (moves[i] == 1 ? " move" : " moves") +
+           (buffered[i] ? ", " + std::to_string(buffered[i]) + " to a buffer" : "");
+    legend.push_back({render::objectColour(i), e});
+  }
+  render::TextPainter text;
+  render::writePng(out, render::withLegend(text, img, title, legend));
   return 0;
 }
 

@@ -1,0 +1,28 @@
+#pragma once
+// Annotations on rendered views: labels at table points of a top-down image, and a legend panel
+// (colour swatch + text per object) beside any image.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rearrange/render/camera.h"
+#include "rearrange/render/image.h"
+#include "rearrange/render/text.h"
+
+namespace rearrange::render {
+
+struct LegendEntry {
+  Rgb colour;
+  std::string text;
+};
+
+// A new image: `view` with a title bar above and a legend column on the right.
+Image withLegend(TextPainter& text, const Image& view, const std::string& title,
+                 const std::vector<LegendEntry>& entries);
+
+// Text centred at a table point of a top-down camera's image, dark on light backgrounds.
+void labelAt(TextPainter& text, Image& image, const Camera& top_down, const Eigen::Vector2d& point,
+             const std::string& label, int pixel_size);
+
+}  // namespace rearrange::render

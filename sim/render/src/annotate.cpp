@@ -1,0 +1,52 @@
+#include "rearrange/render/annotate.h"
+
+#include <algorithm>
+
+namespace rearrange::render {
+namespace {
+
+void fillRect(Image& img, int x0, int y0, int x1, int y1, Rgb c) {
+  for (int y = std::max(0, y0); y < std::min(img.height, y1); ++y)
+    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) img.set(x, y, c);
+}
+
+}  // namespace
+
+Image withLegend(TextPainter& text, const Image& view, const std::string& title,
+                 const std::vector<LegendEntry>& entries) {
+  const int size = std::clamp(view.height / 40, 11, 22);
+  const int line = size * 3 / 2, swatch = size;
+  const int title_h = title.empty() ? 0 : line + size / 2;
+  int text_w = 0;
+  for (const auto& e : entries) text_w = std::max(text_w, text.measure(e.text, size).first);
+  const int columns_needed = entries.empty() ? 0 : 1 + static_cast<int>(entries.size() * line) / std::max(1, view.height - line);
+  const int per_column = std::max(1, (view.height - line) / line);
+  const int col_w = swatch + size / 2 + text_w + size;
+  const int legend_w = entries.empty() ? 0 : columns_needed * col_w + size / 2;
+  Image out(view.width + legend_w, view.height + title_h, Rgb{255, 255, 255});
+  for (int y = 0; y < view.height; ++y)
+    std::copy_n(&view.rgb[static_cast<std::size_t>(y) * view.width * 3], view.width * 3,
+                &out.rgb[(static_cast<std::size_t>(y + title_h) * out.width) * 3]);
+  if (!title.empty()) text.draw(out, size / 2, size / 4, title, size, Rgb{30, 30, 30});
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const int col = static_cast<int>(i) / per_column, row = static_cast<int>(i) % per_column;
+    const int x = view.width + size / 2 + col * col_w, y = title_h + size / 2 + row * line;
+    fillRect(out, x, y, x + swatch, y + swatch, entries[i].colour);
+    text.draw(out, x + swatch + size / 2, y + swatch / 2, entries[i].text, size, Rgb{30, 30, 30}, Anchor::kLeftMiddle);
+  }
+  return out;
+}
+
+void labelAt(TextPainter& text, Image& image, const Camera& cam, const Eigen::Vector2d& p, const std::string& label,
+             int pixel_size) {
+  const Eigen::Vector2d px = cam.tableToPixel(p.x(), p.y());
+  // a light halo keeps the label readable on any disk colour
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      if (dx || dy)
+        text.draw(image, static_cast<int>(px.x()) + dx, static_cast<int>(px.y()) + dy, label, pixel_size,
+                  Rgb{255, 255, 255}, Anchor::kCentre);
+  text.draw(image, static_cast<int>(px.x()), static_cast<int>(px.y()), label, pixel_size, Rgb{20, 20, 20}, Anchor::kCentre);
+}
+
+}  // namespace rearrange::render
