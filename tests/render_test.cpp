@@ -151,8 +151,8 @@ TEST(RenderCliTest, DrawsInstancesAndPlanDiagrams) {
                            " --width 300");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Image img = readPng(dir.file("p.png"));
-  EXPECT_EQ(img.width, 300);
-  r = testing::runCli("render " + scenes + "/default.json -o " + dir.file("q.png") + " --view perspective --width 200 --height 150");
+  EXPECT_GT(img.width, 300);  // view plus legend
+  r = testing::runCli("render " + scenes + "/default.json -o " + dir.file("q.png") + " --view perspective --width 200 --height 150 --plain");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(readPng(dir.file("q.png")).height, 150);
   r = testing::runCli("render " + scenes + "/default.json -o " + dir.file("x.png") + " --view sideways");

@@ -19,8 +19,10 @@ int renderCommand(const ArgList& argv) {
       "rearrange render INSTANCE [PLAN] -o FILE.png [--view top|perspective] [--width PX] [--height PX]\n"
       "  Draws the start arrangement with goal outlines in each object's colour; with PLAN, the plan\n"
       "  diagram: pick -> place arrows (moves to a buffer pale and thin, buffer poses dashed).\n"
-      "  Defaults: --view top --width 800 (top: height from the table's aspect; perspective: 600).";
-  Args a(argv, {"-o", "--view", "--width", "--height"});
+      "  A title, a legend and object labels are added unless --plain (then the image has exactly\n"
+      "  the size asked for). Defaults: --view top --width 800 (top: height from the table's\n"
+      "  aspect; perspective: 600).";
+  Args a(argv, {"-o", "--view", "--width", "--height"}, {"--plain"});
   if (a.help()) {
     std::cout << usage << "\n";
     return 0;
@@ -63,15 +65,22 @@ int renderCommand(const ArgList& argv) {
   }
   render::TabletopRenderer renderer;
   render::Image img;
+  const bool plain = a.flag("--plain");
   if (view == "top") {
     img = renderer.topDown(frame, static_cast<int>(width));
+  } else {
+    img = renderer.perspective(frame, static_cast<int>(width), static_cast<int>(height));
+  }
+  if (plain) {
+    render::writePng(out, img);
+    return 0;
+  }
+  render::TextPainter text;
+  if (view == "top") {
     const render::Camera cam = render::TabletopRenderer::topDownCamera(inst.table(), static_cast<int>(width), 0.04);
-    render::TextPainter text;
     const int size = std::max(9, static_cast<int>(cam.width * inst.radius(0) / (cam.x1 - cam.x0) * 0.7));
     for (std::size_t i = 0; i < inst.size(); ++i)
       render::labelAt(text, img, cam, inst.disk(i).start, std::to_string(inst.disk(i).id), size);
-  } else {
-    img = renderer.perspective(frame, static_cast<int>(width), static_cast<int>(height));
   }
   std::vector<render::LegendEntry> legend;
   for (std::size_t i = 0; i < inst.size(); ++i) {
@@ -81,7 +90,6 @@ int renderCommand(const ArgList& argv) {
            (buffered[i] ? ", " + std::to_string(buffered[i]) + " to a buffer" : "");
     legend.push_back({render::objectColour(i), e});
   }
-  render::TextPainter text;
   render::writePng(out, render::withLegend(text, img, title, legend));
   return 0;
 }
