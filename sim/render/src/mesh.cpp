@@ -78,6 +78,25 @@ Mesh boxMesh(const Eigen::Vector3f& size) {
   return m;
 }
 
+Mesh sphereMesh(float radius, int segments, int rings) {
+  Mesh m;
+  for (int r = 0; r <= rings; ++r) {
+    const float phi = 3.14159265f * r / rings;
+    for (int s = 0; s <= segments; ++s) {
+      const float theta = kTwoPi * s / segments;
+      const Eigen::Vector3f n(std::sin(phi) * std::cos(theta), std::sin(phi) * std::sin(theta), std::cos(phi));
+      addVertex(m, radius * n, n);
+    }
+  }
+  const unsigned row = static_cast<unsigned>(segments + 1);
+  for (int r = 0; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const unsigned a = r * row + s;
+      addQuadFan(m, a, a + row, a + row + 1, a + 1);
+    }
+  return m;
+}
+
 Mesh ringMesh(float inner, float outer, int segments) {
   Mesh m;
   const Eigen::Vector3f n(0, 0, 1);

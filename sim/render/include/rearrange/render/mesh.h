@@ -18,6 +18,8 @@ struct Mesh {
 Mesh cylinderMesh(float radius, float height, int segments = 64);
 // Axis-aligned box centred at the origin.
 Mesh boxMesh(const Eigen::Vector3f& size);
+// UV sphere centred at the origin.
+Mesh sphereMesh(float radius, int segments = 32, int rings = 16);
 // Flat annulus in the z = 0 plane, facing +z.
 Mesh ringMesh(float inner_radius, float outer_radius, int segments = 64);
 // Flat arrow in the z = 0 plane from (0, 0) to (length, 0), facing +z.
