@@ -35,7 +35,7 @@ void throwFieldValue(const std::string& path, const std::string& problem, const 
 double readFiniteNumber(const Json& value, const std::string& path) {
   if (!value.is_number()) throwFieldValue(path, "must be a number", value);
   const double x = value.get<double>();
-  // nlohmann parses out-of-range literals such as 1e999 to infinity.
+  // values set in code may be non-finite (the parser itself rejects NaN and 1e999)
   if (!std::isfinite(x)) throwFieldValue(path, "must be finite", value);
   return x;
 }
