@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <unordered_map>
 
@@ -46,8 +47,11 @@ std::pair<int, int> findOverlap(const std::vector<double>& radii, const Arrangem
   // neighbouring cells
   const double cell = 2.0 * *std::max_element(radii.begin(), radii.end());
   if (!(cell > 0)) return {-1, -1};
-  const auto key = [](long cx, long cy) { return (static_cast<long long>(cx) << 32) ^ (cy & 0xffffffffLL); };
-  std::unordered_map<long long, std::vector<int>> grid;
+  // cell coordinates packed into one key (two's-complement wrap-around keeps them distinct)
+  const auto key = [](long cx, long cy) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) | static_cast<std::uint32_t>(cy);
+  };
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;
   grid.reserve(n * 2);
   std::pair<int, int> first{-1, -1};
   for (std::size_t i = 0; i < n; ++i) {
