@@ -3,6 +3,7 @@ add_executable(rearrange
   args.cpp
   tabletop_commands.cpp
   lattice_commands.cpp
+  sim_commands.cpp
   render_commands.cpp
 )
-target_link_libraries(rearrange PRIVATE rearrange::planner rearrange::render)
+target_link_libraries(rearrange PRIVATE rearrange::planner rearrange::render rearrange::sim)

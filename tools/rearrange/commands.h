@@ -15,6 +15,7 @@ int validateCommand(const ArgList& args);
 int planCommand(const ArgList& args);
 int infoCommand(const ArgList& args);
 int renderCommand(const ArgList& args);  // pictures (sim/render)
+int simulateCommand(const ArgList& args);  // physics execution (sim/)
 int latticeCommand(const ArgList& args);  // lattice generate | validate | plan | analyze
 
 // Writes text to `path` atomically, or to stdout when path is empty.

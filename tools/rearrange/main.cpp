@@ -30,6 +30,7 @@ Tabletop rearrangement (disks on a table):
   validate     INSTANCE PLAN
   info         INSTANCE [PLAN]
   render       INSTANCE [PLAN] -o FILE.png [--view top|perspective]
+  simulate     INSTANCE PLAN [-o REPORT] [--tolerance MM]
   plan         INSTANCE --planner NAME|list [--time-limit SEC] [--seed S] [--option K=V] [-o PLAN]
 
 Lattice rearrangement with pick-n-swaps and k buffers:
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
     if (cmd == "plan") return planCommand(args);
     if (cmd == "info") return infoCommand(args);
     if (cmd == "render") return renderCommand(args);
+    if (cmd == "simulate") return simulateCommand(args);
     if (cmd == "lattice") return latticeCommand(args);
     std::cerr << "rearrange: unknown command '" << cmd << "'\n" << kUsage;
     return 2;

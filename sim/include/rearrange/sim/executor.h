@@ -1,0 +1,103 @@
+#pragma once
+// Executes a tabletop plan with a simulated robot in a fresh Bullet world and judges where the
+// objects really end up.
+//
+// Per action: (mobile: drive to the perimeter stop closest to the pick) -> approach above the
+// pick at the safe height -> descend until the cup touches the disk -> attach -> lift above
+// every object -> (mobile: drive to the stop closest to the place) -> transport -> descend ->
+// release -> retreat. Approach, descent, lift, transport and retreat are straight Cartesian
+// paths of the tool (cup pointing down) turned into joint waypoints by IK, then timed with
+// velocity and acceleration limits (trajectory.h). At the end the world runs until every disk
+// is at rest.
+//
+// Scale: the world is the instance scaled by world_scale (positions, radii, disk height and
+// clearances alike; gravity is not scaled). All lengths in the report are instance units
+// (millimetres of the instance for goal errors), so reports compare with the planner's costs.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rearrange/common/json_reader.h"
+#include "rearrange/robots/presets.h"
+#include "rearrange/tabletop/instance.h"
+#include "rearrange/tabletop/plan.h"
+#include "rearrange/sim/world.h"
+
+namespace rearrange::sim {
+
+struct SimConfig {
+  // world metres per instance unit: 0.4 puts the default 1 m table within the KR5's reach
+  double world_scale = 0.4;
+  double disk_height = 0.04;          // instance units (world: 0.016 m at the default scale)
+  double tolerance_mm = 5.0;          // success: every object within this of its goal
+  double disturb_mm = 2.0;            // an object not handled that moves more is "disturbed"
+  double clearance = 0.05;            // instance units carried disk bottom above other disk tops
+  double joint_speed_fraction = 0.5;  // of the URDF velocity limits
+  double joint_acceleration = 4.0;    // [rad/s^2] arm joints
+  double base_acceleration = 0.5;     // [m/s^2, rad/s^2] mobile base joints
+  double tool_speed = 0.25;           // [m/s] transport
+  double slow_tool_speed = 0.05;      // [m/s] descent, lift, retreat
+  double waypoint_spacing = 0.005;    // [m] along Cartesian paths
+  double dwell_s = 0.1;               // [s] after attach and after release
+  double settle_max_s = 3.0;          // [s] at the end
+  double rest_speed = 1e-3;           // [m/s] a disk is at rest below this
+  double contact_depth = 1e-4;        // [m] penetration that counts as touching an object
+  WorldDef world;                     // table, disk and motor physics (sizes set from the instance)
+  robots::StationaryMount mount;
+  robots::MobileBaseDef mobile;
+  robots::SuctionCup cup;
+};
+
+struct Failure {
+  int action = -1;   // index into the plan's actions; -1: not tied to one (final settle)
+  std::string kind;  // unreachable, ik_failed, grasp_failed, object_dropped, collision,
+                     // physics_diverged, invalid_action
+  std::string message;
+};
+
+struct ObjectResult {
+  int id = 0;
+  Eigen::Vector3d final{0, 0, 0};  // x, y (instance units), yaw [rad]
+  double goal_error_mm = 0;
+  bool disturbed = false;
+  bool at_rest = true;
+  bool on_table = true;
+};
+
+struct ActionResult {
+  int index = 0;
+  int object = 0;
+  double sim_time_s = 0;
+  double ee_path = 0;    // instance units
+  double base_path = 0;  // instance units
+  bool completed = false;
+};
+
+struct SimReport {
+  std::string robot;  // stationary | mobile
+  std::string model;
+  bool success = false;
+  double tolerance_mm = 5;
+  double max_goal_error_mm = 0;
+  double median_goal_error_mm = 0;
+  std::vector<ObjectResult> objects;
+  std::vector<ActionResult> actions;
+  double ee_path = 0;       // executed planar tool path, instance units
+  double base_path = 0;     // executed planar base path, instance units
+  double model_travel = 0;  // the planner's cost model travel of the plan
+  double sim_time_s = 0;
+  double wall_time_s = 0;
+  long steps = 0;
+  double world_scale = 0.4;
+  double time_step_s = 0;
+  std::vector<Failure> failures;
+};
+
+SimReport simulatePlan(const tabletop::Instance& instance, const tabletop::Plan& plan,
+                       const SimConfig& config = {});
+
+Json reportToJson(const SimReport& report);
+
+}  // namespace rearrange::sim

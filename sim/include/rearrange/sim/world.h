@@ -1,0 +1,95 @@
+#pragma once
+// One Bullet episode world (double precision): a static table, disks as dynamic cylinders, a
+// robot as a btMultiBody whose joints are driven by motors, and a suction cup that holds one
+// disk with a fixed constraint. Build a fresh World for every episode: with a fixed insertion
+// order and deterministic pair handling, two episodes are bit-identical.
+//
+// Frames: the world frame is the table frame scaled to metres (x, y on the table, z up), the
+// table top at z = 0. Callers scale instances before they get here (see executor.h).
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "rearrange/robots/model.h"
+
+namespace rearrange::sim {
+
+struct WorldDef {
+  double time_step = 1.0 / 240.0;   // [s], fixed
+  double gravity = 9.81;            // [m/s^2]
+  double table_width = 0.4;         // [m] x extent
+  double table_depth = 0.4;         // [m] y extent
+  double table_thickness = 0.03;    // [m]
+  double table_friction = 0.5;
+  double disk_height = 0.016;       // [m]
+  double disk_density = 700.0;      // [kg/m^3], hard wood
+  double disk_friction = 0.5;       // wood on wood
+  double motor_kp = 0.3;            // position gain of the joint motors (fraction per step)
+  double motor_kd = 1.0;            // velocity gain
+  double collision_margin = 0.0005; // [m] of the robot's hulls
+};
+
+struct DiskDef {
+  double radius = 0.02;  // [m]
+  Eigen::Vector2d xy{0, 0};
+};
+
+// A contact between two bodies of the scene (penetration or touch).
+struct Contact {
+  enum Kind { kTable, kDisk, kRobot, kPedestal };
+  Kind a_kind, b_kind;
+  int a, b;  // disk index or robot link index (links of the RobotModel), -1 for the table
+  double distance = 0;  // [m], <= 0
+};
+
+class World {
+ public:
+  World(const WorldDef& def, const std::vector<DiskDef>& disks, const robots::RobotModel& robot,
+        const Eigen::Isometry3d& robot_base, const Eigen::VectorXd& q0);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // One fixed step; joint motors track (q, qd) set by setJointTargets.
+  void step();
+  void setJointTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+
+  double time() const { return static_cast<double>(steps_) * def_.time_step; }
+  long steps() const { return steps_; }
+  const WorldDef& definition() const { return def_; }
+  const robots::RobotModel& robot() const { return robot_; }
+  const Eigen::Isometry3d& robotBase() const { return base_; }
+
+  Eigen::VectorXd jointPositions() const;
+  Eigen::VectorXd jointVelocities() const;
+  // Tool centre point from the measured joint positions (the model's forward kinematics).
+  Eigen::Isometry3d toolPose() const;
+
+  std::size_t diskCount() const { return disk_count_; }
+  Eigen::Isometry3d diskPose(std::size_t i) const;  // centre of the cylinder
+  Eigen::Vector3d diskLinearVelocity(std::size_t i) const;
+  Eigen::Vector3d diskAngularVelocity(std::size_t i) const;
+
+  // Suction: a fixed constraint between the tool link and disk i at their current relative
+  // pose; collisions between the two are switched off while held.
+  void attach(std::size_t i);
+  void release();
+  int held() const { return held_; }  // -1 when none
+
+  // Contacts with negative or zero distance now, in a fixed order.
+  std::vector<Contact> contacts(double max_distance = 0.0) const;
+
+ private:
+  struct Impl;
+  WorldDef def_;
+  robots::RobotModel robot_;
+  Eigen::Isometry3d base_;
+  std::unique_ptr<Impl> impl_;
+  std::size_t disk_count_ = 0;
+  int held_ = -1;
+  long steps_ = 0;
+};
+
+}  // namespace rearrange::sim

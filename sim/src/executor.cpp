@@ -1,0 +1,514 @@
+#include "rearrange/sim/executor.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <utility>
+
+#include "rearrange/robots/ik.h"
+#include "rearrange/sim/base_path.h"
+#include "rearrange/sim/trajectory.h"
+#include "rearrange/tabletop/cost.h"
+
+namespace rearrange::sim {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+namespace tt = rearrange::tabletop;
+
+const Vector3d kDown(0, 0, -1);
+
+std::string fmt(double v, int precision = 4) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+std::string point(const tt::Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
+
+// Thrown inside an episode to end the current action; the failure is already recorded.
+struct Abort {};
+
+class Episode {
+ public:
+  Episode(const tt::Instance& inst, const tt::Plan& plan, const SimConfig& cfg)
+      : inst_(inst), plan_(plan), cfg_(cfg), s_(cfg.world_scale) {
+    mobile_ = inst.robot().type == tt::RobotType::kMobile;
+    report_.robot = tt::robotTypeName(inst.robot().type);
+    report_.tolerance_mm = cfg.tolerance_mm;
+    report_.world_scale = s_;
+    report_.time_step_s = cfg.world.time_step;
+    report_.model_travel = tt::planCost(inst, plan.actions).travel;
+    table_ = tt::Table{inst.table().width * s_, inst.table().height * s_};
+    h_ = cfg.disk_height * s_;
+    safe_z_ = (2 * cfg.disk_height + cfg.clearance) * s_;
+    clearance_ = cfg.mobile.clearance;
+  }
+
+  SimReport run() {
+    const auto wall_start = std::chrono::steady_clock::now();
+    build();
+    for (std::size_t i = 0; i < plan_.actions.size() && !fatal_; ++i) {
+      action_ = static_cast<int>(i);
+      ActionResult ar;
+      ar.index = action_;
+      ar.object = plan_.actions[i].object;
+      const double t0 = world_->time(), ee0 = ee_path_, base0 = base_path_;
+      try {
+        execute(plan_.actions[i]);
+        ar.completed = true;
+      } catch (const Abort&) {
+      }
+      ar.sim_time_s = world_->time() - t0;
+      ar.ee_path = (ee_path_ - ee0) / s_;
+      ar.base_path = (base_path_ - base0) / s_;
+      report_.actions.push_back(ar);
+    }
+    action_ = -1;
+    try {
+      if (!diverged_) {
+        if (world_->held() >= 0) world_->release();
+        handled_ = -1;
+        settle();
+      }
+    } catch (const Abort&) {
+    }
+    finish();
+    report_.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return report_;
+  }
+
+ private:
+  const tt::Instance& inst_;
+  const tt::Plan& plan_;
+  const SimConfig& cfg_;
+  const double s_;
+  bool mobile_ = false;
+  tt::Table table_;
+  double h_ = 0, safe_z_ = 0, clearance_ = 0;
+  robots::RobotModel model_;
+  Isometry3d base_ = Isometry3d::Identity();
+  int first_arm_ = 0;  // joints before it belong to the mobile base
+  std::unique_ptr<World> world_;
+  TrajectoryLimits limits_, base_limits_;
+  VectorXd q_cmd_;  // last commanded joint positions
+  SimReport report_;
+
+  int action_ = -1;
+  int handled_ = -1;  // disk index being handled (descent to retreat)
+  bool fatal_ = false, diverged_ = false;
+  std::vector<Vector3d> reference_;  // disturbance reference positions (world)
+  std::vector<bool> disturbed_;
+  std::set<std::pair<int, int>> touched_;  // (action, disk) collisions already reported
+  Vector2d grasp_offset_ = Vector2d::Zero();
+  double ee_path_ = 0, base_path_ = 0;
+  Vector2d last_tcp_ = Vector2d::Zero(), last_base_ = Vector2d::Zero();
+
+  Vector3d toWorld(const tt::Vec2& p, double z) const { return Vector3d(p.x() * s_, p.y() * s_, z); }
+
+  void fail(const std::string& kind, const std::string& message, bool fatal) {
+    report_.failures.push_back({action_, kind, message});
+    if (fatal) {
+      fatal_ = true;
+      throw Abort{};
+    }
+  }
+
+  // --- set-up ---------------------------------------------------------------------------
+
+  void build() {
+    WorldDef wd = cfg_.world;
+    wd.table_width = table_.width;
+    wd.table_depth = table_.height;
+    wd.disk_height = h_;
+    std::vector<DiskDef> disks;
+    for (const tt::Disk& d : inst_.disks()) disks.push_back({d.radius * s_, d.start * s_});
+
+    VectorXd q0;
+    if (mobile_) {
+      model_ = robots::mobileManipulator(cfg_.mobile, cfg_.cup);
+      first_arm_ = robots::kMobileBaseJoints;
+      const BasePose stop = baseStop(table_, inst_.robot().start * s_, clearance_);
+      q0 = VectorXd::Zero(model_.dof());
+      q0.head(3) << stop.x, stop.y, stop.yaw;
+      q0.tail(6) = robots::kr5Home(0.0);
+      q0 = solveOrThrow(carryPoint(q0), q0, "start posture");
+    } else {
+      model_ = robots::kr5Arm(cfg_.cup);
+      base_ = robots::stationaryBasePose(table_.width, cfg_.mount);
+      q0 = robots::kr5Home(0.0);
+      q0 = solveOrThrow(toWorld(inst_.robot().start, safe_z_), q0, "start posture");
+    }
+    limits_.max_velocity = VectorXd(model_.dof());
+    limits_.max_acceleration = VectorXd::Constant(model_.dof(), cfg_.joint_acceleration);
+    for (int j = 0; j < model_.dof(); ++j)
+      limits_.max_velocity[j] = model_.joints[static_cast<std::size_t>(j)].max_velocity *
+                                (j < first_arm_ ? 1.0 : cfg_.joint_speed_fraction);
+    limits_.max_tool_acceleration = 2.0;
+    // the base drives gently: a carried disk hangs on the cup's constraint
+    for (int j = 0; j < first_arm_; ++j) limits_.max_acceleration[j] = cfg_.base_acceleration;
+    base_limits_ = limits_;
+    base_limits_.max_tool_speed = 0;
+    base_limits_.max_tool_acceleration = 0;
+
+    world_ = std::make_unique<World>(wd, disks, model_, base_, q0);
+    q_cmd_ = q0;
+    reference_.resize(disks.size());
+    disturbed_.assign(disks.size(), false);
+    for (std::size_t i = 0; i < disks.size(); ++i) reference_[i] = world_->diskPose(i).translation();
+    last_tcp_ = world_->toolPose().translation().head<2>();
+    last_base_ = mobile_ ? Vector2d(q0[0], q0[1]) : Vector2d(base_.translation().head<2>());
+  }
+
+  // IK for the start posture; the start must be reachable or the instance is not executable.
+  VectorXd solveOrThrow(const Vector3d& p, const VectorXd& seed, const char* what) {
+    VectorXd q;
+    std::string kind, message;
+    if (!solve(p, seed, q, kind, message)) {
+      report_.failures.push_back({-1, kind, std::string(what) + ": " + message});
+      fatal_ = true;
+      return seed;
+    }
+    return q;
+  }
+
+  // --- kinematics -------------------------------------------------------------------------
+
+  // Frame of the arm's first joint at q = 0 (its z axis is the shoulder's yaw axis).
+  Isometry3d armFrame(const VectorXd& q) const {
+    return model_.linkPoses(base_, q)[static_cast<std::size_t>(first_arm_)] *
+           model_.joints[static_cast<std::size_t>(first_arm_)].origin;
+  }
+
+  bool solve(const Vector3d& p, const VectorXd& seed, VectorXd& q, std::string& kind, std::string& message) {
+    const Vector3d local = armFrame(seed).inverse() * p;
+    robots::IkOptions o;
+    o.first_joint = first_arm_;
+    for (const VectorXd& arm : robots::kr5IkStarts(std::atan2(local.y(), local.x()))) {
+      VectorXd start = seed;
+      start.tail(6) = arm;
+      o.restarts.push_back(start);
+    }
+    const robots::IkResult r = robots::solveIk(model_, base_, p, kDown, seed, o);
+    q = r.q;
+    if (r.ok) return true;
+    // far from every start: outside the workspace
+    kind = r.position_error > 0.005 ? "unreachable" : "ik_failed";
+    message = "tool point (" + fmt(p.x() / s_) + ", " + fmt(p.y() / s_) + ") at height " + fmt(p.z() / s_) +
+              ": best IK error " + fmt(r.position_error / s_ * 1000, 3) + " mm after " +
+              std::to_string(r.starts) + " starts";
+    return false;
+  }
+
+  // Joint waypoints of a straight tool path from the commanded posture to `to`.
+  JointTrajectory cartesian(const Vector3d& to, double speed, bool fatal_on_failure = true) {
+    const Vector3d from = model_.toolPose(base_, q_cmd_).translation();
+    const int n = std::max(1, static_cast<int>(std::ceil((to - from).norm() / cfg_.waypoint_spacing)));
+    std::vector<VectorXd> qs{q_cmd_};
+    std::vector<Vector3d> xs{from};
+    VectorXd q = q_cmd_;
+    for (int k = 1; k <= n; ++k) {
+      const Vector3d p = from + (to - from) * (static_cast<double>(k) / n);
+      std::string kind, message;
+      if (!solve(p, q, q, kind, message)) {
+        if (fatal_on_failure) fail(kind, message, true);
+        return {};
+      }
+      qs.push_back(q);
+      xs.push_back(p);
+    }
+    TrajectoryLimits lim = limits_;
+    lim.max_tool_speed = speed;
+    return JointTrajectory(qs, lim, xs);
+  }
+
+  // Tool point the mobile arm carries things at while the base drives: ahead of the base, over
+  // the table's edge, at the safe height.
+  Vector3d carryPoint(const VectorXd& q) const {
+    const double yaw = q[2];
+    const double ahead = clearance_ + 0.04;
+    return Vector3d(q[0] + ahead * std::cos(yaw), q[1] + ahead * std::sin(yaw), safe_z_);
+  }
+
+  // --- stepping ---------------------------------------------------------------------------
+
+  // Runs a trajectory; `stop` (checked after each step) ends it early. Returns true if stopped.
+  bool follow(const JointTrajectory& traj, const std::function<bool()>& stop = {}) {
+    if (traj.empty()) return false;
+    VectorXd q, qd;
+    const double dt = cfg_.world.time_step;
+    const long steps = static_cast<long>(std::ceil(traj.duration() / dt - 1e-9));
+    for (long k = 1; k <= steps; ++k) {
+      traj.sample(static_cast<double>(k) * dt, q, qd);
+      q_cmd_ = q;
+      world_->setJointTargets(q, qd);
+      stepOnce();
+      if (stop && stop()) return true;
+    }
+    traj.sample(traj.duration(), q, qd);
+    q_cmd_ = q;
+    return false;
+  }
+
+  void hold(double seconds) {
+    const long steps = static_cast<long>(std::lround(seconds / cfg_.world.time_step));
+    world_->setJointTargets(q_cmd_, VectorXd::Zero(q_cmd_.size()));
+    for (long k = 0; k < steps; ++k) stepOnce();
+  }
+
+  void stepOnce() {
+    world_->step();
+    monitor();
+  }
+
+  bool finite(const Vector3d& v) const { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+  void monitor() {
+    const VectorXd q = world_->jointPositions();
+    if (!q.allFinite()) {
+      diverged_ = true;
+      fail("physics_diverged", "joint positions are not finite at t = " + fmt(world_->time()) + " s", true);
+    }
+    // executed planar paths
+    const Vector2d tcp = model_.toolPose(base_, q).translation().head<2>();
+    ee_path_ += (tcp - last_tcp_).norm();
+    last_tcp_ = tcp;
+    if (mobile_) {
+      const Vector2d b(q[0], q[1]);
+      base_path_ += (b - last_base_).norm();
+      last_base_ = b;
+    }
+    const double disturb = cfg_.disturb_mm / 1000 * s_;
+    for (std::size_t i = 0; i < world_->diskCount(); ++i) {
+      const Vector3d p = world_->diskPose(i).translation();
+      if (!finite(p) || world_->diskLinearVelocity(i).norm() > 20.0) {
+        diverged_ = true;
+        fail("physics_diverged", "object " + std::to_string(inst_.disk(i).id) + " state blew up at t = " +
+                                     fmt(world_->time()) + " s", true);
+      }
+      if (static_cast<int>(i) == handled_) continue;
+      if (!disturbed_[i] && (p - reference_[i]).head<2>().norm() > disturb) disturbed_[i] = true;
+    }
+    if (world_->held() >= 0) {
+      const std::size_t i = static_cast<std::size_t>(world_->held());
+      const Vector3d p = world_->diskPose(i).translation();
+      const Vector3d expected = model_.toolPose(base_, q).translation() +
+                                Vector3d(grasp_offset_.x(), grasp_offset_.y(), -h_ / 2);
+      if ((p - expected).norm() > 0.005)
+        fail("object_dropped", "object " + std::to_string(inst_.disk(i).id) + " left the suction cup", true);
+    }
+    // the robot, or what it carries, touching an object it does not handle
+    for (const Contact& c : world_->contacts(-cfg_.contact_depth)) {
+      int other = -1;
+      std::string who;
+      if (c.a_kind == Contact::kRobot && c.b_kind == Contact::kDisk) {
+        other = c.b;
+        who = "the robot (" + model_.links[static_cast<std::size_t>(c.a)].name + ")";
+      } else if (c.b_kind == Contact::kRobot && c.a_kind == Contact::kDisk) {
+        other = c.a;
+        who = "the robot (" + model_.links[static_cast<std::size_t>(c.b)].name + ")";
+      } else if (c.a_kind == Contact::kDisk && c.b_kind == Contact::kDisk && world_->held() >= 0 &&
+                 (c.a == world_->held() || c.b == world_->held())) {
+        other = c.a == world_->held() ? c.b : c.a;
+        who = "carried object " + std::to_string(inst_.disk(static_cast<std::size_t>(world_->held())).id);
+      }
+      if (other < 0 || other == handled_) continue;
+      if (!touched_.insert({action_, other}).second) continue;
+      fail("collision", who + " touched object " + std::to_string(inst_.disk(static_cast<std::size_t>(other)).id),
+           false);
+    }
+  }
+
+  bool toolTouches(int disk) const {
+    const int tool_link = static_cast<int>(model_.links.size()) - 1;
+    for (const Contact& c : world_->contacts(0.0)) {
+      if (c.a_kind == Contact::kRobot && c.b_kind == Contact::kDisk && c.a == tool_link && c.b == disk) return true;
+      if (c.b_kind == Contact::kRobot && c.a_kind == Contact::kDisk && c.b == tool_link && c.a == disk) return true;
+    }
+    return false;
+  }
+
+  // --- the action sequence ----------------------------------------------------------------
+
+  void driveTo(const tt::Vec2& location) {
+    if (!mobile_) return;
+    const BasePose stop = baseStop(table_, location * s_, clearance_);
+    const Vector2d here(q_cmd_[0], q_cmd_[1]);
+    if ((Vector2d(stop.x, stop.y) - here).norm() < 1e-9 &&
+        std::abs(std::remainder(stop.yaw - q_cmd_[2], 2 * M_PI)) < 1e-9)
+      return;
+    // arm to its carry posture, then the base along the perimeter path with the arm still
+    follow(cartesian(carryPoint(q_cmd_), cfg_.tool_speed));
+    const std::vector<BasePose> path =
+        basePath(table_, here, Vector2d(stop.x, stop.y), clearance_, 0.01, q_cmd_[2]);
+    std::vector<VectorXd> qs;
+    for (const BasePose& p : path) {
+      VectorXd q = q_cmd_;
+      q.head(3) << p.x, p.y, p.yaw;
+      qs.push_back(q);
+    }
+    follow(JointTrajectory(qs, base_limits_));
+  }
+
+  void execute(const tt::Action& a) {
+    const int index = inst_.indexOf(a.object);
+    if (index < 0) fail("invalid_action", "unknown object id " + std::to_string(a.object), true);
+    const std::string obj = "object " + std::to_string(a.object);
+    for (const tt::Vec2* p : {&a.pick, &a.place})
+      if (!std::isfinite(p->x()) || !std::isfinite(p->y()))
+        fail("invalid_action", obj + ": pick or place is not a finite point", true);
+
+    // the pick and place poses first, from where the base will stand: out of reach is
+    // "unreachable" and nothing moves; a failure on the way there is "ik_failed"
+    for (const tt::Vec2* p : {&a.pick, &a.place}) {
+      VectorXd seed = q_cmd_;
+      if (mobile_) {
+        const BasePose stop = baseStop(table_, *p * s_, clearance_);
+        seed.head(3) << stop.x, stop.y, stop.yaw;
+      }
+      for (double z : {safe_z_, h_}) {
+        VectorXd q;
+        std::string kind, message;
+        if (!solve(toWorld(*p, z), seed, q, kind, message))
+          fail("unreachable", obj + (p == &a.pick ? " pick " : " place ") + point(*p) + ": " + message, true);
+      }
+    }
+
+    // pick
+    driveTo(a.pick);
+    follow(cartesian(toWorld(a.pick, safe_z_), cfg_.tool_speed));
+    handled_ = index;
+    // descend until the cup touches the disk top; 3 mm further is the end of the search
+    const bool touched = follow(cartesian(toWorld(a.pick, h_ - 0.003), cfg_.slow_tool_speed),
+                                [&] { return toolTouches(index); });
+    if (!touched) fail("grasp_failed", obj + ": no contact with it below the cup at " + point(a.pick), true);
+    world_->attach(static_cast<std::size_t>(index));
+    {
+      const Vector3d tcp = model_.toolPose(base_, world_->jointPositions()).translation();
+      grasp_offset_ = (world_->diskPose(static_cast<std::size_t>(index)).translation() - tcp).head<2>();
+    }
+    hold(cfg_.dwell_s);
+    follow(cartesian(toWorld(a.pick, safe_z_), cfg_.slow_tool_speed));
+
+    // place: the tool goes where the disk centre must be, less the in-hand offset
+    driveTo(a.place);
+    const Vector3d offset(grasp_offset_.x(), grasp_offset_.y(), 0);
+    follow(cartesian(toWorld(a.place, safe_z_) - offset, cfg_.tool_speed));
+    // the disk's bottom 0.5 mm above the table when released
+    follow(cartesian(toWorld(a.place, h_ + 0.0005) - offset, cfg_.slow_tool_speed));
+    hold(cfg_.dwell_s);
+    world_->release();
+    hold(cfg_.dwell_s);
+    follow(cartesian(toWorld(a.place, safe_z_) - offset, cfg_.slow_tool_speed));
+    reference_[static_cast<std::size_t>(index)] = world_->diskPose(static_cast<std::size_t>(index)).translation();
+    handled_ = -1;
+  }
+
+  void settle() {
+    const double dt = cfg_.world.time_step;
+    const double rest = cfg_.rest_speed;
+    world_->setJointTargets(q_cmd_, VectorXd::Zero(q_cmd_.size()));
+    long calm = 0;
+    const long needed = static_cast<long>(std::lround(0.25 / dt));
+    const long limit = static_cast<long>(std::lround(cfg_.settle_max_s / dt));
+    for (long k = 0; k < limit && calm < needed; ++k) {
+      stepOnce();
+      bool all = true;
+      for (std::size_t i = 0; i < world_->diskCount() && all; ++i)
+        all = world_->diskLinearVelocity(i).norm() < rest && world_->diskAngularVelocity(i).norm() < 10 * rest / s_;
+      calm = all ? calm + 1 : 0;
+    }
+  }
+
+  void finish() {
+    report_.model = model_.name;
+    report_.sim_time_s = world_->time();
+    report_.steps = world_->steps();
+    report_.ee_path = ee_path_ / s_;
+    report_.base_path = base_path_ / s_;
+    std::vector<double> errors;
+    bool all_ok = report_.failures.empty() && world_->held() < 0;
+    for (std::size_t i = 0; i < world_->diskCount(); ++i) {
+      const Isometry3d pose = world_->diskPose(i);
+      ObjectResult o;
+      o.id = inst_.disk(i).id;
+      const Vector2d xy = pose.translation().head<2>() / s_;
+      o.final = Vector3d(xy.x(), xy.y(), std::atan2(pose.linear()(1, 0), pose.linear()(0, 0)));
+      o.goal_error_mm = (xy - inst_.disk(i).goal).norm() * 1000;
+      o.disturbed = disturbed_[i];
+      o.at_rest = world_->diskLinearVelocity(i).norm() < cfg_.rest_speed;
+      // upright on the table top, not on another disk or tipped over
+      o.on_table = std::abs(pose.translation().z() - h_ / 2) < 0.002 && pose.linear()(2, 2) > 0.999;
+      errors.push_back(o.goal_error_mm);
+      all_ok = all_ok && std::isfinite(o.goal_error_mm) && o.goal_error_mm <= cfg_.tolerance_mm && o.at_rest && o.on_table;
+      report_.objects.push_back(o);
+    }
+    if (!errors.empty()) {
+      report_.max_goal_error_mm = *std::max_element(errors.begin(), errors.end());
+      std::vector<double> sorted = errors;
+      std::sort(sorted.begin(), sorted.end());
+      const std::size_t n = sorted.size();
+      report_.median_goal_error_mm = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+    }
+    report_.success = all_ok;
+  }
+};
+
+}  // namespace
+
+SimReport simulatePlan(const tt::Instance& instance, const tt::Plan& plan, const SimConfig& config) {
+  if (!(config.world_scale > 0)) throw std::invalid_argument("simulatePlan: world_scale must be positive");
+  Episode episode(instance, plan, config);
+  return episode.run();
+}
+
+Json reportToJson(const SimReport& r) {
+  Json objects = Json::array();
+  for (const ObjectResult& o : r.objects)
+    objects.push_back({{"id", o.id},
+                       {"final", {o.final.x(), o.final.y(), o.final.z()}},
+                       {"goal_error_mm", o.goal_error_mm},
+                       {"disturbed", o.disturbed},
+                       {"at_rest", o.at_rest},
+                       {"on_table", o.on_table}});
+  Json actions = Json::array();
+  for (const ActionResult& a : r.actions)
+    actions.push_back({{"index", a.index},
+                       {"object", a.object},
+                       {"completed", a.completed},
+                       {"sim_time_s", a.sim_time_s},
+                       {"ee_path_m", a.ee_path},
+                       {"base_path_m", a.base_path}});
+  Json failures = Json::array();
+  for (const Failure& f : r.failures)
+    failures.push_back({{"action", f.action < 0 ? Json(nullptr) : Json(f.action)}, {"kind", f.kind}, {"message", f.message}});
+  return Json{{"type", "tabletop-sim-report"},
+              {"robot", r.robot},
+              {"model", r.model},
+              {"success", r.success},
+              {"tolerance_mm", r.tolerance_mm},
+              {"max_goal_error_mm", r.max_goal_error_mm},
+              {"median_goal_error_mm", r.median_goal_error_mm},
+              {"objects", objects},
+              {"ee_path_m", r.ee_path},
+              {"base_path_m", r.base_path},
+              {"model_travel", r.model_travel},
+              {"sim_time_s", r.sim_time_s},
+              {"wall_time_s", r.wall_time_s},
+              {"steps", r.steps},
+              {"time_step_s", r.time_step_s},
+              {"world_scale", r.world_scale},
+              {"actions", actions},
+              {"failures", failures}};
+}
+
+}  // namespace rearrange::sim

@@ -1,0 +1,340 @@
+#include "rearrange/sim/world.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <BulletCollision/CollisionShapes/btShapeHull.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+
+#include "rearrange/robots/mesh.h"
+
+#ifndef BT_USE_DOUBLE_PRECISION
+#error "Bullet must be used in double precision (pkg-config bullet-float64)"
+#endif
+
+namespace rearrange::sim {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
+// collision groups: robots touch disks only (the table and pedestal are never approached
+// closer than the executor's heights, and the arm's pedestal overlaps its base by design)
+constexpr int kGroupTable = 64, kGroupDisk = 128, kGroupRobot = 256;
+constexpr int kMaskTable = kGroupDisk, kMaskDisk = kGroupTable | kGroupDisk | kGroupRobot,
+              kMaskRobot = kGroupDisk;
+
+btVector3 bt(const Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Vector3d eig(const btVector3& v) { return Vector3d(v.x(), v.y(), v.z()); }
+
+btTransform bt(const Isometry3d& t) {
+  const Eigen::Matrix3d& r = t.linear();
+  btMatrix3x3 basis(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2));
+  return btTransform(basis, bt(Vector3d(t.translation())));
+}
+
+Isometry3d eig(const btTransform& t) {
+  Isometry3d out = Isometry3d::Identity();
+  const btMatrix3x3& b = t.getBasis();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out.linear()(i, j) = b[i][j];
+  out.translation() = eig(t.getOrigin());
+  return out;
+}
+
+btQuaternion btQuat(const Eigen::Matrix3d& r) {
+  const Eigen::Quaterniond q(r);
+  return btQuaternion(q.x(), q.y(), q.z(), q.w());
+}
+
+}  // namespace
+
+struct World::Impl {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btRigidBody>> statics;  // table
+  std::vector<std::unique_ptr<btRigidBody>> disks;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
+  std::unique_ptr<btMultiBody> body;
+  std::unique_ptr<btMultiBodyFixedConstraint> grasp;
+  std::vector<Vector3d> link_com;  // Bullet link frames sit at the centre of mass, link axes
+
+  Impl() {
+    world = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher, &broadphase, &solver, &config);
+    world->getDispatchInfo().m_deterministicOverlappingPairs = true;
+  }
+
+  btCollisionShape* own(btCollisionShape* s) {
+    shapes.emplace_back(s);
+    return s;
+  }
+
+  // A compound of the link's collision geometries, in the Bullet link frame (centre of mass).
+  btCollisionShape* linkShape(const robots::Link& link, const Vector3d& com, double margin) {
+    if (link.collisions.empty()) return nullptr;
+    auto* compound = static_cast<btCompoundShape*>(own(new btCompoundShape()));
+    Isometry3d to_com = Isometry3d::Identity();
+    to_com.translation() = -com;
+    for (const robots::Geometry& g : link.collisions) {
+      btCollisionShape* child = nullptr;
+      switch (g.kind) {
+        case robots::GeometryKind::kBox:
+          child = own(new btBoxShape(bt(Vector3d(g.box_size / 2))));
+          break;
+        case robots::GeometryKind::kCylinder:
+          child = own(new btCylinderShapeZ(btVector3(g.radius, g.radius, g.length / 2)));
+          break;
+        case robots::GeometryKind::kSphere:
+          child = own(new btSphereShape(g.radius));
+          break;
+        case robots::GeometryKind::kMesh: {
+          // convex hull of the mesh, reduced by btShapeHull: contact detection only needs the
+          // envelope of each link
+          const robots::TriangleMesh& mesh = robots::cachedMesh(g.mesh_path, g.mesh_scale);
+          btConvexHullShape full;
+          for (const Vector3d& v : mesh.vertices) full.addPoint(bt(v), false);
+          full.recalcLocalAabb();
+          full.setMargin(0);
+          btShapeHull hull(&full);
+          hull.buildHull(0);
+          auto* reduced = new btConvexHullShape();
+          for (int i = 0; i < hull.numVertices(); ++i) reduced->addPoint(hull.getVertexPointer()[i], false);
+          reduced->recalcLocalAabb();
+          reduced->setMargin(margin);
+          child = own(reduced);
+          break;
+        }
+      }
+      compound->addChildShape(bt(to_com * g.origin), child);
+    }
+    return compound;
+  }
+};
+
+World::World(const WorldDef& def, const std::vector<DiskDef>& disk_defs, const robots::RobotModel& robot,
+             const Isometry3d& robot_base, const Eigen::VectorXd& q0)
+    : def_(def), robot_(robot), base_(robot_base), impl_(std::make_unique<Impl>()) {
+  if (q0.size() != robot.dof()) throw std::invalid_argument("World: q0 has the wrong size");
+  Impl& w = *impl_;
+  w.world->setGravity(btVector3(0, 0, -def.gravity));
+
+  // table: a static box whose top is z = 0
+  {
+    auto* shape = w.own(new btBoxShape(btVector3(def.table_width / 2, def.table_depth / 2, def.table_thickness / 2)));
+    btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape);
+    info.m_startWorldTransform.setIdentity();
+    info.m_startWorldTransform.setOrigin(btVector3(def.table_width / 2, def.table_depth / 2, -def.table_thickness / 2));
+    info.m_friction = def.table_friction;
+    info.m_restitution = 0;
+    w.statics.push_back(std::make_unique<btRigidBody>(info));
+    w.statics.back()->setUserIndex(Contact::kTable);
+    w.statics.back()->setUserIndex2(-1);
+    w.world->addRigidBody(w.statics.back().get(), kGroupTable, kMaskTable);
+  }
+
+  // disks: the y half extent equals the radius, so Bullet sizes the margin from min(r, h/2)
+  disk_count_ = disk_defs.size();
+  for (std::size_t i = 0; i < disk_defs.size(); ++i) {
+    const DiskDef& d = disk_defs[i];
+    auto* shape = w.own(new btCylinderShapeZ(btVector3(d.radius, d.radius, def.disk_height / 2)));
+    const double mass = def.disk_density * M_PI * d.radius * d.radius * def.disk_height;
+    btVector3 inertia;
+    shape->calculateLocalInertia(mass, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
+    info.m_startWorldTransform.setIdentity();
+    info.m_startWorldTransform.setOrigin(btVector3(d.xy.x(), d.xy.y(), def.disk_height / 2));
+    info.m_friction = def.disk_friction;
+    info.m_restitution = 0;
+    // Bullet's defaults (0.8 m/s, 1 rad/s) would put slowly sliding disks to sleep
+    info.m_linearSleepingThreshold = 0.002;
+    info.m_angularSleepingThreshold = 0.02;
+    w.disks.push_back(std::make_unique<btRigidBody>(info));
+    w.disks.back()->setUserIndex(Contact::kDisk);
+    w.disks.back()->setUserIndex2(static_cast<int>(i));
+    w.world->addRigidBody(w.disks.back().get(), kGroupDisk, kMaskDisk);
+  }
+
+  // robot: links[0] is a fixed base, every joint's child link a Bullet link at its centre of mass
+  const int n = robot.dof();
+  w.body = std::make_unique<btMultiBody>(n, 0.0, btVector3(0, 0, 0), true, false);
+  btMultiBody& mb = *w.body;
+  mb.setBaseWorldTransform(bt(robot_base));
+  w.link_com.resize(robot.links.size());
+  for (std::size_t l = 0; l < robot.links.size(); ++l) w.link_com[l] = robot.links[l].inertial.com;
+  w.link_com[0].setZero();  // the fixed base's frame is the root link frame
+  for (int i = 0; i < n; ++i) {
+    const robots::Joint& j = robot.joints[static_cast<std::size_t>(i)];
+    const robots::Link& link = robot.links[static_cast<std::size_t>(i) + 1];
+    Vector3d inertia = link.inertial.inertia.diagonal();  // products of inertia are dropped
+    double mass = link.inertial.mass;
+    if (mass <= 0) {
+      mass = 1e-3;
+      inertia = Vector3d::Constant(1e-6);
+    }
+    const btQuaternion parent_to_this = btQuat(j.origin.linear().transpose());
+    const Vector3d pivot_from_parent_com = j.origin.translation() - w.link_com[static_cast<std::size_t>(i)];
+    const Vector3d com = w.link_com[static_cast<std::size_t>(i) + 1];
+    if (j.type == robots::JointType::kRevolute)
+      mb.setupRevolute(i, mass, bt(inertia), i - 1, parent_to_this, bt(j.axis), bt(pivot_from_parent_com), bt(com), true);
+    else
+      mb.setupPrismatic(i, mass, bt(inertia), i - 1, parent_to_this, bt(j.axis), bt(pivot_from_parent_com), bt(com), true);
+  }
+  mb.finalizeMultiDof();
+  // joint state lives in buffers that finalizeMultiDof allocates
+  for (int i = 0; i < n; ++i) {
+    mb.setJointPos(i, q0[i]);
+    mb.setJointVel(i, 0);
+  }
+  mb.setHasSelfCollision(false);
+  mb.setLinearDamping(0);
+  mb.setAngularDamping(0);
+  mb.setMaxCoordinateVelocity(20);
+  w.world->addMultiBody(&mb);
+
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+  mb.forwardKinematics(scratch_q, scratch_m);
+  // colliders: base first, then links in order (fixed insertion order)
+  for (int l = -1; l < n; ++l) {
+    const robots::Link& link = robot.links[static_cast<std::size_t>(l + 1)];
+    btCollisionShape* shape = w.linkShape(link, w.link_com[static_cast<std::size_t>(l + 1)], def.collision_margin);
+    // Bullet solves a joint motor in the island of its link's collider and drops it when the
+    // link has none, so links without geometry get a point that collides with nothing
+    const bool ghost = shape == nullptr;
+    if (ghost) shape = w.own(new btSphereShape(1e-3));
+    auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, l);
+    col->setCollisionShape(shape);
+    col->setUserIndex(Contact::kRobot);
+    col->setUserIndex2(l + 1);
+    if (l < 0) {
+      col->setWorldTransform(mb.getBaseWorldTransform());
+      mb.setBaseCollider(col.get());
+    } else {
+      col->setWorldTransform(mb.getLink(l).m_cachedWorldTransform);
+      mb.getLink(l).m_collider = col.get();
+    }
+    w.world->addCollisionObject(col.get(), kGroupRobot, ghost ? 0 : kMaskRobot);
+    w.colliders.push_back(std::move(col));
+  }
+  mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+
+  for (int i = 0; i < n; ++i) {
+    const robots::Joint& j = robot.joints[static_cast<std::size_t>(i)];
+    const double max_impulse = (j.max_effort > 0 ? j.max_effort : 100.0) * def.time_step;
+    auto motor = std::make_unique<btMultiBodyJointMotor>(&mb, i, 0, 0.0, max_impulse);
+    motor->setPositionTarget(q0[i], def.motor_kp);
+    motor->setVelocityTarget(0, def.motor_kd);
+    w.world->addMultiBodyConstraint(motor.get());
+    w.motors.push_back(std::move(motor));
+  }
+}
+
+World::~World() {
+  Impl& w = *impl_;
+  if (w.grasp) w.world->removeMultiBodyConstraint(w.grasp.get());
+  for (auto& m : w.motors) w.world->removeMultiBodyConstraint(m.get());
+  for (auto& c : w.colliders) w.world->removeCollisionObject(c.get());
+  w.world->removeMultiBody(w.body.get());
+  for (auto& d : w.disks) w.world->removeRigidBody(d.get());
+  for (auto& s : w.statics) w.world->removeRigidBody(s.get());
+}
+
+void World::setJointTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  for (std::size_t i = 0; i < impl_->motors.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    impl_->motors[i]->setPositionTarget(q[k], def_.motor_kp);
+    impl_->motors[i]->setVelocityTarget(qd[k], def_.motor_kd);
+  }
+}
+
+void World::step() {
+  // maxSubSteps = 0: exactly one step of def_.time_step, no interpolation
+  impl_->world->stepSimulation(def_.time_step, 0, def_.time_step);
+  ++steps_;
+}
+
+Eigen::VectorXd World::jointPositions() const {
+  Eigen::VectorXd q(robot_.dof());
+  for (int i = 0; i < robot_.dof(); ++i) q[i] = impl_->body->getJointPos(i);
+  return q;
+}
+
+Eigen::VectorXd World::jointVelocities() const {
+  Eigen::VectorXd qd(robot_.dof());
+  for (int i = 0; i < robot_.dof(); ++i) qd[i] = impl_->body->getJointVel(i);
+  return qd;
+}
+
+Isometry3d World::toolPose() const { return robot_.toolPose(base_, jointPositions()); }
+
+Isometry3d World::diskPose(std::size_t i) const { return eig(impl_->disks.at(i)->getWorldTransform()); }
+Vector3d World::diskLinearVelocity(std::size_t i) const { return eig(impl_->disks.at(i)->getLinearVelocity()); }
+Vector3d World::diskAngularVelocity(std::size_t i) const { return eig(impl_->disks.at(i)->getAngularVelocity()); }
+
+void World::attach(std::size_t i) {
+  if (held_ >= 0) throw std::logic_error("attach: already holding a disk");
+  Impl& w = *impl_;
+  btMultiBody& mb = *w.body;
+  const int link = robot_.dof() - 1;  // the tool is on the last link
+  btRigidBody& disk = *w.disks.at(i);
+  const btTransform link_world = mb.getLink(link).m_cachedWorldTransform;
+  const btTransform disk_world = disk.getWorldTransform();
+  // pivot at the tool point; frames keep today's relative orientation
+  const btVector3 tcp = bt(Vector3d(toolPose().translation()));
+  const btVector3 pivot_a = link_world.inverse() * tcp;
+  const btVector3 pivot_b = disk_world.inverse() * tcp;
+  w.grasp = std::make_unique<btMultiBodyFixedConstraint>(&mb, link, &disk, pivot_a, pivot_b,
+                                                         link_world.getBasis().transpose(),
+                                                         disk_world.getBasis().transpose());
+  w.grasp->setMaxAppliedImpulse(50.0);
+  w.world->addMultiBodyConstraint(w.grasp.get());
+  disk.setActivationState(DISABLE_DEACTIVATION);
+  // no contacts between the held disk and the robot
+  btBroadphaseProxy* proxy = disk.getBroadphaseHandle();
+  proxy->m_collisionFilterMask = kGroupTable | kGroupDisk;
+  w.world->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(proxy, &w.dispatcher);
+  held_ = static_cast<int>(i);
+}
+
+void World::release() {
+  if (held_ < 0) return;
+  Impl& w = *impl_;
+  btRigidBody& disk = *w.disks.at(static_cast<std::size_t>(held_));
+  w.world->removeMultiBodyConstraint(w.grasp.get());
+  w.grasp.reset();
+  disk.forceActivationState(ACTIVE_TAG);
+  disk.getBroadphaseHandle()->m_collisionFilterMask = kMaskDisk;
+  held_ = -1;
+}
+
+std::vector<Contact> World::contacts(double max_distance) const {
+  std::vector<Contact> out;
+  btCollisionDispatcher& d = impl_->dispatcher;
+  for (int m = 0; m < d.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = d.getManifoldByIndexInternal(m);
+    double closest = 1e9;
+    for (int k = 0; k < manifold->getNumContacts(); ++k)
+      closest = std::min<double>(closest, manifold->getContactPoint(k).getDistance());
+    if (manifold->getNumContacts() == 0 || closest > max_distance) continue;
+    const btCollisionObject* a = manifold->getBody0();
+    const btCollisionObject* b = manifold->getBody1();
+    Contact c{static_cast<Contact::Kind>(a->getUserIndex()), static_cast<Contact::Kind>(b->getUserIndex()),
+              a->getUserIndex2(), b->getUserIndex2(), closest};
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace rearrange::sim
