@@ -2,7 +2,6 @@
 # verification of arrangements from pixels. Never link libGL here (see gl_context.h).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 find_package(PNG REQUIRED)
 find_package(GIF REQUIRED)
 find_package(Freetype REQUIRED)
@@ -10,15 +9,17 @@ find_package(Freetype REQUIRED)
 add_library(rearrange_render
   src/annotate.cpp
   src/camera.cpp
+  src/evidence.cpp
   src/image.cpp
   src/mesh.cpp
   src/osmesa_context.cpp
   src/renderer.cpp
+  src/robot_view.cpp
   src/tabletop_view.cpp
   src/text.cpp
 )
 add_library(rearrange::render ALIAS rearrange_render)
 target_include_directories(rearrange_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rearrange_render
-  PUBLIC rearrange::planner Eigen3::Eigen
-  PRIVATE PkgConfig::OSMESA PkgConfig::ASSIMP PNG::PNG GIF::GIF Freetype::Freetype)
+  PUBLIC rearrange::planner rearrange::robots Eigen3::Eigen
+  PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF Freetype::Freetype)

@@ -56,6 +56,7 @@ class Episode {
   SimReport run() {
     const auto wall_start = std::chrono::steady_clock::now();
     build();
+    observe(SimEvent::kStart);
     for (std::size_t i = 0; i < plan_.actions.size() && !fatal_; ++i) {
       action_ = static_cast<int>(i);
       ActionResult ar;
@@ -82,6 +83,7 @@ class Episode {
     } catch (const Abort&) {
     }
     finish();
+    observe(SimEvent::kEnd);
     report_.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return report_;
@@ -104,6 +106,7 @@ class Episode {
   SimReport report_;
 
   int action_ = -1;
+  long observe_every_ = static_cast<long>(std::lround(cfg_.observer_period_s / cfg_.world.time_step));
   int handled_ = -1;  // disk index being handled (descent to retreat)
   bool fatal_ = false, diverged_ = false;
   std::vector<Vector3d> reference_;  // disturbance reference positions (world)
@@ -268,6 +271,11 @@ class Episode {
   void stepOnce() {
     world_->step();
     monitor();
+    if (cfg_.observer && observe_every_ > 0 && world_->steps() % observe_every_ == 0) observe(SimEvent::kStep);
+  }
+
+  void observe(SimEvent event) {
+    if (cfg_.observer) cfg_.observer(event, action_, *world_);
   }
 
   bool finite(const Vector3d& v) const { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
@@ -408,6 +416,7 @@ class Episode {
     hold(cfg_.dwell_s);
     world_->release();
     hold(cfg_.dwell_s);
+    observe(SimEvent::kPlaced);
     follow(cartesian(toWorld(a.place, safe_z_) - offset, cfg_.slow_tool_speed));
     reference_[static_cast<std::size_t>(index)] = world_->diskPose(static_cast<std::size_t>(index)).translation();
     handled_ = -1;

@@ -1,10 +1,14 @@
 // simulate: executes a tabletop plan in Bullet with the instance's robot and reports where the
 // objects end up (sim/executor.h).
+#include <algorithm>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "args.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
+#include "rearrange/render/evidence.h"
 #include "rearrange/sim/executor.h"
 #include "rearrange/tabletop/io.h"
 
@@ -14,15 +18,22 @@ namespace tt = rearrange::tabletop;
 int simulateCommand(const ArgList& argv) {
   const char* usage =
       "rearrange simulate INSTANCE PLAN [-o REPORT] [--tolerance MM] [--world-scale S]\n"
-      "                   [--disk-height H]\n"
+      "                   [--disk-height H] [--render DIR [--width PX] [--height PX] [--fps F]\n"
+      "                   [--id-resolution PX_PER_MM]]\n"
       "  Executes PLAN with the instance's robot (stationary: KUKA KR5 arm at the middle of the\n"
       "  y = 0 side; mobile: the KR5 on a base driving around the table) in a fresh Bullet world\n"
       "  and writes a JSON report: success, max_goal_error_mm, objects, ee_path_m, base_path_m,\n"
       "  model_travel, sim_time_s, wall_time_s, failures. Lengths are instance units.\n"
       "  Defaults: --tolerance 5 (mm) --world-scale 0.4 (world metres per instance unit)\n"
       "  --disk-height 0.04 (instance units).\n"
+      "  --render DIR writes start.png, goal.png, place_NNN.png after every place, final.png and\n"
+      "  animation.gif, and adds image_check to the report: every object located from an ID render\n"
+      "  (unlit unique colours, orthographic, robot hidden), its goal error and its disagreement with\n"
+      "  the physics position (flagged above 1 mm). Defaults: --width 640 --height 480 --fps 10\n"
+      "  --id-resolution 1 (pixel per instance millimetre).\n"
       "  Exit 0 success, 1 execution failed, 2 bad input.";
-  Args a(argv, {"-o", "--tolerance", "--world-scale", "--disk-height"});
+  Args a(argv, {"-o", "--tolerance", "--world-scale", "--disk-height", "--render", "--width", "--height", "--fps",
+                "--id-resolution"});
   if (a.help()) {
     std::cout << usage << "\n";
     return 0;
@@ -37,8 +48,69 @@ int simulateCommand(const ArgList& argv) {
   if (!(cfg.disk_height > 0)) throw InputError("--disk-height: must be positive, got " + a.text("--disk-height", ""));
   const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
   const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
+
+  // evidence: the recorder lives from the episode's start to its end, inside the episode
+  std::optional<render::EvidenceDef> evidence;
+  if (a.has("--render")) {
+    render::EvidenceDef def;
+    def.directory = a.text("--render", "");
+    def.width = static_cast<int>(std::clamp<std::int64_t>(a.integer("--width", def.width), 0, 8192));
+    def.height = static_cast<int>(std::clamp<std::int64_t>(a.integer("--height", def.height), 0, 8192));
+    def.fps = a.number("--fps", def.fps);
+    def.id_px_per_mm = a.number("--id-resolution", def.id_px_per_mm);
+    if (!(def.fps > 0 && def.fps <= 60)) throw InputError("--fps: must be in (0, 60], got " + a.text("--fps", ""));
+    if (!(def.id_px_per_mm >= 1 && def.id_px_per_mm <= 8))
+      throw InputError("--id-resolution: must be in [1, 8] pixels per mm, got " + a.text("--id-resolution", ""));
+    if (def.width < 16 || def.height < 16) throw InputError("--width/--height: must be between 16 and 8192");
+    evidence = def;
+  }
+  std::unique_ptr<render::EvidenceRecorder> recorder;
+  std::optional<render::ImageCheck> image_check;
+  if (evidence) {
+    cfg.observer_period_s = 1.0 / evidence->fps;
+    cfg.observer = [&](sim::SimEvent event, int action, const sim::World& world) {
+      render::EvidenceSnapshot snap;
+      snap.time = world.time();
+      for (std::size_t i = 0; i < world.diskCount(); ++i) snap.disks.push_back(world.diskPose(i));
+      snap.links = world.robot().linkPoses(world.robotBase(), world.jointPositions());
+      if (inst.robot().type == tt::RobotType::kStationary) snap.pedestal_top = world.robotBase().translation();
+      switch (event) {
+        case sim::SimEvent::kStart:
+          recorder = std::make_unique<render::EvidenceRecorder>(inst, cfg.world_scale, world.definition().disk_height,
+                                                                world.robot(), *evidence);
+          recorder->start(snap);
+          break;
+        case sim::SimEvent::kStep: recorder->frame(snap); break;
+        case sim::SimEvent::kPlaced: recorder->placed(action, snap); break;
+        case sim::SimEvent::kEnd: {
+          std::vector<Eigen::Vector2d> physics;
+          for (const auto& p : snap.disks) physics.push_back(p.translation().head<2>() / cfg.world_scale);
+          image_check = recorder->finish(snap, physics, cfg.tolerance_mm);
+          break;
+        }
+      }
+    };
+  }
   const sim::SimReport report = sim::simulatePlan(inst, plan, cfg);
-  emit(tt::toText(sim::reportToJson(report)), a.text("-o", ""));
+  Json out = sim::reportToJson(report);
+  if (image_check) {
+    Json objects = Json::array();
+    for (const auto& o : image_check->objects)
+      objects.push_back({{"id", o.id},
+                         {"seen", o.seen},
+                         {"position", {o.position.x(), o.position.y()}},
+                         {"goal_error_mm", o.seen ? Json(o.goal_error_mm) : Json(nullptr)},
+                         {"disagreement_mm", o.disagreement_mm}});
+    out["image_check"] = {{"success", image_check->success},
+                          {"max_goal_error_mm", image_check->max_goal_error_mm},
+                          {"max_disagreement_mm", image_check->max_disagreement_mm},
+                          {"flagged", image_check->flagged},
+                          {"px_per_mm", image_check->px_per_mm},
+                          {"objects", objects}};
+    out["evidence"] = recorder ? recorder->written() : std::vector<std::string>{};
+  }
+  recorder.reset();
+  emit(tt::toText(out), a.text("-o", ""));
   std::cerr << "simulate: " << (report.success ? "success" : "FAILED") << ", " << report.actions.size()
             << " actions, max goal error " << report.max_goal_error_mm << " mm, " << report.failures.size()
             << " failures, " << report.sim_time_s << " s simulated in " << report.wall_time_s << " s\n";

@@ -1,12 +1,6 @@
 #include "rearrange/render/mesh.h"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
-#include <assimp/Importer.hpp>
 #include <cmath>
-
-#include "rearrange/common/input_error.h"
 
 namespace rearrange::render {
 namespace {
@@ -125,33 +119,6 @@ Mesh arrowMesh(float length, float shaft_width, float head_length, float head_wi
   const unsigned f = addVertex(m, {length, 0, 0}, n);
   const unsigned g = addVertex(m, {shaft_end, head_width / 2, 0}, n);
   m.indices.insert(m.indices.end(), {e, f, g});
-  return m;
-}
-
-Mesh loadMesh(const std::string& path, float scale) {
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
-                aiProcess_PreTransformVertices);
-  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
-    throw InputError(path + ": cannot load mesh: " + importer.GetErrorString());
-  Mesh m;
-  for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {
-    const aiMesh* am = scene->mMeshes[mi];
-    const unsigned base = static_cast<unsigned>(m.positions.size());
-    for (unsigned v = 0; v < am->mNumVertices; ++v) {
-      const aiVector3D& p = am->mVertices[v];
-      m.positions.emplace_back(p.x * scale, p.y * scale, p.z * scale);
-      const aiVector3D n = am->HasNormals() ? am->mNormals[v] : aiVector3D(0, 0, 1);
-      m.normals.emplace_back(n.x, n.y, n.z);
-    }
-    for (unsigned f = 0; f < am->mNumFaces; ++f) {
-      const aiFace& face = am->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      for (unsigned k = 0; k < 3; ++k) m.indices.push_back(base + face.mIndices[k]);
-    }
-  }
-  if (m.indices.empty()) throw InputError(path + ": mesh has no triangles");
   return m;
 }
 

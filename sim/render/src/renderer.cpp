@@ -157,7 +157,8 @@ Image Renderer::render(const std::vector<DrawItem>& items, const Camera& camera,
   const Eigen::Matrix4f vp = camera.projection * camera.view;
   glUniformMatrix4fv(g.u_view_projection, 1, GL_FALSE, vp.data());
   glUniform3fv(g.u_eye, 1, camera.eye.data());
-  const Eigen::Vector3f light = Eigen::Vector3f(0.3f, 0.5f, -1.0f).normalized();
+  // light from high above the far right corner, where the three-quarter camera stands
+  const Eigen::Vector3f light = Eigen::Vector3f(-0.35f, -0.5f, -1.0f).normalized();
   glUniform3fv(g.u_light, 1, light.data());
   for (const DrawItem& item : items) {
     if (item.mesh < 0 || item.mesh >= static_cast<MeshId>(g.meshes.size()))

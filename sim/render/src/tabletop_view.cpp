@@ -161,10 +161,12 @@ Image TabletopRenderer::topDown(const TabletopFrame& frame, int width, double ma
 }
 
 Camera TabletopRenderer::perspectiveCamera(const tabletop::Table& t, int width, int height) {
+  // from above the far right corner, so a robot at the near (y = 0) side faces the camera and
+  // never hides the table
   const float W = static_cast<float>(t.width), H = static_cast<float>(t.height), s = std::max(W, H);
-  const Eigen::Vector3f target(W / 2, H * 0.45f, 0.0f);
-  const Eigen::Vector3f eye(W / 2 - 0.55f * s, -0.75f * s, 0.95f * s);
-  return Camera::perspective(eye, target, 45.0f, width, height);
+  const Eigen::Vector3f target(W / 2, H * 0.3f, 0.35f * s);
+  const Eigen::Vector3f eye(W / 2 + 2.0f * s, H + 1.9f * s, 1.9f * s);
+  return Camera::perspective(eye, target, 40.0f, width, height);
 }
 
 Image TabletopRenderer::perspective(const TabletopFrame& frame, int width, int height, int supersample) {

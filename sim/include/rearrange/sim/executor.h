@@ -13,6 +13,7 @@
 // Scale: the world is the instance scaled by world_scale (positions, radii, disk height and
 // clearances alike; gravity is not scaled). All lengths in the report are instance units
 // (millimetres of the instance for goal errors), so reports compare with the planner's costs.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,11 @@
 #include "rearrange/sim/world.h"
 
 namespace rearrange::sim {
+
+// Moments an observer (evidence rendering, logging) is shown the world.
+enum class SimEvent { kStart, kStep, kPlaced, kEnd };
+// `action` is the plan index being executed (-1 outside actions). The world must not be changed.
+using SimObserver = std::function<void(SimEvent event, int action, const World& world)>;
 
 struct SimConfig {
   // world metres per instance unit: 0.4 puts the default 1 m table within the KR5's reach
@@ -48,6 +54,10 @@ struct SimConfig {
   robots::StationaryMount mount;
   robots::MobileBaseDef mobile;
   robots::SuctionCup cup;
+  // Called at the start, every observer_period_s of simulated time, after each release and at
+  // the end (after the final settle). Observing never changes the physics.
+  SimObserver observer;
+  double observer_period_s = 0.1;     // [s] simulated
 };
 
 struct Failure {

@@ -1,6 +1,6 @@
 #pragma once
-// Triangle meshes on the CPU: primitives built here (cylinder, box, ring, arrow) and meshes
-// loaded from files with assimp (STL, OBJ, DAE, glTF).
+// Triangle meshes on the CPU for the GPU: primitives built here (cylinder, box, sphere, ring,
+// arrow). Meshes from files come through robots/ (assimp), see robot_view.h.
 #include <string>
 #include <vector>
 
@@ -24,8 +24,5 @@ Mesh sphereMesh(float radius, int segments = 32, int rings = 16);
 Mesh ringMesh(float inner_radius, float outer_radius, int segments = 64);
 // Flat arrow in the z = 0 plane from (0, 0) to (length, 0), facing +z.
 Mesh arrowMesh(float length, float shaft_width, float head_length, float head_width);
-// All meshes of a file merged, with vertex positions scaled; throws InputError when the file
-// cannot be loaded.
-Mesh loadMesh(const std::string& path, float scale = 1.0f);
 
 }  // namespace rearrange::render

@@ -1,0 +1,98 @@
+#pragma once
+// Rendered evidence of one executed episode, and the verdict read back from pixels.
+// The recorder is fed snapshots (poses only, so it knows nothing of the physics engine) and
+// writes into one directory:
+//   start.png      three-quarter view of the start with the robot
+//   goal.png       top-down view of the start with the goal outlines
+//   place_NNN.png  three-quarter view after action NNN released its object
+//   final.png      top-down view of the final state, goal outlines, per-object goal error
+//   animation.gif  the whole rollout, three-quarter view
+// The image check renders the final disks as unlit unique colours from a true orthographic
+// camera (robot hidden), takes each object's pixel centroid as its position, and compares it with
+// the goal and with the physics engine's own position.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "rearrange/render/annotate.h"
+#include "rearrange/render/image.h"
+#include "rearrange/render/robot_view.h"
+#include "rearrange/render/tabletop_view.h"
+#include "rearrange/render/text.h"
+#include "rearrange/robots/model.h"
+#include "rearrange/tabletop/instance.h"
+
+namespace rearrange::render {
+
+struct EvidenceSnapshot {
+  double time = 0;                       // [s] simulated
+  std::vector<Eigen::Isometry3d> disks;  // world poses of the disk centres, by instance index
+  std::vector<Eigen::Isometry3d> links;  // world poses of the robot's link frames
+  // stationary arm: the centre of its base plate, drawn standing on a pedestal down to the floor
+  std::optional<Eigen::Vector3d> pedestal_top;
+};
+
+struct EvidenceDef {
+  std::string directory;
+  int width = 640;            // three-quarter frames and the animation
+  int height = 480;
+  int top_width = 800;        // top-down images
+  double fps = 10;            // animation frames per simulated second
+  double id_px_per_mm = 1.0;  // ID render: pixels per instance millimetre (>= 1)
+  double flag_mm = 1.0;       // image vs physics disagreement that is flagged
+};
+
+struct ObjectImageCheck {
+  int id = 0;
+  bool seen = false;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // from pixels, instance units
+  double goal_error_mm = 0;
+  double disagreement_mm = 0;  // image vs physics
+};
+
+struct ImageCheck {
+  bool success = false;  // every object seen and within tolerance of its goal
+  double max_goal_error_mm = 0;
+  double max_disagreement_mm = 0;
+  std::vector<int> flagged;  // ids whose disagreement exceeds flag_mm
+  double px_per_mm = 1;
+  std::vector<ObjectImageCheck> objects;
+};
+
+class EvidenceRecorder {
+ public:
+  // world_scale: world metres per instance unit; disk_height in world metres. The model must
+  // outlive the recorder.
+  EvidenceRecorder(const tabletop::Instance& instance, double world_scale, double disk_height,
+                   const robots::RobotModel& robot, EvidenceDef def);
+
+  void start(const EvidenceSnapshot& s);
+  void frame(const EvidenceSnapshot& s);
+  void placed(int action, const EvidenceSnapshot& s);
+  // Writes final.png and the animation; returns the image check. physics_xy: the engine's final
+  // positions in instance units, by index.
+  ImageCheck finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy, double tolerance_mm);
+
+  const std::vector<std::string>& written() const { return written_; }
+
+ private:
+  TabletopFrame frameOf(const EvidenceSnapshot& s, bool with_goals, bool with_robot) const;
+  Image perspectiveView(const EvidenceSnapshot& s, const std::string& title);
+  void write(const std::string& name, const Image& image);
+  std::vector<LegendEntry> legend(const std::vector<std::string>& extra = {}) const;
+
+  const tabletop::Instance& instance_;
+  double scale_, disk_height_;
+  EvidenceDef def_;
+  TabletopRenderer renderer_;
+  RobotDrawer robot_;
+  MeshId pedestal_;
+  TextPainter text_;
+  GifAnimation animation_;
+  double next_frame_time_ = 0;
+  std::vector<std::string> written_;
+};
+
+}  // namespace rearrange::render

@@ -1,0 +1,164 @@
+#include "rearrange/render/evidence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include "rearrange/common/input_error.h"
+#include "rearrange/render/annotate.h"
+
+namespace rearrange::render {
+namespace {
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+EvidenceRecorder::EvidenceRecorder(const tabletop::Instance& instance, double world_scale, double disk_height,
+                                   const robots::RobotModel& robot, EvidenceDef def)
+    : instance_(instance),
+      scale_(world_scale),
+      disk_height_(disk_height),
+      def_(std::move(def)),
+      robot_(renderer_.renderer(), robot),
+      pedestal_(renderer_.renderer().upload(boxMesh(Eigen::Vector3f(1, 1, 1)))),
+      animation_(def_.fps) {
+  if (!(def_.id_px_per_mm >= 1.0)) throw InputError("--id-resolution: must be at least 1 pixel per mm");
+  if (def_.width < 16 || def_.height < 16 || def_.top_width < 16)
+    throw InputError("--width/--height: must be at least 16 pixels");
+  if (!(def_.fps > 0 && def_.fps <= 60)) throw InputError("--fps: must be in (0, 60]");
+  std::error_code ec;
+  std::filesystem::create_directories(def_.directory, ec);
+  if (ec || !std::filesystem::is_directory(def_.directory))
+    throw InputError("--render: cannot create directory " + def_.directory + (ec ? ": " + ec.message() : ""));
+}
+
+TabletopFrame EvidenceRecorder::frameOf(const EvidenceSnapshot& s, bool with_goals, bool with_robot) const {
+  TabletopFrame f;
+  f.table = tabletop::Table{instance_.table().width * scale_, instance_.table().height * scale_};
+  for (std::size_t i = 0; i < s.disks.size(); ++i) {
+    DiskPose d;
+    d.index = i;
+    d.radius = instance_.radius(i) * scale_;
+    d.height = disk_height_;
+    d.pose = s.disks[i];
+    f.disks.push_back(d);
+  }
+  if (with_goals)
+    for (std::size_t i = 0; i < instance_.size(); ++i)
+      f.outlines.push_back({instance_.disk(i).goal * scale_, instance_.radius(i) * scale_, objectColour(i), false});
+  if (with_robot) {
+    f.robot = robot_.items(s.links);
+    if (s.pedestal_top) {
+      // a 10 cm square column (world size) from the plate down to 0.6 m below the table top
+      const Eigen::Vector3d& p = *s.pedestal_top;
+      const double bottom = -0.6, side = 0.10;
+      Eigen::Affine3d t = Eigen::Affine3d::Identity();
+      t.translate(Eigen::Vector3d(p.x(), p.y(), (p.z() + bottom) / 2));
+      t.scale(Eigen::Vector3d(side, side, p.z() - bottom));
+      f.robot.push_back({pedestal_, t.matrix().cast<float>(), Rgb{120, 124, 130}, false});
+    }
+  }
+  return f;
+}
+
+std::vector<LegendEntry> EvidenceRecorder::legend(const std::vector<std::string>& extra) const {
+  std::vector<LegendEntry> out;
+  for (std::size_t i = 0; i < instance_.size(); ++i)
+    out.push_back({objectColour(i), "object " + std::to_string(instance_.disk(i).id) + (i < extra.size() ? extra[i] : "")});
+  return out;
+}
+
+void EvidenceRecorder::write(const std::string& name, const Image& image) {
+  const std::string path = (std::filesystem::path(def_.directory) / name).string();
+  writePng(path, image);
+  written_.push_back(path);
+}
+
+Image EvidenceRecorder::perspectiveView(const EvidenceSnapshot& s, const std::string& title) {
+  Image img = renderer_.perspective(frameOf(s, true, true), def_.width, def_.height, 1);
+  text_.draw(img, 8, 6, title, std::clamp(def_.height / 28, 10, 20), Rgb{30, 30, 30});
+  return img;
+}
+
+void EvidenceRecorder::start(const EvidenceSnapshot& s) {
+  write("start.png", withLegend(text_, perspectiveView(s, "start"), "", legend()));
+  // goal outlines over the start, from above, each labelled with its object
+  const TabletopFrame f = frameOf(s, true, false);
+  Image top = renderer_.topDown(f, def_.top_width);
+  const Camera cam = TabletopRenderer::topDownCamera(f.table, def_.top_width, 0.04);
+  const int size = std::max(9, static_cast<int>(cam.width * f.disks.front().radius / (cam.x1 - cam.x0) * 0.7));
+  for (std::size_t i = 0; i < instance_.size(); ++i)
+    labelAt(text_, top, cam, s.disks[i].translation().head<2>(), std::to_string(instance_.disk(i).id), size);
+  write("goal.png", withLegend(text_, top, "start with goal outlines", legend()));
+  frame(s);
+}
+
+void EvidenceRecorder::frame(const EvidenceSnapshot& s) {
+  if (s.time + 1e-9 < next_frame_time_) return;
+  next_frame_time_ = s.time + 1.0 / def_.fps;
+  animation_.add(perspectiveView(s, "t = " + fixed(s.time, 1) + " s"));
+}
+
+void EvidenceRecorder::placed(int action, const EvidenceSnapshot& s) {
+  char name[32];
+  std::snprintf(name, sizeof name, "place_%03d.png", action);
+  write(name, perspectiveView(s, "after action " + std::to_string(action) + ", t = " + fixed(s.time, 1) + " s"));
+}
+
+ImageCheck EvidenceRecorder::finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy,
+                                    double tolerance_mm) {
+  ImageCheck check;
+  check.px_per_mm = def_.id_px_per_mm;
+  // pixels per world millimetre that give id_px_per_mm per instance millimetre
+  const TabletopFrame disks_only = frameOf(s, false, false);
+  const auto located = renderer_.locate(disks_only, instance_.size(), def_.id_px_per_mm / scale_);
+  check.success = true;
+  std::vector<std::string> extra(instance_.size());
+  for (std::size_t i = 0; i < instance_.size(); ++i) {
+    ObjectImageCheck o;
+    o.id = instance_.disk(i).id;
+    o.seen = located[i].seen;
+    if (o.seen) {
+      o.position = located[i].centre / scale_;
+      o.goal_error_mm = (o.position - instance_.disk(i).goal).norm() * 1000;
+      if (i < physics_xy.size()) o.disagreement_mm = (o.position - physics_xy[i]).norm() * 1000;
+    } else {
+      o.goal_error_mm = std::numeric_limits<double>::infinity();
+    }
+    check.success = check.success && o.seen && o.goal_error_mm <= tolerance_mm;
+    check.max_goal_error_mm = std::max(check.max_goal_error_mm, o.goal_error_mm);
+    check.max_disagreement_mm = std::max(check.max_disagreement_mm, o.disagreement_mm);
+    if (o.disagreement_mm > def_.flag_mm || !o.seen) check.flagged.push_back(o.id);
+    extra[i] = o.seen ? ": " + fixed(o.goal_error_mm, 2) + " mm" : ": not seen";
+    check.objects.push_back(o);
+  }
+  // final state from above with goal outlines and each object's error from pixels
+  const TabletopFrame f = frameOf(s, true, false);
+  Image top = renderer_.topDown(f, def_.top_width);
+  const Camera cam = TabletopRenderer::topDownCamera(f.table, def_.top_width, 0.04);
+  const int size = std::max(9, static_cast<int>(cam.width * f.disks.front().radius / (cam.x1 - cam.x0) * 0.55));
+  for (std::size_t i = 0; i < instance_.size(); ++i)
+    labelAt(text_, top, cam, s.disks[i].translation().head<2>(), std::to_string(instance_.disk(i).id), size);
+  const std::string title = std::string("final: ") + (check.success ? "all" : "NOT all") + " within " +
+                            fixed(tolerance_mm, 1) + " mm (from pixels), max " + fixed(check.max_goal_error_mm, 2) + " mm";
+  write("final.png", withLegend(text_, top, title, legend(extra)));
+  frame(s);
+  if (animation_.frames() > 0) {
+    const std::string path = (std::filesystem::path(def_.directory) / "animation.gif").string();
+    animation_.write(path);
+    written_.push_back(path);
+  }
+  return check;
+}
+
+}  // namespace rearrange::render

@@ -1,0 +1,72 @@
+// Rendered evidence of executed plans: every file is written and decodes, and the verdict read
+// from pixels agrees with the physics engine's.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "rearrange/common/json_reader.h"
+#include "rearrange/render/image.h"
+#include "support/cli_runner.h"
+
+namespace rearrange::testing {
+namespace {
+
+const std::string kScenes = REARRANGE_SCENES;
+
+class EvidenceTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EvidenceTest, SimulateWritesDecodableEvidenceAndTheImageVerdictAgreesWithPhysics) {
+  ScratchDir dir;
+  std::string instance = kScenes + "/swap4.json";
+  if (std::string(GetParam()) == "mobile") {
+    std::string text = readText(instance);
+    text.replace(text.find("\"stationary\""), 12, "\"mobile\"");
+    instance = dir.write("swap4-mobile.json", text);
+  }
+  const CliResult r = runCli("simulate " + instance + " " + kScenes + "/swap4.plan.json -o " + dir.file("report.json") +
+                             " --render " + dir.file("evidence") + " --fps 2 --width 160 --height 120");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json report = readJsonFile(dir.file("report.json"));
+  ASSERT_TRUE(report.contains("image_check"));
+  const Json& ic = report["image_check"];
+  EXPECT_EQ(ic["success"].get<bool>(), report["success"].get<bool>());
+  EXPECT_TRUE(ic["success"].get<bool>());
+  EXPECT_LT(ic["max_goal_error_mm"].get<double>(), 5.0);
+  EXPECT_LT(ic["max_disagreement_mm"].get<double>(), 1.0);
+  EXPECT_TRUE(ic["flagged"].empty());
+  EXPECT_GE(ic["px_per_mm"].get<double>(), 1.0);
+  ASSERT_EQ(ic["objects"].size(), 4u);
+  for (const Json& o : ic["objects"]) EXPECT_TRUE(o["seen"].get<bool>());
+
+  const std::string ev = dir.file("evidence");
+  for (const char* name : {"start.png", "goal.png", "final.png", "place_000.png", "place_004.png"}) {
+    const render::Image img = render::readPng(ev + "/" + name);
+    EXPECT_GT(img.width, 100) << name;
+    // not blank: the first row differs from some pixel in the middle
+    bool varied = false;
+    for (int y = 0; y < img.height && !varied; y += 5)
+      for (int x = 0; x < img.width && !varied; x += 5) varied = img.at(x, y) != img.at(0, 0);
+    EXPECT_TRUE(varied) << name;
+  }
+  EXPECT_FALSE(std::filesystem::exists(ev + "/place_005.png"));
+  const render::GifInfo gif = render::readGifInfo(ev + "/animation.gif");
+  EXPECT_EQ(gif.width, 160);
+  EXPECT_GT(gif.frames, 10);
+  EXPECT_EQ(report["evidence"].size(), 9u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, EvidenceTest, ::testing::Values("stationary", "mobile"));
+
+TEST(EvidenceCliTest, BadRenderOptionsExitTwo) {
+  ScratchDir dir;
+  const std::string args = "simulate " + kScenes + "/swap4.json " + kScenes + "/swap4.plan.json -o " + dir.file("r.json") +
+                           " --render " + dir.file("ev");
+  for (const char* bad : {" --fps 0", " --id-resolution 0.5", " --width 4"}) {
+    const CliResult r = runCli(args + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("r.json"))) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace rearrange::testing
