@@ -52,7 +52,9 @@ TEST_P(EvidenceTest, SimulateWritesDecodableEvidenceAndTheImageVerdictAgreesWith
   const render::GifInfo gif = render::readGifInfo(ev + "/animation.gif");
   EXPECT_EQ(gif.width, 160);
   EXPECT_GT(gif.frames, 10);
-  EXPECT_EQ(report["evidence"].size(), 9u);
+  const bool mp4 = render::ffmpegAvailable();
+  EXPECT_EQ(report["evidence"].size(), mp4 ? 10u : 9u);
+  if (mp4) EXPECT_GT(std::filesystem::file_size(ev + "/animation.mp4"), 1000u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, EvidenceTest, ::testing::Values("stationary", "mobile"));

@@ -157,6 +157,8 @@ ImageCheck EvidenceRecorder::finish(const EvidenceSnapshot& s, const std::vector
     const std::string path = (std::filesystem::path(def_.directory) / "animation.gif").string();
     animation_.write(path);
     written_.push_back(path);
+    const std::string mp4 = (std::filesystem::path(def_.directory) / "animation.mp4").string();
+    if (writeMp4IfFfmpeg(mp4, animation_.images(), animation_.framesPerSecond())) written_.push_back(mp4);
   }
   return check;
 }

@@ -4,6 +4,8 @@
 #include <png.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "rearrange/common/file_io.h"
@@ -172,6 +174,46 @@ std::vector<std::uint8_t> GifAnimation::encode() const {
 void GifAnimation::write(const std::string& path) const {
   const std::vector<std::uint8_t> bytes = encode();
   writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+}
+
+// --- MP4 through the ffmpeg program ----------------------------------------------------------
+
+namespace {
+
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+bool ffmpegAvailable() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
+
+bool writeMp4IfFfmpeg(const std::string& path, const std::vector<Image>& frames, double fps) {
+  if (frames.empty() || !ffmpegAvailable()) return false;
+  const int w = frames[0].width, h = frames[0].height;
+  // yuv420p needs even sizes: ffmpeg pads by one pixel when needed
+  const std::string tmp = path + ".tmp.mp4";
+  const std::string cmd = "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " + std::to_string(w) + "x" +
+                          std::to_string(h) + " -r " + std::to_string(fps) +
+                          " -i - -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p -movflags +faststart " +
+                          shellQuote(tmp);
+  FILE* pipe = ::popen(cmd.c_str(), "w");
+  if (!pipe) throw std::runtime_error("cannot start ffmpeg");
+  bool ok = true;
+  for (const Image& f : frames)
+    ok = ok && std::fwrite(f.rgb.data(), 1, f.rgb.size(), pipe) == f.rgb.size();
+  const int status = ::pclose(pipe);
+  if (!ok || status != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("ffmpeg failed to encode " + path);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + path);
+  }
+  return true;
 }
 
 GifInfo readGifInfo(const std::string& path) {

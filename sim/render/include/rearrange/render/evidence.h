@@ -6,7 +6,8 @@
 //   goal.png       top-down view of the start with the goal outlines
 //   place_NNN.png  three-quarter view after action NNN released its object
 //   final.png      top-down view of the final state, goal outlines, per-object goal error
-//   animation.gif  the whole rollout, three-quarter view
+//   animation.gif  the whole rollout, three-quarter view (animation.mp4 too when ffmpeg is
+//                  installed)
 // The image check renders the final disks as unlit unique colours from a true orthographic
 // camera (robot hidden), takes each object's pixel centroid as its position, and compares it with
 // the goal and with the physics engine's own position.

@@ -47,11 +47,19 @@ class GifAnimation {
   // Encodes every frame (median-cut quantised to 256 colours) and writes the file atomically.
   void write(const std::string& path) const;
   std::vector<std::uint8_t> encode() const;
+  const std::vector<Image>& images() const { return frames_; }
+  double framesPerSecond() const { return fps_; }
 
  private:
   double fps_;
   std::vector<Image> frames_;
 };
+
+// Encodes frames as H.264 MP4 with the ffmpeg program when it is installed (Debian's ffmpeg),
+// piping raw RGB frames to it; written to a temporary file and renamed. Returns false, writing
+// nothing, when ffmpeg is not on the PATH; throws std::runtime_error when it fails.
+bool writeMp4IfFfmpeg(const std::string& path, const std::vector<Image>& frames, double frames_per_second);
+bool ffmpegAvailable();
 
 // Frames and their size as decoded by giflib (for tests and checks of written files).
 struct GifInfo {
