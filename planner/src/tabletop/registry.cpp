@@ -1,4 +1,8 @@
 #include "rearrange/tabletop/planner.h"
+#include "rearrange/tabletop/mcts.h"
+#include "rearrange/tabletop/orla.h"
+#include "rearrange/tabletop/strap.h"
+#include "rearrange/tabletop/trlb.h"
 
 namespace rearrange::tabletop {
 
@@ -6,6 +10,11 @@ namespace rearrange::tabletop {
 const PlannerRegistry& tabletopPlanners() {
   static const PlannerRegistry registry = [] {
     PlannerRegistry r;
+    r.add({"trlb", "TRLB (Gao et al. 2022): fast feasible plan, lazy buffers, first plan", trlbOptionSpecs(), makeTrlbPlanner});
+    r.add({"itrlb", "Iterative TRLB: TRLB rerun until the limit, cheapest plan kept", iterativeTrlbOptionSpecs(), makeIterativeTrlbPlanner});
+    r.add({"orla", "ORLA* (Gao et al. 2023): lazy A* over arrangements, buffers fixed at deterministic states", orlaOptionSpecs(), makeOrlaPlanner});
+    r.add({"mcts", "MCTS baseline: robot configuration in the state, Huang et al. reward, cheapest rollout plan", mctsOptionSpecs(), makeMctsPlanner});
+    r.add({"strap", "STRAP (Hu et al. 2025): A* over robot + object poses, TRLB goal attempts, plan refinement", strapOptionSpecs(), static_cast<std::unique_ptr<Planner> (*)(const PlannerOptions&)>(makeStrapPlanner)});
     return r;
   }();
   return registry;

@@ -5,10 +5,20 @@ set(REARRANGE_TABLETOP_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/generator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/instance.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mcts.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/orla.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/planner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/registry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sampling.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/strap.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/strap_refine.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trlb_buffers.cpp
   ${CMAKE_CURRENT_LIST_DIR}/trlb_import.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trlb_local.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trlb_planners.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trlb_postprocess.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trlb_primitive.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trlb_tree.cpp
   ${CMAKE_CURRENT_LIST_DIR}/validator.cpp
 )

@@ -52,6 +52,10 @@ class SolveContext {
   }
   const std::vector<Action>& bestActions() const { return best_.actions; }
 
+  // Why there is no plan, when the planner knows better than "no plan within the limit"
+  // (e.g. its search space ran out without a proof of infeasibility).
+  void setMessage(const std::string& message) { best_.stats.message = message; }
+
   // Planner-specific counters that end up in Plan::stats (e.g. "pruned_states").
   void setCounter(const std::string& key, double value) { counters_[key] = value; }
   void addCounter(const std::string& key, double delta = 1) { counters_[key] += delta; }

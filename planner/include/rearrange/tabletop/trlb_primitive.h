@@ -1,0 +1,90 @@
+#pragma once
+// TRLB's primitive plan (Gao et al., ICRA 2022): the order in which the objects of a dependency
+// graph reach their goals, found by a depth-first search over the set S of objects already at
+// their goals that keeps the running buffer (how many objects sit in buffers at once) within a
+// limit. The limit starts at 0 and grows by one until a component is solvable; it carries over
+// to the next strongly connected component, which are solved in a random topological order.
+// The goal order becomes steps: (object, goal), with (blocker, buffer) inserted just before the
+// first step whose goal overlaps the blocker.
+//
+// Beyond the public code, three things keep the search fast on large dense components:
+//  - an object whose remaining blockers all sit in buffers is placed at once without
+//    branching (it never makes a later buffer larger, so the search stays exact);
+//  - children are tried fewest-new-buffers first (random ties), so a feasible order is found
+//    early when one exists;
+//  - an optional state budget per limit: a limit not met within it counts as unmeetable, which
+//    may cost one running buffer but bounds time and memory; retries at the final limit keep
+//    the order with the fewest buffered objects.
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "rearrange/common/rng.h"
+#include "rearrange/common/termination.h"
+#include "rearrange/tabletop/dependency_graph.h"
+
+namespace rearrange::tabletop {
+
+struct PrimitiveStep {
+  int object = 0;          // object index (a vertex of the graph)
+  bool to_buffer = false;  // true: from where it is to a buffer; false: to its goal
+};
+
+// Owns its scratch memory, so repeated calls allocate nothing once warmed up.
+class RunningBufferPlanner {
+ public:
+  // states_per_limit: search states one component may create at one limit before the limit is
+  // raised (0: unbounded, exact RBM). The exhaustive proof that a limit is too small grows
+  // exponentially with the component; the budget trades an occasional extra running buffer
+  // for bounded time and memory.
+  // retries: further searches at the final limit, keeping the order with the fewest buffered
+  // objects. Whatever the budget, one search stops at kHardStateCap states (memory).
+  explicit RunningBufferPlanner(std::size_t states_per_limit = 0, int retries = 0)
+      : state_budget_(states_per_limit), retries_(retries) {}
+  void setStateBudget(std::size_t states_per_limit) { state_budget_ = states_per_limit; }
+  void setRetries(int retries) { retries_ = retries; }
+  static constexpr std::size_t kHardStateCap = std::size_t{1} << 22;
+
+  // Plans over graph.objects; successors[g] lists the s that must leave before g is placed.
+  // Returns false only when `stop.shouldStopNow()` interrupted the search (steps are then
+  // incomplete). Random tie-breaking comes from rng, so the result is deterministic given it.
+  bool plan(const DependencyGraph& graph, Rng& rng, const Termination& stop,
+            std::vector<PrimitiveStep>& steps);
+
+  // Running buffer size the last plan needed (the final limit).
+  int runningBuffer() const { return limit_; }
+  // Search states created by the last plan, over all components and limits.
+  std::uint64_t statesCreated() const { return states_created_; }
+
+ private:
+  using Word = std::uint64_t;
+  // DFS over subsets of one component (local vertex ids 0..k-1) within the current limit;
+  // fills order_ on success. 1: found, 0: not within the limit, -1: stopped.
+  int search(int k, std::size_t max_states, Rng& rng, const Termination& stop);
+  int newState(const Word* set, const Word* buffer, int parent, int last);
+  int findState(const Word* set) const;
+  void insertState(int id);
+  void growTable();
+  std::uint64_t hashSet(const Word* set) const;
+
+  int bufferedCount(int k);  // of order_
+  std::size_t state_budget_ = 0;
+  int retries_ = 0;
+  int words_ = 1;  // per set
+  int limit_ = 0;
+  std::uint64_t states_created_ = 0;
+  std::vector<int> local_of_;     // object index -> local id in the current component
+  std::vector<Word> successors_;  // k * words_: intra-component successors
+  std::vector<Word> sets_;        // per state: S
+  std::vector<Word> buffers_;     // per state: buffer(S)
+  std::vector<int> parent_, last_, buffer_size_;
+  std::vector<int> table_;  // open addressing over state ids, -1 empty
+  std::vector<int> stack_, candidates_, order_, best_order_;
+  std::vector<char> buffered_;
+  std::vector<int> comp_of_, waiting_, ready_, comp_order_;
+  std::vector<std::pair<int, int>> dependents_;
+  std::vector<std::pair<int, int>> children_;  // (buffer size, state)
+  std::vector<Word> scratch_;                  // 6 * words_
+};
+
+}  // namespace rearrange::tabletop

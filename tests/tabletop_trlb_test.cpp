@@ -1,0 +1,367 @@
+// TRLB specifics: the running-buffer-minimising primitive plan on known graphs and against
+// brute force, the post-processing, the reusable local solver from intermediate arrangements,
+// and the public TRLB disk suite (skipped when ../shared is absent).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "rearrange/common/input_error.h"
+#include "rearrange/tabletop/cost.h"
+#include "rearrange/tabletop/generator.h"
+#include "rearrange/tabletop/planner.h"
+#include "rearrange/tabletop/trlb.h"
+#include "rearrange/tabletop/trlb_import.h"
+#include "rearrange/tabletop/trlb_primitive.h"
+#include "rearrange/tabletop/validator.h"
+
+namespace rearrange::tabletop {
+namespace {
+
+DependencyGraph graphOf(int n, const std::vector<std::pair<int, int>>& edges) {
+  DependencyGraph g;
+  g.successors.assign(n, {});
+  for (int i = 0; i < n; ++i) g.objects.push_back(i);
+  for (auto [from, to] : edges) g.successors[from].push_back(to);
+  return g;
+}
+
+DependencyGraph complete(int n) {
+  std::vector<std::pair<int, int>> edges;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (i != j) edges.push_back({i, j});
+  return graphOf(n, edges);
+}
+
+// Replays steps on the abstract problem: every object reaches its goal exactly once, only after
+// each of its successors has left its start; returns the largest number in buffers at once, or
+// -1 when the steps are not a valid primitive plan.
+int replayRunningBuffer(const DependencyGraph& g, const std::vector<PrimitiveStep>& steps) {
+  const int n = static_cast<int>(g.successors.size());
+  std::vector<int> state(n, 0);  // 0 start, 1 buffer, 2 goal
+  int in_buffer = 0, peak = 0;
+  for (const PrimitiveStep& s : steps) {
+    if (s.to_buffer) {
+      if (state[s.object] != 0) return -1;
+      state[s.object] = 1;
+      peak = std::max(peak, ++in_buffer);
+      continue;
+    }
+    if (state[s.object] == 2) return -1;
+    for (int b : g.successors[s.object])
+      if (state[b] == 0) return -1;
+    if (state[s.object] == 1) --in_buffer;
+    state[s.object] = 2;
+  }
+  for (int o : g.objects)
+    if (state[o] != 2) return -1;
+  return peak;
+}
+
+// The running buffer of one goal order, as TRLB defines a step's cost.
+int orderRunningBuffer(const DependencyGraph& g, const std::vector<int>& order) {
+  const int n = static_cast<int>(g.successors.size());
+  std::vector<char> placed(n, 0), buffered(n, 0);
+  int size = 0, worst = 0;
+  for (int next : order) {
+    const bool was = buffered[next];
+    if (was) {
+      buffered[next] = 0;
+      --size;
+    }
+    for (int s : g.successors[next])
+      if (!placed[s] && s != next && !buffered[s]) {
+        buffered[s] = 1;
+        ++size;
+      }
+    worst = std::max({worst, size + (was ? 1 : 0)});
+    placed[next] = 1;
+  }
+  return worst;
+}
+
+TEST(TrlbRunningBuffer, KnownGraphs) {
+  struct Case {
+    const char* name;
+    DependencyGraph graph;
+    int running_buffer;
+  };
+  const std::vector<Case> cases = {
+      {"no edges", graphOf(3, {}), 0},
+      {"chain 0->1->2", graphOf(3, {{0, 1}, {1, 2}}), 0},
+      {"two-cycle", graphOf(2, {{0, 1}, {1, 0}}), 1},
+      {"three-cycle", graphOf(3, {{0, 1}, {1, 2}, {2, 0}}), 1},
+      {"two disjoint two-cycles", graphOf(4, {{0, 1}, {1, 0}, {2, 3}, {3, 2}}), 1},
+      {"complete on 3", complete(3), 2},
+      {"complete on 4", complete(4), 3},
+      {"cycle with a tail", graphOf(4, {{0, 1}, {1, 0}, {2, 0}, {3, 2}}), 1},
+  };
+  RunningBufferPlanner rbm;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    Rng rng(1);
+    std::vector<PrimitiveStep> steps;
+    ASSERT_TRUE(rbm.plan(c.graph, rng, Termination(), steps));
+    EXPECT_EQ(rbm.runningBuffer(), c.running_buffer);
+    EXPECT_EQ(replayRunningBuffer(c.graph, steps), c.running_buffer);
+  }
+}
+
+TEST(TrlbRunningBuffer, DagOrderNeedsNoBuffer) {
+  // 0 -> 1 -> 2: 2 must leave first, then 1, then 0
+  RunningBufferPlanner rbm;
+  Rng rng(3);
+  std::vector<PrimitiveStep> steps;
+  ASSERT_TRUE(rbm.plan(graphOf(3, {{0, 1}, {1, 2}}), rng, Termination(), steps));
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[0].object, 2);
+  EXPECT_EQ(steps[1].object, 1);
+  EXPECT_EQ(steps[2].object, 0);
+  for (const auto& s : steps) EXPECT_FALSE(s.to_buffer);
+}
+
+TEST(TrlbRunningBuffer, ExactSearchMatchesBruteForceOnRandomGraphs) {
+  RunningBufferPlanner exact;  // no state budget: exact RBM
+  RunningBufferPlanner budgeted(50, 2);
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    Rng rng(seed);
+    const int n = 2 + static_cast<int>(uniformIndex(rng, 5));  // 2..6
+    std::vector<std::pair<int, int>> edges;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        if (i != j && uniform01(rng) < 0.4) edges.push_back({i, j});
+    const DependencyGraph g = graphOf(n, edges);
+    // brute force: the best order is the best over all permutations that respect nothing
+    // but the cost (components need not be kept together for the minimum)
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    int best = n;
+    do best = std::min(best, orderRunningBuffer(g, order));
+    while (std::next_permutation(order.begin(), order.end()));
+    std::vector<PrimitiveStep> steps;
+    ASSERT_TRUE(exact.plan(g, rng, Termination(), steps));
+    EXPECT_EQ(exact.runningBuffer(), best) << "seed " << seed;
+    EXPECT_EQ(replayRunningBuffer(g, steps), exact.runningBuffer()) << "seed " << seed;
+    // a budget may cost a buffer, never validity
+    ASSERT_TRUE(budgeted.plan(g, rng, Termination(), steps));
+    EXPECT_GE(budgeted.runningBuffer(), best);
+    EXPECT_GE(replayRunningBuffer(g, steps), 0) << "seed " << seed;
+  }
+}
+
+TEST(TrlbRunningBuffer, LargeDenseGraphStaysWithinItsBudget) {
+  // a complete graph on 40 vertices: exhaustive proofs at small limits would never end
+  RunningBufferPlanner rbm(2000, 2);
+  Rng rng(5);
+  std::vector<PrimitiveStep> steps;
+  const DependencyGraph g = complete(40);
+  ASSERT_TRUE(rbm.plan(g, rng, Termination::timeLimit(5.0), steps));
+  EXPECT_EQ(rbm.runningBuffer(), 39);
+  EXPECT_EQ(replayRunningBuffer(g, steps), 39);
+}
+
+TEST(TrlbPostProcess, DropsNullMovesAndMergesMovesOfOneObject) {
+  std::vector<Action> a = {
+      {1, {0.1, 0.1}, {0.1, 0.1}},                               // null: dropped
+      {2, {0.2, 0.2}, {0.3, 0.3}}, {2, {0.3, 0.3}, {0.4, 0.4}},  // merged into 0.2 -> 0.4
+      {3, {0.5, 0.5}, {0.6, 0.6}}, {4, {0.7, 0.7}, {0.8, 0.8}},
+      {4, {0.8, 0.8}, {0.7, 0.7}},  // cancels the move before it ...
+      {3, {0.6, 0.6}, {0.9, 0.9}},  // ... so 3's two moves become one
+  };
+  postProcessActions(a);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[0].object, 2);
+  EXPECT_TRUE(samePose(a[0].pick, {0.2, 0.2}));
+  EXPECT_TRUE(samePose(a[0].place, {0.4, 0.4}));
+  EXPECT_EQ(a[1].object, 3);
+  EXPECT_TRUE(samePose(a[1].pick, {0.5, 0.5}));
+  EXPECT_TRUE(samePose(a[1].place, {0.9, 0.9}));
+}
+
+TEST(TrlbPostProcess, KeepsRandomValidPlansValidAndNeverLonger) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    GeneratorDef def;
+    def.objects = 20;
+    def.density = 0.4;
+    Rng rng(seed);
+    const Instance inst = generateInstance(def, rng);
+    TrlbOptions raw;
+    raw.post_process = false;
+    TrlbSolver solver(inst, raw);
+    TrlbResult r;
+    ASSERT_EQ(solver.solve(Termination::timeLimit(5), rng, r), TrlbStatus::kSolved);
+    ASSERT_TRUE(validatePlan(inst, r.actions).valid);
+    std::vector<Action> processed = r.actions;
+    postProcessActions(processed);
+    EXPECT_LE(processed.size(), r.actions.size());
+    EXPECT_TRUE(validatePlan(inst, processed).valid) << "seed " << seed;
+  }
+}
+
+Instance denseInstance(int n, double density, RobotType robot, std::uint64_t seed) {
+  GeneratorDef def;
+  def.objects = n;
+  def.density = density;
+  def.robot = robot;
+  Rng rng(seed);
+  return generateInstance(def, rng);
+}
+
+// The arrangement after the first k actions of a plan.
+Arrangement after(const Instance& inst, const std::vector<Action>& actions, std::size_t k) {
+  Arrangement a = inst.startArrangement();
+  for (std::size_t i = 0; i < k; ++i) a[inst.indexOf(actions[i].object)] = actions[i].place;
+  return a;
+}
+
+TEST(TrlbLocalSolver, PlansFromIntermediateArrangementsWithObjectsInBuffers) {
+  int with_buffers = 0;
+  for (RobotType robot : {RobotType::kStationary, RobotType::kMobile})
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      const Instance inst = denseInstance(25, 0.4, robot, seed);
+      TrlbSolver solver(inst);  // one solver for every call: scratch memory is reused
+      Rng rng(seed);
+      TrlbResult full;
+      ASSERT_EQ(solver.solve(Termination::timeLimit(5), rng, full), TrlbStatus::kSolved);
+      for (std::size_t k : {std::size_t{1}, full.actions.size() / 3, full.actions.size() / 2}) {
+        const Arrangement mid = after(inst, full.actions, k);
+        for (std::size_t i = 0; i < inst.size(); ++i)
+          if (!samePose(mid[i], inst.disk(i).start) && !samePose(mid[i], inst.disk(i).goal)) {
+            ++with_buffers;
+            break;
+          }
+        const Vec2 robot_at = k > 0 ? full.actions[k - 1].place : inst.robot().start;
+        TrlbResult rest;
+        ASSERT_EQ(
+            solver.solve(mid, robot_at, Termination::iterations(500).withTimeLimit(5), rng, rest),
+            TrlbStatus::kSolved);
+        EXPECT_LE(rest.iterations, 500u);
+        std::vector<Action> plan(full.actions.begin(), full.actions.begin() + static_cast<long>(k));
+        plan.insert(plan.end(), rest.actions.begin(), rest.actions.end());
+        const ValidationResult v = validatePlan(inst, plan);
+        ASSERT_TRUE(v.valid) << v.reason;
+        // the local cost counts travel from the robot's position
+        const PlanCost prefix = actionsCost(inst, inst.robot().start,
+                                            {plan.begin(), plan.begin() + static_cast<long>(k)});
+        EXPECT_NEAR(prefix.total + rest.cost.total, v.cost.total, 1e-9 * (1 + v.cost.total));
+      }
+    }
+  EXPECT_GT(with_buffers, 0) << "no intermediate arrangement had an object in a buffer";
+}
+
+TEST(TrlbLocalSolver, ReusedSolverMatchesAFreshOne) {
+  const Instance inst = denseInstance(30, 0.4, RobotType::kStationary, 9);
+  TrlbSolver reused(inst);
+  TrlbResult r;
+  for (std::uint64_t warmup = 1; warmup <= 3; ++warmup) {
+    Rng rng(warmup);
+    reused.solve(Termination::timeLimit(5), rng, r);
+  }
+  Rng a(77), b(77);
+  TrlbResult x, y;
+  ASSERT_EQ(reused.solve(Termination::timeLimit(5), a, x), TrlbStatus::kSolved);
+  TrlbSolver fresh(inst);
+  ASSERT_EQ(fresh.solve(Termination::timeLimit(5), b, y), TrlbStatus::kSolved);
+  ASSERT_EQ(x.actions.size(), y.actions.size());
+  for (std::size_t i = 0; i < x.actions.size(); ++i) {
+    EXPECT_EQ(x.actions[i].object, y.actions[i].object);
+    EXPECT_EQ(x.actions[i].pick, y.actions[i].pick);
+    EXPECT_EQ(x.actions[i].place, y.actions[i].place);
+  }
+  EXPECT_EQ(x.cost.total, y.cost.total);
+}
+
+TEST(TrlbLocalSolver, AtTheGoalAlreadyIsSolvedWithoutIterations) {
+  const Instance inst = denseInstance(10, 0.3, RobotType::kMobile, 2);
+  TrlbSolver solver(inst);
+  Rng rng(1);
+  TrlbResult r;
+  EXPECT_EQ(solver.solve(inst.goalArrangement(), {0.3, 0.0}, Termination::iterations(1), rng, r),
+            TrlbStatus::kSolved);
+  EXPECT_TRUE(r.actions.empty());
+  EXPECT_EQ(r.iterations, 0u);
+  EXPECT_EQ(r.cost.total, 0);
+}
+
+TEST(TrlbLocalSolver, SmallBudgetOnANoRoomSwapTimesOut) {
+  InstanceDef def;
+  def.table = {1.0, 0.5};
+  def.disks = {{0, 0.25, {0.25, 0.25}, {0.75, 0.25}}, {1, 0.25, {0.75, 0.25}, {0.25, 0.25}}};
+  const Instance inst = Instance::create(def);
+  TrlbSolver solver(inst);
+  Rng rng(1);
+  TrlbResult r;
+  EXPECT_EQ(solver.solve(Termination::iterations(3), rng, r), TrlbStatus::kTimedOut);
+  EXPECT_LE(r.iterations, 3u);
+  EXPECT_TRUE(r.actions.empty());
+  EXPECT_GT(r.buffer_failures, 0u);
+}
+
+TEST(TrlbLocalSolver, RejectsAnArrangementOfTheWrongSize) {
+  const Instance inst = denseInstance(5, 0.2, RobotType::kStationary, 1);
+  TrlbSolver solver(inst);
+  Rng rng(1);
+  TrlbResult r;
+  EXPECT_THROW(solver.solve(Arrangement(4), {0, 0}, Termination::iterations(1), rng, r),
+               std::invalid_argument);
+}
+
+TEST(TrlbPlanners, OptionsAreCheckedAndNamed) {
+  const auto& registry = tabletopPlanners();
+  EXPECT_THROW(registry.create("trlb", {"buffer_samples=0"}), InputError);
+  EXPECT_THROW(registry.create("itrlb", {"max_runs=-1"}), InputError);
+  EXPECT_THROW(registry.create("trlb", {"no_such_option=1"}), InputError);
+  EXPECT_NO_THROW(registry.create("itrlb", {"max_runs=3", "dfs_states=0"}));
+}
+
+TEST(TrlbPlanners, IterativeTrlbNeverDoesWorseThanItsFirstRun) {
+  for (RobotType robot : {RobotType::kStationary, RobotType::kMobile}) {
+    const Instance inst = denseInstance(12, 0.3, robot, 4);
+    Rng rng(8);
+    const Plan plan =
+        tabletopPlanners().create("itrlb")->solve(inst, Termination::iterations(60), rng);
+    ASSERT_EQ(plan.status, SolveStatus::kSolved);
+    ASSERT_GE(plan.stats.trace.size(), 1u);
+    EXPECT_LE(plan.cost.total, plan.stats.trace.front().cost);
+    EXPECT_GT(plan.stats.counters.at("runs"), 1);
+  }
+}
+
+// Public TRLB disk suite: ordered pairs (a, a+1), as the benchmark uses them.
+TEST(TrlbPublicSuite, ImportedPairsAreSolvedWithValidPlans) {
+  const std::string root = std::string(REARRANGE_SHARED_DATA) + "/trlb-disks";
+  if (!std::filesystem::is_directory(root)) GTEST_SKIP() << root << " is absent";
+  int solved = 0;
+  for (const char* d : {"0.2", "0.3", "0.4", "0.5"})
+    for (const char* n : {"10", "30", "50"})
+      for (int a = 0; a < 2; ++a) {
+        auto file = [&](int id) {
+          return root + "/D=" + d + "/n=" + n + "/" + std::to_string(id) + "_" + n + "_" + d +
+                 ".json";
+        };
+        if (!std::filesystem::exists(file(a)) || !std::filesystem::exists(file(a + 1))) continue;
+        for (RobotType robot : {RobotType::kStationary, RobotType::kMobile}) {
+          TrlbImportDef def;
+          def.robot = robot;
+          const Instance inst = importTrlbPair(file(a), file(a + 1), def);
+          Rng rng(deriveSeed(1, static_cast<std::uint64_t>(a)));
+          const Plan plan =
+              tabletopPlanners().create("trlb")->solve(inst, Termination::timeLimit(10), rng);
+          SCOPED_TRACE(std::string("D=") + d + " n=" + n + " a=" + std::to_string(a));
+          ASSERT_EQ(plan.status, SolveStatus::kSolved);
+          const ValidationResult v = validatePlan(inst, plan.actions);
+          ASSERT_TRUE(v.valid) << v.reason;
+          EXPECT_NEAR(plan.cost.total, v.cost.total, 1e-9 * (1 + v.cost.total));
+          EXPECT_LE(plan.actions.size(), 2 * inst.size());
+          ++solved;
+        }
+      }
+  EXPECT_GT(solved, 0);
+}
+
+}  // namespace
+}  // namespace rearrange::tabletop
