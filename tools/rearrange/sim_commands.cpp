@@ -113,7 +113,12 @@ int simulateCommand(const ArgList& argv) {
   emit(tt::toText(out), a.text("-o", ""));
   std::cerr << "simulate: " << (report.success ? "success" : "FAILED") << ", " << report.actions.size()
             << " actions, max goal error " << report.max_goal_error_mm << " mm, " << report.failures.size()
-            << " failures, " << report.sim_time_s << " s simulated in " << report.wall_time_s << " s\n";
+            << " failures, " << report.sim_time_s << " s simulated in " << report.wall_time_s << " s";
+  if (image_check)
+    std::cerr << "; from pixels: " << (image_check->success ? "success" : "FAILED") << ", max goal error "
+              << image_check->max_goal_error_mm << " mm, max disagreement with physics "
+              << image_check->max_disagreement_mm << " mm" << (image_check->flagged.empty() ? "" : " (FLAGGED)");
+  std::cerr << "\n";
   return report.success ? 0 : 1;
 }
 
