@@ -1,5 +1,5 @@
 # rearrange_planner: problem formats, cost models, validators, generators and planners.
-# Free of physics and graphics: Eigen and nlohmann-json only.
+# Free of physics and graphics: Eigen, nlohmann-json and GLPK (lattice assignment ILP) only.
 # Each family lists its sources in its own file, so work on one never touches the other.
 include(${CMAKE_CURRENT_SOURCE_DIR}/src/tabletop/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/src/lattice/sources.cmake)
@@ -10,8 +10,17 @@ add_library(rearrange_planner
   src/common/file_io.cpp
   src/common/json_reader.cpp
   src/common/options.cpp
+  src/common/solve_result.cpp
 )
 add_library(rearrange::planner ALIAS rearrange_planner)
 target_include_directories(rearrange_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rearrange_planner PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+# GLPK solves the lattice `dp` planner's cycle-to-buffer assignment ILP (libglpk-dev).
+find_path(GLPK_INCLUDE_DIR glpk.h)
+find_library(GLPK_LIBRARY glpk)
+if(NOT GLPK_INCLUDE_DIR OR NOT GLPK_LIBRARY)
+  message(FATAL_ERROR "GLPK not found: install libglpk-dev (tools/install-deps)")
+endif()
+target_include_directories(rearrange_planner PRIVATE ${GLPK_INCLUDE_DIR})
+target_link_libraries(rearrange_planner PRIVATE ${GLPK_LIBRARY})
 target_compile_features(rearrange_planner PUBLIC cxx_std_17)

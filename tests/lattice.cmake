@@ -2,3 +2,6 @@
 rearrange_add_test(lattice_core_test lattice_core_test.cpp)
 rearrange_add_test(lattice_planner_test lattice_planner_test.cpp)
 rearrange_add_test(lattice_cli_test lattice_cli_test.cpp)
+rearrange_add_test(lattice_dp_test lattice_dp_test.cpp)
+rearrange_add_test(lattice_opt_test lattice_opt_test.cpp)
+rearrange_add_test(lattice_mcts_test lattice_mcts_test.cpp)

@@ -130,6 +130,15 @@ TEST(LatticePlanners, EveryPlannerValidOn2DAndMixedInstances) {
     double sweep_distance = 0, single_distance = 0;
     for (const std::string& name : latticePlanners().names()) {
       const Plan p = run(name, inst);
+      if (name == "mcts") {
+        // minimises c_p N + c_t D, so it may rightly spend operations beyond N* on less travel
+        ASSERT_EQ(p.status, SolveStatus::kSolved) << p.stats.message;
+        const ValidationResult v = validatePlan(inst, p.operations);
+        ASSERT_TRUE(v.valid) << v.reason;
+        EXPECT_DOUBLE_EQ(p.cost.total, v.cost.total);
+        EXPECT_GE(p.cost.total, p.stats.lower_bound - 1e-9);
+        continue;
+      }
       expectGoodPlan(p, inst);
       if (name == "sweep") sweep_distance = p.cost.distance;
       if (name == "single") single_distance = p.cost.distance;

@@ -50,49 +50,6 @@ PlanCost readCost(const Json& j, const std::string& path) {
   return c;
 }
 
-double readOptionalNumber(JsonObjectReader& r, const char* key, double fallback) {
-  const Json* v = r.optional(key);
-  return v ? readFiniteNumber(*v, r.fieldPath(key)) : fallback;
-}
-
-std::uint64_t readCount(const Json& v, const std::string& path) {
-  if (v.is_number_unsigned()) return v.get<std::uint64_t>();
-  const std::int64_t x = readInteger(v, path);
-  if (x < 0) throwFieldValue(path, "must be a non-negative integer", v);
-  return static_cast<std::uint64_t>(x);
-}
-
-PlanStats readStats(const Json& j, const std::string& path) {
-  JsonObjectReader r(j, path);
-  PlanStats s;
-  if (const Json* v = r.optional("seed")) s.seed = readCount(*v, r.fieldPath("seed"));
-  s.planning_time_s = readOptionalNumber(r, "planning_time_s", 0);
-  s.time_to_first_s = readOptionalNumber(r, "time_to_first_s", -1);
-  s.time_to_best_s = readOptionalNumber(r, "time_to_best_s", -1);
-  if (const Json* v = r.optional("iterations")) s.iterations = readCount(*v, r.fieldPath("iterations"));
-  s.lower_bound = readOptionalNumber(r, "lower_bound", 0);
-  if (const Json* v = r.optional("trace")) {
-    requireArray(*v, r.fieldPath("trace"));
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      const std::string p = r.elementPath("trace", i);
-      const Json& e = requireArray((*v)[i], p, 3);
-      TracePoint t;
-      t.seconds = readFiniteNumber(e[0], p + "[0]");
-      t.iteration = readCount(e[1], p + "[1]");
-      t.cost = readFiniteNumber(e[2], p + "[2]");
-      s.trace.push_back(t);
-    }
-  }
-  if (const Json* v = r.optional("counters")) {
-    JsonObjectReader c(*v, r.fieldPath("counters"));
-    for (auto it = v->begin(); it != v->end(); ++it)
-      s.counters[it.key()] = readFiniteNumber(c.required(it.key().c_str()), c.fieldPath(it.key().c_str()));
-  }
-  if (const Json* v = r.optional("message")) s.message = readString(*v, r.fieldPath("message"));
-  r.finish();
-  return s;
-}
-
 template <typename T, typename F>
 T withPath(const std::string& path, F&& f) {
   const Json j = readJsonFile(path);
@@ -163,7 +120,7 @@ Plan planFromJson(const Json& j) {
     plan.operations.push_back(op);
   }
   if (const Json* v = r.optional("cost")) plan.cost = readCost(*v, "cost");
-  if (const Json* v = r.optional("stats")) plan.stats = readStats(*v, "stats");
+  if (const Json* v = r.optional("stats")) plan.stats = planStatsFromJson(*v, "stats");
   r.finish();
   return plan;
 }
@@ -183,19 +140,7 @@ Json planToJson(const Plan& plan) {
     ops.push_back(Json{{"cell", op.cell}, {"pick", obj(op.pick)}, {"place", obj(op.place)}});
   j["operations"] = std::move(ops);
   j["cost"] = costToJson(plan.cost);
-  const PlanStats& s = plan.stats;
-  Json trace = Json::array();
-  for (const TracePoint& t : s.trace) trace.push_back(Json::array({t.seconds, t.iteration, t.cost}));
-  Json stats = {{"seed", s.seed},
-                {"planning_time_s", s.planning_time_s},
-                {"time_to_first_s", s.time_to_first_s},
-                {"time_to_best_s", s.time_to_best_s},
-                {"iterations", s.iterations},
-                {"lower_bound", s.lower_bound},
-                {"trace", std::move(trace)}};
-  if (!s.counters.empty()) stats["counters"] = s.counters;
-  if (!s.message.empty()) stats["message"] = s.message;
-  j["stats"] = std::move(stats);
+  j["stats"] = planStatsToJson(plan.stats);
   return j;
 }
 

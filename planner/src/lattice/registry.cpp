@@ -1,3 +1,6 @@
+#include "rearrange/lattice/dp.h"
+#include "rearrange/lattice/mcts.h"
+#include "rearrange/lattice/opt.h"
 #include "rearrange/lattice/planner.h"
 #include "rearrange/lattice/planners.h"
 
@@ -14,6 +17,9 @@ const PlannerRegistry& latticePlanners() {
            makeSinglePlanner});
     r.add({"sweep", "one buffer, N = N*: cycle following without switching (the baseline)", {},
            makeSweepPlanner});
+    r.add({"dp", "DP-MBLR, N = N*: cycle assignment ILP (GLPK), per-buffer cycle following, DP merge of the k sequences", dpOptionSpecs(), makeDpPlanner});
+    r.add({"opt", "OPT-MBLR, N = N*: exact least travel by A* over entries, interleavings and parking (small m)", optOptionSpecs(), makeOptPlanner});
+    r.add({"mcts", "MCTS-MBLR: Monte Carlo tree search for the weighted cost c_p N + c_t D (may use N > N*); anytime", mctsOptionSpecs(), makeMctsPlanner});
     return r;
   }();
   return registry;

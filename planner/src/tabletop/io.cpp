@@ -37,52 +37,6 @@ PlanCost readCost(const Json& j, const std::string& path) {
   return c;
 }
 
-double readOptionalNumber(JsonObjectReader& r, const char* key, double fallback) {
-  const Json* v = r.optional(key);
-  return v ? readFiniteNumber(*v, r.fieldPath(key)) : fallback;
-}
-
-PlanStats readStats(const Json& j, const std::string& path) {
-  JsonObjectReader r(j, path);
-  PlanStats s;
-  if (const Json* v = r.optional("seed")) {
-    if (!v->is_number_unsigned() && !(v->is_number_integer() && v->get<std::int64_t>() >= 0))
-      throwFieldValue(r.fieldPath("seed"), "must be a non-negative integer", *v);
-    s.seed = v->get<std::uint64_t>();
-  }
-  s.planning_time_s = readOptionalNumber(r, "planning_time_s", 0);
-  s.time_to_first_s = readOptionalNumber(r, "time_to_first_s", -1);
-  s.time_to_best_s = readOptionalNumber(r, "time_to_best_s", -1);
-  if (const Json* v = r.optional("iterations")) {
-    const std::int64_t it = readInteger(*v, r.fieldPath("iterations"));
-    if (it < 0) throwFieldValue(r.fieldPath("iterations"), "must be non-negative", *v);
-    s.iterations = static_cast<std::uint64_t>(it);
-  }
-  s.lower_bound = readOptionalNumber(r, "lower_bound", 0);
-  if (const Json* v = r.optional("trace")) {
-    requireArray(*v, r.fieldPath("trace"));
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      const std::string p = r.elementPath("trace", i);
-      const Json& e = requireArray((*v)[i], p, 3);
-      TracePoint t;
-      t.seconds = readFiniteNumber(e[0], p + "[0]");
-      const std::int64_t it = readInteger(e[1], p + "[1]");
-      if (it < 0) throwFieldValue(p + "[1]", "must be non-negative", e[1]);
-      t.iteration = static_cast<std::uint64_t>(it);
-      t.cost = readFiniteNumber(e[2], p + "[2]");
-      s.trace.push_back(t);
-    }
-  }
-  if (const Json* v = r.optional("counters")) {
-    JsonObjectReader c(*v, r.fieldPath("counters"));
-    for (auto it = v->begin(); it != v->end(); ++it)
-      s.counters[it.key()] = readFiniteNumber(c.required(it.key().c_str()), c.fieldPath(it.key().c_str()));
-  }
-  if (const Json* v = r.optional("message")) s.message = readString(*v, r.fieldPath("message"));
-  r.finish();
-  return s;
-}
-
 }  // namespace
 
 Instance instanceFromJson(const Json& j) {
@@ -163,7 +117,7 @@ Plan planFromJson(const Json& j) {
     plan.actions.push_back(act);
   }
   if (const Json* v = r.optional("cost")) plan.cost = readCost(*v, "cost");
-  if (const Json* v = r.optional("stats")) plan.stats = readStats(*v, "stats");
+  if (const Json* v = r.optional("stats")) plan.stats = planStatsFromJson(*v, "stats");
   r.finish();
   return plan;
 }
@@ -178,19 +132,7 @@ Json planToJson(const Plan& plan) {
     actions.push_back({{"object", a.object}, {"pick", pointJson(a.pick)}, {"place", pointJson(a.place)}});
   j["actions"] = std::move(actions);
   j["cost"] = {{"travel", plan.cost.travel}, {"manipulation", plan.cost.manipulation}, {"total", plan.cost.total}};
-  const PlanStats& s = plan.stats;
-  Json trace = Json::array();
-  for (const TracePoint& t : s.trace) trace.push_back(Json::array({t.seconds, t.iteration, t.cost}));
-  Json stats = {{"seed", s.seed},
-                {"planning_time_s", s.planning_time_s},
-                {"time_to_first_s", s.time_to_first_s},
-                {"time_to_best_s", s.time_to_best_s},
-                {"iterations", s.iterations},
-                {"lower_bound", s.lower_bound},
-                {"trace", std::move(trace)}};
-  if (!s.counters.empty()) stats["counters"] = s.counters;
-  if (!s.message.empty()) stats["message"] = s.message;
-  j["stats"] = std::move(stats);
+  j["stats"] = planStatsToJson(plan.stats);
   return j;
 }
 

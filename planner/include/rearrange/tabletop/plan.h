@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/common/solve_result.h"
 #include "rearrange/tabletop/geometry.h"
 
 namespace rearrange::tabletop {
@@ -22,29 +23,12 @@ struct PlanCost {
   double total = 0;
 };
 
-// One improvement of an anytime planner: when, after how many iterations, at what cost.
-struct TracePoint {
-  double seconds = 0;
-  std::uint64_t iteration = 0;
-  double cost = 0;
-};
-
-enum class SolveStatus { kSolved, kTimedOut, kInfeasible, kInvalidInput };
-const char* solveStatusName(SolveStatus status);
-// Throws InputError for unknown names.
-SolveStatus parseSolveStatus(const std::string& text, const std::string& field);
-
-struct PlanStats {
-  std::uint64_t seed = 0;
-  double planning_time_s = 0;
-  double time_to_first_s = -1;  // -1: no solution
-  double time_to_best_s = -1;
-  std::uint64_t iterations = 0;
-  double lower_bound = 0;
-  std::vector<TracePoint> trace;
-  std::map<std::string, double> counters;  // planner-specific figures, by name
-  std::string message;                     // why there is no plan, when there is none
-};
+// Status, trace and statistics are shared with the lattice family.
+using rearrange::parseSolveStatus;
+using rearrange::PlanStats;
+using rearrange::SolveStatus;
+using rearrange::solveStatusName;
+using rearrange::TracePoint;
 
 struct Plan {
   std::string planner;

@@ -1,0 +1,32 @@
+#pragma once
+// TaskSequencesMerge of DP-MBLR (Gao and Yu, Sec. V-A.2): interleave k single-buffer task
+// sequences so that the arm travels least. The sequences touch disjoint cells and each holds at
+// most one object at a time, so every interleaving is a valid plan for k buffers with the same
+// number of operations; only the travel depends on the interleaving.
+//
+// DP[T, f]: least travel from rest until the first T[j] tasks of every sequence j are done and
+// task T[f] of sequence f was the last one (this fixes the arm position). The table has
+// prod_j (|s_j| + 1) * k entries; each holds a cost (double) and the previous buffer (byte).
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "rearrange/lattice/instance.h"
+#include "rearrange/lattice/plan.h"
+
+namespace rearrange::lattice {
+
+// Rows prod_j (|s_j| + 1) over the non-empty sequences (SIZE_MAX on overflow), and the bytes
+// the merge table needs (saturates at SIZE_MAX; 0 for fewer than two non-empty sequences).
+std::size_t mergeTableRows(const std::vector<std::vector<Operation>>& sequences);
+std::size_t mergeTableBytes(const std::vector<std::vector<Operation>>& sequences);
+
+// The cheapest interleaving, from rest back to rest. std::nullopt when the table would exceed
+// memory_budget_bytes or should_stop() turned true (polled every 4096 table rows). Empty
+// sequences are allowed. Time O(table entries * k).
+std::optional<std::vector<Operation>> mergeTaskSequences(
+    const Instance& inst, const std::vector<std::vector<Operation>>& sequences,
+    std::size_t memory_budget_bytes, const std::function<bool()>& should_stop = {});
+
+}  // namespace rearrange::lattice

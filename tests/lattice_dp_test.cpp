@@ -1,0 +1,189 @@
+// Lattice `dp` (DP-MBLR): reference vectors for k = 2 and 3, dp <= single, N = N*, validator
+// agreement, the assignment ILP, the merge DP, the memory-budget fallback, determinism.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "rearrange/lattice/assignment.h"
+#include "rearrange/lattice/cost.h"
+#include "rearrange/lattice/dp.h"
+#include "rearrange/lattice/dp_merge.h"
+#include "rearrange/lattice/generator.h"
+#include "rearrange/lattice/io.h"
+#include "rearrange/lattice/planner.h"
+#include "rearrange/lattice/structure.h"
+#include "rearrange/lattice/validator.h"
+
+namespace rearrange::lattice {
+namespace {
+
+Instance make(int rows, int cols, std::vector<int> start, int k) {
+  InstanceDef d;
+  d.rows = rows;
+  d.cols = cols;
+  d.buffers = k;
+  d.goal.resize(start.size());
+  std::iota(d.goal.begin(), d.goal.end(), 1);
+  d.start = std::move(start);
+  return Instance::create(std::move(d));
+}
+
+Plan run(const std::string& planner, const Instance& inst, std::vector<std::string> opts = {}) {
+  Rng rng(1);
+  return latticePlanners().create(planner, opts)->solve(inst, Termination::timeLimit(10), rng);
+}
+
+void expectGoodPlan(const Plan& p, const Instance& inst) {
+  ASSERT_EQ(p.status, SolveStatus::kSolved) << p.stats.message;
+  const ValidationResult v = validatePlan(inst, p.operations);
+  ASSERT_TRUE(v.valid) << p.planner << ": " << v.reason;
+  EXPECT_EQ(p.cost.operations, v.cost.operations);
+  EXPECT_DOUBLE_EQ(p.cost.distance, v.cost.distance);
+  EXPECT_DOUBLE_EQ(p.cost.total, v.cost.total);
+  EXPECT_EQ(p.cost.operations, minOperations(inst));
+  EXPECT_EQ(p.stats.counters.count("rejected_invalid_plans"), 0u);
+  EXPECT_GE(p.cost.distance, lowerBounds(inst).distance_at_min_operations - 1e-9);
+}
+
+struct Vector1D {
+  std::vector<int> start;
+  double d2, d3;
+};
+
+TEST(LatticeDp, ReferenceVectors1D) {
+  const std::vector<Vector1D> vectors = {
+      {{4, 2, 5, 1, 3}, 8, 8},
+      {{2, 3, 1, 5, 7, 8, 4, 6}, 14, 14},
+      {{7, 1, 5, 4, 6, 2, 3}, 18, 18},
+  };
+  for (const Vector1D& t : vectors) {
+    const int m = static_cast<int>(t.start.size());
+    for (int k : {2, 3}) {
+      const Instance inst = make(1, m, t.start, k);
+      const Plan p = run("dp", inst);
+      expectGoodPlan(p, inst);
+      EXPECT_DOUBLE_EQ(p.cost.distance, k == 2 ? t.d2 : t.d3) << "k=" << k;
+    }
+  }
+}
+
+TEST(LatticeDp, Reference2DVector) {
+  const Instance inst = make(4, 4, {4, 15, 8, 10, 14, 12, 5, 6, 13, 9, 2, 1, 16, 7, 3, 11}, 2);
+  const Plan p = run("dp", inst);
+  expectGoodPlan(p, inst);
+  EXPECT_EQ(p.cost.operations, 18);
+  EXPECT_NEAR(p.cost.distance, 31.311, 5e-4);
+}
+
+TEST(LatticeDp, NeverWorseThanSingleOnRandom) {
+  Rng gen(77);
+  int strictly_better = 0, trials = 0;
+  for (int trial = 0; trial < 90; ++trial) {
+    const bool two_d = trial % 2 == 1;
+    const int m = 4 + static_cast<int>(uniformIndex(gen, 36));
+    const int side = static_cast<int>(std::ceil(std::sqrt(m)));
+    const int k = 2 + trial % 3;
+    const Instance inst = generateInstance(
+        two_d ? GeneratorDef{side, side, k, 1, 1} : GeneratorDef{1, m, k, 1, 1}, gen);
+    const Plan single = run("single", inst);
+    const Plan dp = run("dp", inst);
+    expectGoodPlan(dp, inst);
+    ASSERT_LE(dp.cost.distance, single.cost.distance + 1e-9) << toText(instanceToJson(inst));
+    strictly_better += dp.cost.distance < single.cost.distance - 1e-9;
+    ++trials;
+  }
+  // the merge must actually use the buffers, not only fall back to the single-buffer plan
+  EXPECT_GT(strictly_better, trials / 2);
+}
+
+TEST(LatticeDp, OneBufferEqualsSingle) {
+  Rng gen(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Instance inst = generateInstance(GeneratorDef{1 + trial % 2 * 4, 12, 1, 1, 1}, gen);
+    EXPECT_DOUBLE_EQ(run("dp", inst).cost.distance, run("single", inst).cost.distance);
+  }
+}
+
+TEST(LatticeDp, Deterministic) {
+  Rng gen(11);
+  const Instance inst = generateInstance(GeneratorDef{6, 6, 3, 1, 1}, gen);
+  const Plan a = run("dp", inst), b = run("dp", inst);
+  EXPECT_EQ(a.operations, b.operations);
+}
+
+TEST(LatticeDp, MemoryBudgetFallsBackToFewerBuffers) {
+  Rng gen(8);
+  const Instance inst = generateInstance(GeneratorDef{1, 120, 3, 1, 1}, gen);
+  // 0 MiB: no table fits, so dp ends with the single-buffer plan and says so
+  const Plan p = run("dp", inst, {"memory_budget_mb=0"});
+  expectGoodPlan(p, inst);
+  EXPECT_EQ(p.stats.counters.at("buffers_merged"), 1);
+  EXPECT_EQ(p.stats.counters.at("memory_fallback"), 1);
+  EXPECT_DOUBLE_EQ(p.cost.distance, optimalSingleBufferDistance1D(inst));
+  const Plan full = run("dp", inst);
+  EXPECT_EQ(full.stats.counters.at("memory_fallback"), 0);
+  EXPECT_LE(full.cost.distance, p.cost.distance);
+}
+
+TEST(LatticeDp, BadOptionsAreInvalidInput) {
+  const Instance inst = make(1, 5, {4, 2, 5, 1, 3}, 2);
+  EXPECT_EQ(run("dp", inst, {"memory_budget_mb=-1"}).status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(run("dp", inst, {"ilp_time_limit=0"}).status, SolveStatus::kInvalidInput);
+}
+
+TEST(LatticeAssignment, PaperExampleAndBruteForce) {
+  // Sec. V-A.1: cycles of 10, 5, 5, 2 objects (work 11, 6, 6, 3) on two buffers: min 12
+  const BottleneckAssignment a = assignBottleneck({11, 6, 6, 3}, 2);
+  EXPECT_EQ(a.min_load, 12);
+  EXPECT_TRUE(a.proved_optimal);
+  EXPECT_EQ(a.bin[0], a.bin[3]);
+  EXPECT_EQ(a.bin[1], a.bin[2]);
+  Rng gen(5);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 1 + static_cast<int>(uniformIndex(gen, 8));
+    const int bins = 2 + static_cast<int>(uniformIndex(gen, 3));
+    std::vector<std::int64_t> w(n);
+    for (auto& x : w) x = 3 + static_cast<std::int64_t>(uniformIndex(gen, 30));
+    // brute force over bins^n labelings
+    std::int64_t best = 0;
+    std::vector<int> lab(n, 0);
+    for (;;) {
+      std::vector<std::int64_t> load(bins, 0);
+      for (int i = 0; i < n; ++i) load[lab[i]] += w[i];
+      best = std::max(best, *std::min_element(load.begin(), load.end()));
+      int i = 0;
+      while (i < n && ++lab[i] == bins) lab[i++] = 0;
+      if (i == n) break;
+    }
+    const BottleneckAssignment got = assignBottleneck(w, bins);
+    EXPECT_EQ(got.min_load, best) << "trial " << trial;
+    EXPECT_TRUE(std::is_sorted(got.load.rbegin(), got.load.rend()));
+    std::vector<std::int64_t> load(bins, 0);
+    for (int i = 0; i < n; ++i) load[got.bin[i]] += w[i];
+    EXPECT_EQ(load, got.load);
+  }
+}
+
+TEST(LatticeDpMerge, MergeIsOptimalInterleavingOfTwoSequences) {
+  // brute force over all interleavings of two short sequences on a 3 x 4 lattice
+  const Instance inst = make(3, 4, {2, 1, 4, 3, 6, 5, 8, 7, 10, 9, 12, 11}, 2);
+  const std::vector<Operation> a = {{1, 2, 0}, {2, 1, 2}, {1, 0, 1}};
+  const std::vector<Operation> b = {{12, 11, 0}, {11, 12, 11}, {12, 0, 12}, {5, 6, 0}};
+  const auto merged = mergeTaskSequences(inst, {a, b}, std::size_t{1} << 20);
+  ASSERT_TRUE(merged);
+  double best = 1e18;
+  for (unsigned mask = 0; mask < (1u << 7); ++mask) {
+    if (__builtin_popcount(mask) != 3) continue;
+    std::vector<Operation> ops;
+    std::size_t i = 0, j = 0;
+    for (int s = 0; s < 7; ++s) ops.push_back((mask >> s) & 1 ? a[i++] : b[j++]);
+    best = std::min(best, planDistance(inst, ops));
+  }
+  EXPECT_NEAR(planDistance(inst, *merged), best, 1e-9);
+  EXPECT_EQ(merged->size(), 7u);
+  EXPECT_FALSE(mergeTaskSequences(inst, {a, b}, 10));  // over the budget
+}
+
+}  // namespace
+}  // namespace rearrange::lattice
