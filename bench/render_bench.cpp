@@ -2,7 +2,11 @@
 // scene, and the ID render + centroid pass used for verification (1 px per mm).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
+#include "rearrange/render/robot_view.h"
 #include "rearrange/render/tabletop_view.h"
+#include "rearrange/robots/presets.h"
 #include "rearrange/tabletop/io.h"
 
 namespace rearrange::render {
@@ -10,14 +14,27 @@ namespace {
 
 namespace tt = rearrange::tabletop;
 
+// The default scene as the simulator sees it: the world is the instance scaled by 0.4, with
+// the KR5 arm (all its STL link meshes) at its mount in the home posture.
+constexpr double kWorldScale = 0.4;
+
 struct Fixture {
   tt::Instance instance = tt::readInstanceFile(REARRANGE_SCENES "/default.json");
   TabletopFrame frame;
   TabletopRenderer renderer;
+  robots::RobotModel arm = robots::kr5Arm();
+  RobotDrawer drawer{renderer.renderer(), arm};
+  std::vector<DrawItem> robot;
   Fixture() {
-    frame.table = instance.table();
-    frame.disks = restingDisks(instance, instance.startArrangement());
-    frame.outlines = goalOutlines(instance);
+    frame.table = tt::Table{instance.table().width * kWorldScale, instance.table().height * kWorldScale};
+    tt::Arrangement start = instance.startArrangement();
+    for (auto& p : start) p *= kWorldScale;
+    frame.disks = restingDisks(instance, start, 0.04 * kWorldScale);
+    for (std::size_t i = 0; i < frame.disks.size(); ++i) frame.disks[i].radius *= kWorldScale;
+    for (std::size_t i = 0; i < instance.size(); ++i)
+      frame.outlines.push_back({instance.disk(i).goal * kWorldScale, instance.radius(i) * kWorldScale, objectColour(i), false});
+    const auto base = robots::stationaryBasePose(frame.table.width);
+    robot = drawer.items(arm.linkPoses(base, robots::kr5Home(M_PI / 2)));
   }
 };
 
@@ -26,13 +43,15 @@ Fixture& fixture() {
   return f;
 }
 
-void BM_PerspectiveFrame(benchmark::State& state) {
+void BM_PerspectiveFrameWithRobot(benchmark::State& state) {
   Fixture& f = fixture();
+  TabletopFrame frame = f.frame;
+  frame.robot = f.robot;
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
-  for (auto _ : state) benchmark::DoNotOptimize(f.renderer.perspective(f.frame, w, h, 1).rgb.data());
+  for (auto _ : state) benchmark::DoNotOptimize(f.renderer.perspective(frame, w, h, 1).rgb.data());
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PerspectiveFrame)->Args({320, 240})->Args({640, 480})->Args({1280, 960})->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_PerspectiveFrameWithRobot)->Args({320, 240})->Args({640, 480})->Args({1280, 960})->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 void BM_TopDownFrame(benchmark::State& state) {
@@ -46,12 +65,13 @@ BENCHMARK(BM_TopDownFrame)->Args({640, 1})->Args({640, 2})->Args({1024, 2})->Uni
 
 void BM_IdRenderAndCentroids(benchmark::State& state) {
   Fixture& f = fixture();
-  const double px_per_mm = static_cast<double>(state.range(0)) / 10.0;
+  // pixels per instance millimetre, as in simulate's image check
+  const double px_per_mm = static_cast<double>(state.range(0)) / 10.0 / kWorldScale;
   double worst_mm = 0;
   for (auto _ : state) {
     const auto located = f.renderer.locate(f.frame, f.instance.size(), px_per_mm);
     for (std::size_t i = 0; i < located.size(); ++i)
-      worst_mm = std::max(worst_mm, (located[i].centre - f.instance.disk(i).start).norm() * 1000);
+      worst_mm = std::max(worst_mm, (located[i].centre / kWorldScale - f.instance.disk(i).start).norm() * 1000);
   }
   state.counters["worst_centroid_error_mm"] = worst_mm;
 }
