@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rearrange/robots/ik.h"
 #include "rearrange/robots/presets.h"
 #include "rearrange/sim/base_path.h"
 #include "rearrange/sim/trajectory.h"
@@ -121,6 +122,64 @@ TEST(World, DisksRestOnTheTableAndTheCupHoldsOne) {
   EXPECT_EQ(w.held(), 0);
   w.release();
   EXPECT_EQ(w.held(), -1);
+}
+
+// KR5 posture with the cup pointing down at `p` (stationary mount on the 0.4 m table).
+VectorXd postureAt(const robots::RobotModel& arm, const Eigen::Isometry3d& base, const Eigen::Vector3d& p) {
+  robots::IkOptions o;
+  o.restarts = robots::kr5IkStarts(0.0);
+  const robots::IkResult r = robots::solveIk(arm, base, p, Eigen::Vector3d(0, 0, -1), robots::kr5Home(0.0), o);
+  EXPECT_TRUE(r.ok);
+  return r.q;
+}
+
+// Joint targets moved linearly from a to b over `steps` steps, then held as long again.
+void moveArm(World& w, const VectorXd& a, const VectorXd& b, int steps) {
+  for (int k = 1; k <= 2 * steps; ++k) {
+    const double u = std::min(1.0, static_cast<double>(k) / steps);
+    w.setJointTargets(a + u * (b - a), k <= steps ? VectorXd((b - a) / (steps * w.definition().time_step))
+                                                  : VectorXd(VectorXd::Zero(a.size())));
+    w.step();
+  }
+}
+
+TEST(World, TheCupHoldsADiskWhereItWasAttached) {
+  const robots::RobotModel arm = robots::kr5Arm();
+  const Eigen::Isometry3d base = robots::stationaryBasePose(0.4);
+  WorldDef def;
+  const VectorXd touch = postureAt(arm, base, {0.2, 0.2, def.disk_height});
+  World w(def, {{0.024, {0.2, 0.2}}}, arm, base, touch);
+  for (int k = 0; k < 240; ++k) w.step();
+  const Eigen::Vector3d in_tool = w.toolPose().inverse() * w.diskPose(0).translation();
+  w.attach(0);
+  // Bullet's constraint rows miss a rigid body's gravity impulse: without the weight handed to
+  // the tool link the disk hung g dt^2 / erp = 0.85 mm low, pulled into the table here
+  moveArm(w, touch, touch, 60);
+  EXPECT_LT((w.toolPose().inverse() * w.diskPose(0).translation() - in_tool).norm(), 2e-5);
+  const VectorXd lifted = postureAt(arm, base, {0.2, 0.2, 0.06});
+  moveArm(w, touch, lifted, 240);
+  EXPECT_LT((w.toolPose().inverse() * w.diskPose(0).translation() - in_tool).norm(), 5e-5);
+  EXPECT_GT(w.diskPose(0).linear()(2, 2), 0.99999);  // not tipped
+  w.release();
+  moveArm(w, lifted, lifted, 240);
+  EXPECT_NEAR(w.diskPose(0).translation().z(), def.disk_height / 2, 1e-4);  // fell back down
+}
+
+TEST(World, RestingDisksSleepUntilTheArmComesClose) {
+  const robots::RobotModel arm = robots::kr5Arm();
+  const Eigen::Isometry3d base = robots::stationaryBasePose(0.4);
+  WorldDef def;
+  const VectorXd high = postureAt(arm, base, {0.2, 0.2, 0.08});
+  // 0 and 1 a millimetre apart, 2 far from both
+  World w(def, {{0.024, {0.2, 0.2}}, {0.024, {0.249, 0.2}}, {0.024, {0.05, 0.35}}}, arm, base, high);
+  moveArm(w, high, high, 360);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_TRUE(w.diskSleeping(i)) << "disk " << i;
+  // the cup coming down to disk 0's top wakes it and its neighbour, not the far one
+  moveArm(w, high, postureAt(arm, base, {0.2, 0.2, def.disk_height + 0.001}), 120);
+  EXPECT_FALSE(w.diskSleeping(0));
+  EXPECT_FALSE(w.diskSleeping(1));
+  EXPECT_TRUE(w.diskSleeping(2));
+  EXPECT_LT((w.diskPose(0).translation().head<2>() - Eigen::Vector2d(0.2, 0.2)).norm(), 1e-4);
 }
 
 }  // namespace

@@ -112,7 +112,7 @@ class Episode {
   std::vector<Vector3d> reference_;  // disturbance reference positions (world)
   std::vector<bool> disturbed_;
   std::set<std::pair<int, int>> touched_;  // (action, disk) collisions already reported
-  Vector2d grasp_offset_ = Vector2d::Zero();
+  Vector3d grasp_in_tool_ = Vector3d::Zero();  // held disk's centre in the tool frame
   double ee_path_ = 0, base_path_ = 0;
   Vector2d last_tcp_ = Vector2d::Zero(), last_base_ = Vector2d::Zero();
 
@@ -309,8 +309,7 @@ class Episode {
     if (world_->held() >= 0) {
       const std::size_t i = static_cast<std::size_t>(world_->held());
       const Vector3d p = world_->diskPose(i).translation();
-      const Vector3d expected = model_.toolPose(base_, q).translation() +
-                                Vector3d(grasp_offset_.x(), grasp_offset_.y(), -h_ / 2);
+      const Vector3d expected = model_.toolPose(base_, q) * grasp_in_tool_;
       if ((p - expected).norm() > 0.005)
         fail("object_dropped", "object " + std::to_string(inst_.disk(i).id) + " left the suction cup", true);
     }
@@ -334,6 +333,13 @@ class Episode {
       fail("collision", who + " touched object " + std::to_string(inst_.disk(static_cast<std::size_t>(other)).id),
            false);
     }
+  }
+
+  // Horizontal offset from the tool point to the held disk's centre at posture q.
+  Vector3d heldOffset(const VectorXd& q) const {
+    Vector3d o = model_.toolPose(base_, q).linear() * grasp_in_tool_;
+    o.z() = 0;
+    return o;
   }
 
   bool toolTouches(int disk) const {
@@ -399,20 +405,41 @@ class Episode {
     const bool touched = follow(cartesian(toWorld(a.pick, h_ - 0.003), cfg_.slow_tool_speed),
                                 [&] { return toolTouches(index); });
     if (!touched) fail("grasp_failed", obj + ": no contact with it below the cup at " + point(a.pick), true);
+    // hold the posture measured at contact: the commanded one leads it by the motors' tracking
+    // lag (a few tenths of a millimetre at descent speed), and holding that would go on pressing
+    // the cup into the disk and the disk into the table while it is attached
+    q_cmd_ = world_->jointPositions();
+    world_->setJointTargets(q_cmd_, VectorXd::Zero(q_cmd_.size()));
     world_->attach(static_cast<std::size_t>(index));
-    {
-      const Vector3d tcp = model_.toolPose(base_, world_->jointPositions()).translation();
-      grasp_offset_ = (world_->diskPose(static_cast<std::size_t>(index)).translation() - tcp).head<2>();
-    }
+    grasp_in_tool_ = model_.toolPose(base_, q_cmd_).inverse() * world_->diskPose(static_cast<std::size_t>(index)).translation();
     hold(cfg_.dwell_s);
     follow(cartesian(toWorld(a.pick, safe_z_), cfg_.slow_tool_speed));
 
-    // place: the tool goes where the disk centre must be, less the in-hand offset
+    // place: the tool goes where the disk centre must be, less the in-hand offset. The offset
+    // turns with the tool about its axis, which IK leaves free (a different shoulder yaw at the
+    // place turns it by as much), so it is taken at the place posture, found by two rounds
     driveTo(a.place);
-    const Vector3d offset(grasp_offset_.x(), grasp_offset_.y(), 0);
+    Vector3d offset = heldOffset(q_cmd_);
+    for (int round = 0; round < 2; ++round) {
+      VectorXd q;
+      std::string kind, message;
+      if (solve(toWorld(a.place, safe_z_) - offset, q_cmd_, q, kind, message)) offset = heldOffset(q);
+    }
     follow(cartesian(toWorld(a.place, safe_z_) - offset, cfg_.tool_speed));
-    // the disk's bottom 0.5 mm above the table when released
-    follow(cartesian(toWorld(a.place, h_ + 0.0005) - offset, cfg_.slow_tool_speed));
+    // the disk's bottom 0.5 mm above the table when released; the offset as it came out
+    offset = heldOffset(q_cmd_);
+    const Vector3d release = toWorld(a.place, h_ + 0.0005) - offset;
+    follow(cartesian(release, cfg_.slow_tool_speed));
+    // the joint motors hold the arm a little off its command (up to 0.3 mm at the stationary
+    // arm's tool, measured): shift the command by the measured tool error, as an outer loop on
+    // the joint encoders would
+    for (int round = 0; round < 2; ++round) {
+      hold(cfg_.dwell_s / 2);
+      Vector3d error = release - world_->toolPose().translation();
+      error.z() = 0;
+      if (error.norm() < 1e-5) break;
+      follow(cartesian(model_.toolPose(base_, q_cmd_).translation() + error, cfg_.slow_tool_speed));
+    }
     hold(cfg_.dwell_s);
     world_->release();
     hold(cfg_.dwell_s);

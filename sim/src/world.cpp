@@ -53,6 +53,39 @@ btQuaternion btQuat(const Eigen::Matrix3d& r) {
   return btQuaternion(q.x(), q.y(), q.z(), q.w());
 }
 
+// Bullet pads every broadphase box by the library-wide contact breaking threshold (2 cm): at
+// our scale (disks 1.6 cm high, a few mm apart) that pairs the arm at its safe height with the
+// disks below it and each disk with its neighbours, so every body joins one island with the
+// never-resting arm and no disk ever sleeps. This world pads by its own, small amount instead,
+// otherwise as btCollisionWorld::updateSingleAabb (the box of the predicted pose included).
+class EpisodeDynamicsWorld : public btMultiBodyDynamicsWorld {
+ public:
+  EpisodeDynamicsWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase,
+                       btMultiBodyConstraintSolver* solver, btCollisionConfiguration* config, double padding)
+      : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, config), padding_(padding) {}
+
+  void updateAabbs() override {
+    const btVector3 pad(padding_, padding_, padding_);
+    for (int i = 0; i < m_collisionObjects.size(); ++i) {
+      btCollisionObject* o = m_collisionObjects[i];
+      if (!m_forceUpdateAllAabbs && !o->isActive()) continue;
+      btVector3 lo, hi;
+      o->getCollisionShape()->getAabb(o->getWorldTransform(), lo, hi);
+      if (getDispatchInfo().m_useContinuous && o->getInternalType() == btCollisionObject::CO_RIGID_BODY &&
+          !o->isStaticOrKinematicObject()) {
+        btVector3 lo2, hi2;
+        o->getCollisionShape()->getAabb(o->getInterpolationWorldTransform(), lo2, hi2);
+        lo.setMin(lo2);
+        hi.setMax(hi2);
+      }
+      m_broadphasePairCache->setAabb(o->getBroadphaseHandle(), lo - pad, hi + pad, m_dispatcher1);
+    }
+  }
+
+ private:
+  double padding_;
+};
+
 }  // namespace
 
 struct World::Impl {
@@ -71,8 +104,14 @@ struct World::Impl {
   std::unique_ptr<btMultiBodyFixedConstraint> grasp;
   std::vector<Vector3d> link_com;  // Bullet link frames sit at the centre of mass, link axes
 
-  Impl() {
-    world = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher, &broadphase, &solver, &config);
+  explicit Impl(const WorldDef& def) {
+    // the dynamic tree fattens a moved box by the library-wide gDbvtMargin (5 cm by default),
+    // which links islands just as the padding does (see EpisodeDynamicsWorld); every World
+    // sets the same value, so episodes stay reproducible
+    gDbvtMargin = def.broadphase_margin;
+    world = std::make_unique<EpisodeDynamicsWorld>(&dispatcher, &broadphase, &solver, &config, def.broadphase_padding);
+    // boxes of sleeping bodies stay as they are
+    world->setForceUpdateAllAabbs(false);
     world->getDispatchInfo().m_deterministicOverlappingPairs = true;
   }
 
@@ -125,7 +164,7 @@ struct World::Impl {
 
 World::World(const WorldDef& def, const std::vector<DiskDef>& disk_defs, const robots::RobotModel& robot,
              const Isometry3d& robot_base, const Eigen::VectorXd& q0)
-    : def_(def), robot_(robot), base_(robot_base), impl_(std::make_unique<Impl>()) {
+    : def_(def), robot_(robot), base_(robot_base), impl_(std::make_unique<Impl>(def)) {
   if (q0.size() != robot.dof()) throw std::invalid_argument("World: q0 has the wrong size");
   Impl& w = *impl_;
   w.world->setGravity(btVector3(0, 0, -def.gravity));
@@ -157,9 +196,10 @@ World::World(const WorldDef& def, const std::vector<DiskDef>& disk_defs, const r
     info.m_startWorldTransform.setOrigin(btVector3(d.xy.x(), d.xy.y(), def.disk_height / 2));
     info.m_friction = def.disk_friction;
     info.m_restitution = 0;
-    // Bullet's defaults (0.8 m/s, 1 rad/s) would put slowly sliding disks to sleep
-    info.m_linearSleepingThreshold = 0.002;
-    info.m_angularSleepingThreshold = 0.02;
+    // Bullet's defaults (0.8 m/s, 1 rad/s) would put slowly sliding disks to sleep; these match
+    // the executor's "at rest" speed (1 mm/s), and resting disks are far below them (1e-8 m/s)
+    info.m_linearSleepingThreshold = 0.001;
+    info.m_angularSleepingThreshold = 0.01;
     w.disks.push_back(std::make_unique<btRigidBody>(info));
     w.disks.back()->setUserIndex(Contact::kDisk);
     w.disks.back()->setUserIndex2(static_cast<int>(i));
@@ -260,8 +300,19 @@ void World::setJointTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd)
 }
 
 void World::step() {
+  Impl& w = *impl_;
+  if (held_ >= 0) {
+    // the held disk's weight acts on the tool link (see attach); Bullet clears link forces
+    // after every step
+    btRigidBody& disk = *w.disks[static_cast<std::size_t>(held_)];
+    const int link = robot_.dof() - 1;
+    const btVector3 weight(0, 0, -def_.gravity / disk.getInvMass());
+    const btVector3 arm = disk.getCenterOfMassPosition() - w.body->getLink(link).m_cachedWorldTransform.getOrigin();
+    w.body->addLinkForce(link, weight);
+    w.body->addLinkTorque(link, arm.cross(weight));
+  }
   // maxSubSteps = 0: exactly one step of def_.time_step, no interpolation
-  impl_->world->stepSimulation(def_.time_step, 0, def_.time_step);
+  w.world->stepSimulation(def_.time_step, 0, def_.time_step);
   ++steps_;
 }
 
@@ -282,6 +333,7 @@ Isometry3d World::toolPose() const { return robot_.toolPose(base_, jointPosition
 Isometry3d World::diskPose(std::size_t i) const { return eig(impl_->disks.at(i)->getWorldTransform()); }
 Vector3d World::diskLinearVelocity(std::size_t i) const { return eig(impl_->disks.at(i)->getLinearVelocity()); }
 Vector3d World::diskAngularVelocity(std::size_t i) const { return eig(impl_->disks.at(i)->getAngularVelocity()); }
+bool World::diskSleeping(std::size_t i) const { return impl_->disks.at(i)->getActivationState() == ISLAND_SLEEPING; }
 
 void World::attach(std::size_t i) {
   if (held_ >= 0) throw std::logic_error("attach: already holding a disk");
@@ -289,18 +341,32 @@ void World::attach(std::size_t i) {
   btMultiBody& mb = *w.body;
   const int link = robot_.dof() - 1;  // the tool is on the last link
   btRigidBody& disk = *w.disks.at(i);
-  const btTransform link_world = mb.getLink(link).m_cachedWorldTransform;
+  // the link's Bullet frame (centre of mass, link axes) from today's joint positions: the
+  // collider's cached transform is a step old (0.2 mm at descent speed), while the solver
+  // places the pivot with the current ones
+  Isometry3d link_pose = robot_.linkPoses(base_, jointPositions()).back();
+  link_pose.translation() += link_pose.linear() * w.link_com.back();
+  const btTransform link_world = bt(link_pose);
   const btTransform disk_world = disk.getWorldTransform();
   // pivot at the tool point; frames keep today's relative orientation
   const btVector3 tcp = bt(Vector3d(toolPose().translation()));
   const btVector3 pivot_a = link_world.inverse() * tcp;
   const btVector3 pivot_b = disk_world.inverse() * tcp;
+  // Bullet turns the frames to world as R_link * frameInA for a link but frameInB^T * R_disk
+  // for a rigid body, so frameInA = R_link^T R_disk, frameInB = I agree at today's relative
+  // orientation (R_link^T and R_disk^T would turn a disk at yaw a to -a)
   w.grasp = std::make_unique<btMultiBodyFixedConstraint>(&mb, link, &disk, pivot_a, pivot_b,
-                                                         link_world.getBasis().transpose(),
-                                                         disk_world.getBasis().transpose());
+                                                         link_world.getBasis().transpose() * disk_world.getBasis(),
+                                                         btMatrix3x3::getIdentity());
   w.grasp->setMaxAppliedImpulse(50.0);
   w.world->addMultiBodyConstraint(w.grasp.get());
   disk.setActivationState(DISABLE_DEACTIVATION);
+  // Bullet's multibody constraint rows do not see a rigid body's gravity impulse of the step,
+  // so a held disk would hang g dt^2 / erp (0.85 mm at 240 Hz) below where it was attached:
+  // at attach that pulls it about 1 mm into the table and tips it against a neighbour when
+  // lifted. While held its weight acts on the tool link instead (step()).
+  disk.setFlags(disk.getFlags() | BT_DISABLE_WORLD_GRAVITY);
+  disk.setGravity(btVector3(0, 0, 0));
   // no contacts between the held disk and the robot
   btBroadphaseProxy* proxy = disk.getBroadphaseHandle();
   proxy->m_collisionFilterMask = kGroupTable | kGroupDisk;
@@ -314,6 +380,8 @@ void World::release() {
   btRigidBody& disk = *w.disks.at(static_cast<std::size_t>(held_));
   w.world->removeMultiBodyConstraint(w.grasp.get());
   w.grasp.reset();
+  disk.setFlags(disk.getFlags() & ~BT_DISABLE_WORLD_GRAVITY);
+  disk.setGravity(btVector3(0, 0, -def_.gravity));
   disk.forceActivationState(ACTIVE_TAG);
   disk.getBroadphaseHandle()->m_collisionFilterMask = kMaskDisk;
   held_ = -1;

@@ -29,6 +29,8 @@ struct WorldDef {
   double motor_kp = 0.3;            // position gain of the joint motors (fraction per step)
   double motor_kd = 1.0;            // velocity gain
   double collision_margin = 0.0005; // [m] of the robot's hulls
+  double broadphase_padding = 0.001; // [m] added to every body's box for the broadphase
+  double broadphase_margin = 0.002;  // [m] and this more once the body has moved
 };
 
 struct DiskDef {
@@ -71,6 +73,9 @@ class World {
   Eigen::Isometry3d diskPose(std::size_t i) const;  // centre of the cylinder
   Eigen::Vector3d diskLinearVelocity(std::size_t i) const;
   Eigen::Vector3d diskAngularVelocity(std::size_t i) const;
+  // Bullet put disk i's island to sleep (at rest for 2 s with nothing awake near it): it then
+  // costs no collision or solver work until something comes close.
+  bool diskSleeping(std::size_t i) const;
 
   // Suction: a fixed constraint between the tool link and disk i at their current relative
   // pose; collisions between the two are switched off while held.

@@ -1,0 +1,73 @@
+// Physics execution speed and accuracy: real-time factor (simulated / wall time), simulated time
+// per action, executed-to-model travel ratio and goal errors, for both robots, on the scripted
+// swap4 scene and on a 20-object plan (generated n = 20, D = 0.3, seed 1, planned by TRLB).
+// Plain program: prints a table. Issue 4's goal: >= 50x real time for 20 objects, stationary.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "rearrange/common/rng.h"
+#include "rearrange/common/termination.h"
+#include "rearrange/sim/executor.h"
+#include "rearrange/tabletop/generator.h"
+#include "rearrange/tabletop/io.h"
+#include "rearrange/tabletop/planner.h"
+
+namespace tt = rearrange::tabletop;
+namespace sim = rearrange::sim;
+
+namespace {
+
+tt::Instance withRobot(const tt::Instance& inst, tt::RobotType type) {
+  tt::InstanceDef def = inst.definition();
+  def.robot.type = type;
+  return tt::Instance::create(def);
+}
+
+void row(const char* scene, const tt::Instance& inst, const tt::Plan& plan) {
+  const sim::SimReport r = sim::simulatePlan(inst, plan);
+  double longest = 0;
+  for (const auto& a : r.actions) longest = std::max(longest, a.sim_time_s);
+  const double travel = inst.robot().type == tt::RobotType::kMobile ? r.base_path : r.ee_path;
+  std::printf("%-8s %-10s %3zu %3s %8.2f %8.3f %7.1f %7.1f %8.2f %8.2f %7.3f %9.3f %9.3f %zu\n", scene,
+              r.robot.c_str(), r.actions.size(), r.success ? "yes" : "no", r.sim_time_s, r.wall_time_s,
+              r.sim_time_s / r.wall_time_s, r.steps > 0 ? r.wall_time_s / r.steps * 1e6 : 0.0,
+              r.actions.empty() ? 0.0 : r.sim_time_s / r.actions.size(), longest,
+              r.model_travel > 0 ? travel / r.model_travel : 0.0, r.max_goal_error_mm, r.median_goal_error_mm,
+              r.failures.size());
+}
+
+}  // namespace
+
+int main() {
+  const std::string scenes = REARRANGE_SCENES;
+  const tt::Instance swap = tt::readInstanceFile(scenes + "/swap4.json");
+  const tt::Plan swap_plan = tt::readPlanFile(scenes + "/swap4.plan.json");
+
+  tt::GeneratorDef def;
+  def.objects = 20;
+  def.density = 0.3;
+  rearrange::Rng rng(1);
+  const tt::Instance gen = tt::generateInstance(def, rng);
+  auto planner = tt::tabletopPlanners().create("trlb", {});
+  rearrange::Rng prng(1);
+  const tt::Plan gen_plan = planner->solve(gen, rearrange::Termination::timeLimit(10.0), prng);
+
+  std::printf("# sim_bench: Bullet double precision, 1/240 s steps, world scale 0.4; one episode per row\n");
+  std::printf("# rtf = simulated / wall time; travel ratio = executed (tool or base) / cost-model travel\n");
+  std::printf("# us/step = wall time per 1/240 s step; s/action, max_act = mean and longest simulated time of an\n"
+              "# action; hardware threads: %u (wall times grow when other work shares them)\n",
+              std::thread::hardware_concurrency());
+  std::printf("%-8s %-10s %3s %3s %8s %8s %7s %7s %8s %8s %7s %9s %9s %s\n", "scene", "robot", "n", "ok", "sim_s",
+              "wall_s", "rtf", "us/step", "s/action", "max_act", "travel", "max_mm", "median_mm", "failures");
+  for (tt::RobotType type : {tt::RobotType::kStationary, tt::RobotType::kMobile}) {
+    row("swap4", withRobot(swap, type), swap_plan);
+    if (gen_plan.status == tt::SolveStatus::kSolved)
+      row("gen20", withRobot(gen, type), gen_plan);
+    else
+      std::printf("gen20: no TRLB plan (%s)\n", tt::solveStatusName(gen_plan.status));
+  }
+  return 0;
+}

@@ -1,0 +1,115 @@
+// Regression of executed goal accuracy: seeded generated instances (both robots, n = 5-15,
+// D = 0.2-0.3) planned by TRLB and executed in Bullet must succeed with max goal error < 5 mm,
+// median < 2 mm and no disturbed object; a second run gives a byte-identical report.
+// 36 episodes, about 45 s on 2 cores in Release. Built with REARRANGE_SANITIZE it keeps two
+// small instances per robot (about 16 s; Bullet itself is not instrumented).
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rearrange/common/rng.h"
+#include "rearrange/common/termination.h"
+#include "rearrange/sim/executor.h"
+#include "rearrange/tabletop/generator.h"
+#include "rearrange/tabletop/planner.h"
+
+namespace rearrange::sim {
+namespace {
+
+namespace tt = rearrange::tabletop;
+
+struct Case {
+  tt::RobotType robot;
+  int objects;
+  double density;
+  std::uint64_t seed;
+};
+
+std::string caseName(const ::testing::TestParamInfo<Case>& info) {
+  const Case& c = info.param;
+  return std::string(tt::robotTypeName(c.robot)) + "_n" + std::to_string(c.objects) + "_D" +
+         std::to_string(static_cast<int>(c.density * 100 + 0.5)) + "_seed" + std::to_string(c.seed);
+}
+
+tt::Instance instanceOf(const Case& c) {
+  tt::GeneratorDef def;
+  def.objects = c.objects;
+  def.density = c.density;
+  def.robot = c.robot;
+  Rng rng(c.seed);
+  return tt::generateInstance(def, rng);
+}
+
+// TRLB is one-shot: the time limit only guards against a hang, the plan does not depend on it
+tt::Plan trlbPlan(const tt::Instance& inst, std::uint64_t seed) {
+  auto planner = tt::tabletopPlanners().create("trlb", {});
+  Rng rng(seed);
+  return planner->solve(inst, Termination::timeLimit(60.0), rng);
+}
+
+class ExecutedAccuracy : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ExecutedAccuracy, TrlbPlanExecutesWithinMillimetres) {
+  const tt::Instance inst = instanceOf(GetParam());
+  const tt::Plan plan = trlbPlan(inst, GetParam().seed);
+  ASSERT_EQ(plan.status, tt::SolveStatus::kSolved);
+  ASSERT_FALSE(plan.actions.empty());
+  const SimReport r = simulatePlan(inst, plan);
+  for (const Failure& f : r.failures)
+    ADD_FAILURE() << "action " << f.action << " " << f.kind << ": " << f.message;
+  EXPECT_TRUE(r.success);
+  EXPECT_LT(r.max_goal_error_mm, 5.0);
+  EXPECT_LT(r.median_goal_error_mm, 2.0);
+  ASSERT_EQ(r.objects.size(), inst.disks().size());
+  for (const ObjectResult& o : r.objects) {
+    EXPECT_FALSE(o.disturbed) << "object " << o.id;
+    EXPECT_TRUE(o.at_rest) << "object " << o.id;
+    EXPECT_TRUE(o.on_table) << "object " << o.id;
+  }
+  ASSERT_EQ(r.actions.size(), plan.actions.size());
+  for (const ActionResult& a : r.actions) EXPECT_TRUE(a.completed) << "action " << a.index;
+  RecordProperty("max_goal_error_mm", std::to_string(r.max_goal_error_mm));
+  RecordProperty("median_goal_error_mm", std::to_string(r.median_goal_error_mm));
+  RecordProperty("sim_time_s", std::to_string(r.sim_time_s));
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  for (tt::RobotType robot : {tt::RobotType::kStationary, tt::RobotType::kMobile}) {
+#ifdef REARRANGE_SANITIZE_BUILD
+    out.push_back({robot, 5, 0.2, 1});
+    out.push_back({robot, 10, 0.3, 2});
+#else
+    for (int n : {5, 10, 15})
+      for (double d : {0.2, 0.3})
+        for (std::uint64_t seed : {1, 2, 3}) out.push_back({robot, n, d, seed});
+#endif
+  }
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeded, ExecutedAccuracy, ::testing::ValuesIn(cases()), caseName);
+
+class Determinism : public ::testing::TestWithParam<tt::RobotType> {};
+
+TEST_P(Determinism, SecondRunGivesAByteIdenticalReport) {
+  const Case c{GetParam(), 10, 0.3, 7};
+  const tt::Instance inst = instanceOf(c);
+  const tt::Plan plan = trlbPlan(inst, c.seed);
+  ASSERT_EQ(plan.status, tt::SolveStatus::kSolved);
+  Json a = reportToJson(simulatePlan(inst, plan));
+  Json b = reportToJson(simulatePlan(inst, plan));
+  a.erase("wall_time_s");
+  b.erase("wall_time_s");
+  EXPECT_EQ(a.dump(), b.dump());
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, Determinism,
+                         ::testing::Values(tt::RobotType::kStationary, tt::RobotType::kMobile),
+                         [](const ::testing::TestParamInfo<tt::RobotType>& info) {
+                           return std::string(tt::robotTypeName(info.param));
+                         });
+
+}  // namespace
+}  // namespace rearrange::sim
