@@ -1,6 +1,7 @@
 add_executable(rearrange
   main.cpp
   args.cpp
+  plan_request.cpp
   tabletop_commands.cpp
   lattice_commands.cpp
   sim_commands.cpp

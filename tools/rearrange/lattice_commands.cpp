@@ -1,11 +1,10 @@
 // Lattice subcommands: generate, validate, plan, analyze.
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <iostream>
 
 #include "args.h"
 #include "commands.h"
+#include "plan_request.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/common/json_reader.h"
 #include "rearrange/lattice/cost.h"
@@ -30,8 +29,6 @@ constexpr const char* kLatticeUsage = R"(usage: rearrange lattice SUBCOMMAND [AR
 Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input or usage.
 )";
 
-std::atomic<bool> g_stop{false};
-extern "C" void onLatticeInterrupt(int) { g_stop.store(true); }
 
 int positiveInt(double x, const std::string& flag, const std::string& text) {
   if (!(x >= 1) || x != std::floor(x) || x > 2147483647.0)
@@ -104,41 +101,28 @@ int plan(const ArgList& argv) {
       "rearrange lattice plan --planner list\n"
       "  Exit 0 solved, 1 no plan within the limit, 2 bad input. Ctrl-C stops the planner and\n"
       "  keeps the best plan so far.";
-  Args a(argv, {"--planner", "--time-limit", "--iterations", "--seed", "--option", "-o"}, {}, {"--option"});
+  const Args a = parsePlanArgs(argv);
   if (a.help()) {
     std::cout << usage << "\n";
     return 0;
   }
   const auto& registry = lat::latticePlanners();
-  const std::string name = a.text("--planner", "");
-  if (name == "list") {
-    for (const auto& e : registry.entries()) {
-      std::cout << e.name << "  " << e.summary << "\n";
-      for (const auto& o : e.options)
-        std::cout << "    --option " << o.name << "=" << o.default_value << "  (" << optionTypeName(o.type)
-                  << ") " << o.help << "\n";
-    }
+  if (a.text("--planner", "") == "list") {
+    printPlannerList(registry);
     return 0;
   }
-  a.requirePositional(1, 1, usage);
-  if (name.empty()) throw InputError("--planner: is required (--planner list shows them)");
-  const double limit = a.number("--time-limit", 10.0);
-  if (!(limit > 0)) throw InputError("--time-limit: must be positive, got " + a.text("--time-limit", ""));
-  const std::int64_t iterations = a.integer("--iterations", -1);
-  if (a.has("--iterations") && iterations < 1)
-    throw InputError("--iterations: must be a positive integer, got " + a.text("--iterations", ""));
-  const std::uint64_t seed = a.seed("--seed", 1);
-  const std::string out_path = a.text("-o", "");
-  const lat::Instance inst = lat::readInstanceFile(a.positional()[0]);
-  auto planner = registry.create(name, a.all("--option"));
-
-  Termination term = Termination::timeLimit(limit).withStopFlag(&g_stop);
-  if (iterations > 0) term = term.withIterations(static_cast<std::uint64_t>(iterations));
-  std::signal(SIGINT, onLatticeInterrupt);
-  Rng rng(seed);
-  lat::Plan result = planner->solve(inst, term, rng);
-  std::signal(SIGINT, SIG_DFL);
-  result.stats.seed = seed;
+  const PlanRequest req = readPlanRequest(a, usage);
+  const lat::Instance inst = lat::readInstanceFile(req.instance_path);
+  auto planner = registry.create(req.planner, a.all("--option"));
+  Rng rng(req.seed);
+  lat::Plan result;
+  {
+    const InterruptGuard ctrl_c;
+    result = planner->solve(inst, req.termination, rng);
+  }
+  result.stats.seed = req.seed;
+  const std::string& name = req.planner;
+  const std::string& out_path = req.out_path;
   emit(lat::toText(lat::planToJson(result)), out_path);
   std::cerr << name << ": " << lat::solveStatusName(result.status) << ", " << result.operations.size()
             << " operations, distance " << result.cost.distance << ", cost " << result.cost.total

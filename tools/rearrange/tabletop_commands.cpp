@@ -1,12 +1,11 @@
 // Tabletop subcommands: generate, import-trlb, validate, plan.
 #include <algorithm>
-#include <atomic>
-#include <csignal>
 #include <iostream>
 #include <sstream>
 
 #include "args.h"
 #include "commands.h"
+#include "plan_request.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/common/json_reader.h"
 #include "rearrange/tabletop/cost.h"
@@ -22,8 +21,6 @@ namespace tt = rearrange::tabletop;
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-extern "C" void onInterrupt(int) { g_stop.store(true); }
 
 Json costJson(const tt::PlanCost& c) {
   return Json{{"travel", c.travel}, {"manipulation", c.manipulation}, {"total", c.total}};
@@ -181,42 +178,28 @@ int planCommand(const ArgList& argv) {
       "rearrange plan --planner list\n"
       "  Exit 0 solved, 1 no plan within the limit, 2 bad input. Ctrl-C stops the planner and\n"
       "  keeps the best plan so far.";
-  Args a(argv, {"--planner", "--time-limit", "--iterations", "--seed", "--option", "-o"}, {},
-         {"--option"});
+  const Args a = parsePlanArgs(argv);
   if (a.help()) {
     std::cout << usage << "\n";
     return 0;
   }
   const auto& registry = tt::tabletopPlanners();
-  const std::string name = a.text("--planner", "");
-  if (name == "list") {
-    for (const auto& e : registry.entries()) {
-      std::cout << e.name << "  " << e.summary << "\n";
-      for (const auto& o : e.options)
-        std::cout << "    --option " << o.name << "=" << o.default_value << "  (" << optionTypeName(o.type)
-                  << ") " << o.help << "\n";
-    }
+  if (a.text("--planner", "") == "list") {
+    printPlannerList(registry);
     return 0;
   }
-  a.requirePositional(1, 1, usage);
-  if (name.empty()) throw InputError("--planner: is required (--planner list shows them)");
-  const double limit = a.number("--time-limit", 10.0);
-  if (!(limit > 0)) throw InputError("--time-limit: must be positive, got " + a.text("--time-limit", ""));
-  const std::int64_t iterations = a.integer("--iterations", -1);
-  if (a.has("--iterations") && iterations < 1)
-    throw InputError("--iterations: must be a positive integer, got " + a.text("--iterations", ""));
-  const std::uint64_t seed = a.seed("--seed", 1);
-  const std::string out_path = a.text("-o", "");
-  const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
-  auto planner = registry.create(name, a.all("--option"));
-
-  Termination term = Termination::timeLimit(limit).withStopFlag(&g_stop);
-  if (iterations > 0) term = term.withIterations(static_cast<std::uint64_t>(iterations));
-  std::signal(SIGINT, onInterrupt);
-  Rng rng(seed);
-  tt::Plan plan = planner->solve(inst, term, rng);
-  std::signal(SIGINT, SIG_DFL);
-  plan.stats.seed = seed;
+  const PlanRequest req = readPlanRequest(a, usage);
+  const tt::Instance inst = tt::readInstanceFile(req.instance_path);
+  auto planner = registry.create(req.planner, a.all("--option"));
+  Rng rng(req.seed);
+  tt::Plan plan;
+  {
+    const InterruptGuard ctrl_c;
+    plan = planner->solve(inst, req.termination, rng);
+  }
+  plan.stats.seed = req.seed;
+  const std::string& name = req.planner;
+  const std::string& out_path = req.out_path;
   emit(tt::toText(tt::planToJson(plan)), out_path);
   std::cerr << name << ": " << tt::solveStatusName(plan.status) << ", " << plan.actions.size()
             << " actions, cost " << plan.cost.total << " (lower bound " << plan.stats.lower_bound << ") in "

@@ -89,24 +89,9 @@ class OrlaPlanner : public Planner {
   std::vector<Action> actions_;
 };
 
-std::uint32_t OrlaPlanner::newNode() {
-  if (!free_.empty()) {
-    const std::uint32_t id = free_.back();
-    free_.pop_back();
-    nodes_[id] = Node();
-    return id;
-  }
-  nodes_.emplace_back();
-  return static_cast<std::uint32_t>(nodes_.size() - 1);
-}
+std::uint32_t OrlaPlanner::newNode() { return acquireNode(nodes_, free_); }
 
-void OrlaPlanner::dropNode(std::uint32_t id) {
-  Node& nd = nodes_[id];
-  nd.dead = true;
-  auto it = index_.find(nd.key);
-  if (it != index_.end() && it->second == id) index_.erase(it);
-  free_.push_back(id);
-}
+void OrlaPlanner::dropNode(std::uint32_t id) { releaseNode(id, nodes_, free_, index_); }
 
 void OrlaPlanner::loadPath(std::uint32_t id) {
   path_.clear();

@@ -84,24 +84,9 @@ std::uint64_t StrapPlanner::poseCode(int k, const Vec2& p) const {
   return deriveSeed(deriveSeed(base + 2, qx), qy);
 }
 
-std::uint32_t StrapPlanner::newNode() {
-  if (!free_.empty()) {
-    const std::uint32_t id = free_.back();
-    free_.pop_back();
-    nodes_[id] = Node();
-    return id;
-  }
-  nodes_.emplace_back();
-  return static_cast<std::uint32_t>(nodes_.size() - 1);
-}
+std::uint32_t StrapPlanner::newNode() { return acquireNode(nodes_, free_); }
 
-void StrapPlanner::dropNode(std::uint32_t id) {
-  Node& nd = nodes_[id];
-  nd.dead = true;
-  auto it = index_.find(nd.key);
-  if (it != index_.end() && it->second == id) index_.erase(it);
-  free_.push_back(id);
-}
+void StrapPlanner::dropNode(std::uint32_t id) { releaseNode(id, nodes_, free_, index_); }
 
 void StrapPlanner::loadPath(std::uint32_t id) {
   moves_.clear();

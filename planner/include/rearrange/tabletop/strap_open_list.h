@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace rearrange::tabletop {
@@ -86,5 +87,29 @@ class OpenList {
 
   std::vector<OpenEntry> heap_;
 };
+
+// Search nodes live in a vector with recycled slots (ORLA*, STRAP): a dropped node is marked
+// dead, leaves the duplicate index if it is the entry there, and its slot is reused.
+template <typename Node>
+std::uint32_t acquireNode(std::vector<Node>& nodes, std::vector<std::uint32_t>& free_slots) {
+  if (!free_slots.empty()) {
+    const std::uint32_t id = free_slots.back();
+    free_slots.pop_back();
+    nodes[id] = Node();
+    return id;
+  }
+  nodes.emplace_back();
+  return static_cast<std::uint32_t>(nodes.size() - 1);
+}
+
+template <typename Node>
+void releaseNode(std::uint32_t id, std::vector<Node>& nodes, std::vector<std::uint32_t>& free_slots,
+                 std::unordered_map<std::uint64_t, std::uint32_t>& index) {
+  Node& nd = nodes[id];
+  nd.dead = true;
+  auto it = index.find(nd.key);
+  if (it != index.end() && it->second == id) index.erase(it);
+  free_slots.push_back(id);
+}
 
 }  // namespace rearrange::tabletop

@@ -1,0 +1,41 @@
+#include "plan_request.h"
+
+#include <atomic>
+#include <csignal>
+
+#include "rearrange/common/input_error.h"
+
+namespace rearrange::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void onInterrupt(int) { g_stop.store(true); }
+
+}  // namespace
+
+Args parsePlanArgs(const std::vector<std::string>& argv) {
+  return Args(argv, {"--planner", "--time-limit", "--iterations", "--seed", "--option", "-o"}, {}, {"--option"});
+}
+
+PlanRequest readPlanRequest(const Args& a, const std::string& usage) {
+  a.requirePositional(1, 1, usage);
+  PlanRequest r;
+  r.planner = a.text("--planner", "");
+  if (r.planner.empty()) throw InputError("--planner: is required (--planner list shows them)");
+  const double limit = a.number("--time-limit", 10.0);
+  if (!(limit > 0)) throw InputError("--time-limit: must be positive, got " + a.text("--time-limit", ""));
+  const std::int64_t iterations = a.integer("--iterations", -1);
+  if (a.has("--iterations") && iterations < 1)
+    throw InputError("--iterations: must be a positive integer, got " + a.text("--iterations", ""));
+  r.seed = a.seed("--seed", 1);
+  r.out_path = a.text("-o", "");
+  r.instance_path = a.positional()[0];
+  r.termination = Termination::timeLimit(limit).withStopFlag(&g_stop);
+  if (iterations > 0) r.termination = r.termination.withIterations(static_cast<std::uint64_t>(iterations));
+  return r;
+}
+
+InterruptGuard::InterruptGuard() { std::signal(SIGINT, onInterrupt); }
+InterruptGuard::~InterruptGuard() { std::signal(SIGINT, SIG_DFL); }
+
+}  // namespace rearrange::cli

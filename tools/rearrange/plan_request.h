@@ -1,0 +1,49 @@
+#pragma once
+// What both `plan` subcommands (tabletop and lattice) share: the planner list, and the checked
+// limits, seed and output of a planning request, with Ctrl-C wired to the planner's stop flag.
+#include <cstdint>
+#include <iostream>
+#include <string>
+
+#include "args.h"
+#include "rearrange/common/options.h"
+#include "rearrange/common/registry.h"
+#include "rearrange/common/termination.h"
+
+namespace rearrange::cli {
+
+// The flags a plan subcommand accepts.
+Args parsePlanArgs(const std::vector<std::string>& argv);
+
+template <typename PlannerT>
+void printPlannerList(const Registry<PlannerT>& registry) {
+  for (const auto& e : registry.entries()) {
+    std::cout << e.name << "  " << e.summary << "\n";
+    for (const auto& o : e.options)
+      std::cout << "    --option " << o.name << "=" << o.default_value << "  (" << optionTypeName(o.type) << ") "
+                << o.help << "\n";
+  }
+}
+
+struct PlanRequest {
+  std::string planner;
+  std::string instance_path;
+  std::string out_path;
+  std::uint64_t seed = 1;
+  Termination termination;  // time limit, optional iteration budget, Ctrl-C
+};
+
+// Checks --planner, --time-limit (default 10 s), --iterations, --seed and one INSTANCE; throws
+// InputError naming the flag.
+PlanRequest readPlanRequest(const Args& args, const std::string& usage);
+
+// While alive, Ctrl-C sets the stop flag of every request's termination instead of killing us.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+};
+
+}  // namespace rearrange::cli
