@@ -114,6 +114,23 @@ TEST(RenderTest, EvidenceImagesAreNotBlankAndAreDeterministic) {
   }
 }
 
+TEST(RenderTest, OrbitViewDefaultsKeepTheThreeQuarterViewAndMoveTheCamera) {
+  const tt::Table table{1.0, 1.0};
+  const Camera standard = TabletopRenderer::perspectiveCamera(table, 320, 240);
+  // from above the far right corner, so the robot at the y = 0 side faces the camera
+  EXPECT_NEAR(standard.eye.x(), 2.5, 0.01);
+  EXPECT_NEAR(standard.eye.y(), 2.9, 0.01);
+  EXPECT_NEAR(standard.eye.z(), 1.9, 0.01);
+  OrbitView side;
+  side.azimuth_deg = -90;
+  side.elevation_deg = 10;
+  const Camera moved = TabletopRenderer::perspectiveCamera(table, 320, 240, side);
+  EXPECT_NEAR(moved.eye.x(), 0.5, 1e-4);
+  EXPECT_LT(moved.eye.y(), -3.0);
+  TabletopFrame f = oneDisk({0.5, 0.5}, 0.1);
+  EXPECT_NE(sharedRenderer().perspective(f, 160, 120, 1).rgb, sharedRenderer().perspective(f, 160, 120, 1, side).rgb);
+}
+
 TEST(RenderTest, ObjectColoursAreDistinct) {
   std::set<std::uint32_t> seen;
   for (std::size_t i = 0; i < 64; ++i) {
@@ -155,6 +172,9 @@ TEST(RenderCliTest, DrawsInstancesAndPlanDiagrams) {
   r = testing::runCli("render " + scenes + "/default.json -o " + dir.file("q.png") + " --view perspective --width 200 --height 150 --plain");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(readPng(dir.file("q.png")).height, 150);
+  r = testing::runCli("render " + scenes + "/default.json -o " + dir.file("x.png") + " --view perspective --elevation 95");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--elevation"), std::string::npos) << r.err;
   r = testing::runCli("render " + scenes + "/default.json -o " + dir.file("x.png") + " --view sideways");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--view"), std::string::npos);

@@ -57,6 +57,25 @@ TEST_P(EvidenceTest, SimulateWritesDecodableEvidenceAndTheImageVerdictAgreesWith
   if (mp4) EXPECT_GT(std::filesystem::file_size(ev + "/animation.mp4"), 1000u);
 }
 
+TEST(EvidenceViewTest, TopViewFramesAndCameraFlagsAreHonouredAndCheckedBeforeSimulating) {
+  ScratchDir dir;
+  const std::string base = "simulate " + kScenes + "/swap4.json " + kScenes + "/swap4.plan.json -o " +
+                           dir.file("report.json") + " --render " + dir.file("evidence") + " --fps 1 --width 160";
+  CliResult r = runCli(base + " --view top");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const render::GifInfo gif = render::readGifInfo(dir.file("evidence") + "/animation.gif");
+  EXPECT_EQ(gif.width, 160);
+  EXPECT_NE(gif.height, 480);  // from the table's aspect, not the three-quarter height
+  for (const char* bad : {" --view sideways", " --azimuth 400", " --fov 0", " --distance -1"}) {
+    std::filesystem::remove_all(dir.file("evidence"));
+    std::filesystem::remove(dir.file("report.json"));
+    r = runCli(base + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find(std::string(bad).substr(1, std::string(bad).find(' ', 1) - 1)), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("report.json"))) << bad;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, EvidenceTest, ::testing::Values("stationary", "mobile"));
 
 TEST(EvidenceCliTest, BadRenderOptionsExitTwo) {

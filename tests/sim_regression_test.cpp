@@ -8,51 +8,23 @@
 
 #include <gtest/gtest.h>
 
-#include "rearrange/common/rng.h"
-#include "rearrange/common/termination.h"
 #include "rearrange/sim/executor.h"
-#include "rearrange/tabletop/generator.h"
-#include "rearrange/tabletop/planner.h"
+#include "support/regression_scenes.h"
 
 namespace rearrange::sim {
 namespace {
 
 namespace tt = rearrange::tabletop;
 
-struct Case {
-  tt::RobotType robot;
-  int objects;
-  double density;
-  std::uint64_t seed;
-};
+using Case = rearrange::regression::RegressionScene;
 
-std::string caseName(const ::testing::TestParamInfo<Case>& info) {
-  const Case& c = info.param;
-  return std::string(tt::robotTypeName(c.robot)) + "_n" + std::to_string(c.objects) + "_D" +
-         std::to_string(static_cast<int>(c.density * 100 + 0.5)) + "_seed" + std::to_string(c.seed);
-}
-
-tt::Instance instanceOf(const Case& c) {
-  tt::GeneratorDef def;
-  def.objects = c.objects;
-  def.density = c.density;
-  def.robot = c.robot;
-  Rng rng(c.seed);
-  return tt::generateInstance(def, rng);
-}
-
-// TRLB is one-shot: the time limit only guards against a hang, the plan does not depend on it
-tt::Plan trlbPlan(const tt::Instance& inst, std::uint64_t seed) {
-  auto planner = tt::tabletopPlanners().create("trlb", {});
-  Rng rng(seed);
-  return planner->solve(inst, Termination::timeLimit(60.0), rng);
-}
+std::string caseName(const ::testing::TestParamInfo<Case>& info) { return info.param.name(); }
 
 class ExecutedAccuracy : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ExecutedAccuracy, TrlbPlanExecutesWithinMillimetres) {
-  const tt::Instance inst = instanceOf(GetParam());
-  const tt::Plan plan = trlbPlan(inst, GetParam().seed);
+  const tt::Instance inst = GetParam().instance();
+  const tt::Plan plan = GetParam().trlbPlan(inst);
   ASSERT_EQ(plan.status, tt::SolveStatus::kSolved);
   ASSERT_FALSE(plan.actions.empty());
   const SimReport r = simulatePlan(inst, plan);
@@ -75,18 +47,16 @@ TEST_P(ExecutedAccuracy, TrlbPlanExecutesWithinMillimetres) {
 }
 
 std::vector<Case> cases() {
+#ifdef REARRANGE_SANITIZE_BUILD
   std::vector<Case> out;
   for (tt::RobotType robot : {tt::RobotType::kStationary, tt::RobotType::kMobile}) {
-#ifdef REARRANGE_SANITIZE_BUILD
     out.push_back({robot, 5, 0.2, 1});
     out.push_back({robot, 10, 0.3, 2});
-#else
-    for (int n : {5, 10, 15})
-      for (double d : {0.2, 0.3})
-        for (std::uint64_t seed : {1, 2, 3}) out.push_back({robot, n, d, seed});
-#endif
   }
   return out;
+#else
+  return rearrange::regression::regressionScenes();
+#endif
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeded, ExecutedAccuracy, ::testing::ValuesIn(cases()), caseName);
@@ -95,8 +65,8 @@ class Determinism : public ::testing::TestWithParam<tt::RobotType> {};
 
 TEST_P(Determinism, SecondRunGivesAByteIdenticalReport) {
   const Case c{GetParam(), 10, 0.3, 7};
-  const tt::Instance inst = instanceOf(c);
-  const tt::Plan plan = trlbPlan(inst, c.seed);
+  const tt::Instance inst = c.instance();
+  const tt::Plan plan = c.trlbPlan(inst);
   ASSERT_EQ(plan.status, tt::SolveStatus::kSolved);
   Json a = reportToJson(simulatePlan(inst, plan));
   Json b = reportToJson(simulatePlan(inst, plan));

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "args.h"
+#include "camera_options.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/render/annotate.h"
@@ -15,14 +16,17 @@ namespace rearrange::cli {
 namespace tt = rearrange::tabletop;
 
 int renderCommand(const ArgList& argv) {
-  const char* usage =
+  const std::string usage =
       "rearrange render INSTANCE [PLAN] -o FILE.png [--view top|perspective] [--width PX] [--height PX]\n"
       "  Draws the start arrangement with goal outlines in each object's colour; with PLAN, the plan\n"
       "  diagram: pick -> place arrows (moves to a buffer pale and thin, buffer poses dashed).\n"
       "  A title, a legend and object labels are added unless --plain (then the image has exactly\n"
       "  the size asked for). Defaults: --view top --width 800 (top: height from the table's\n"
-      "  aspect; perspective: 600).";
-  Args a(argv, {"-o", "--view", "--width", "--height"}, {"--plain"});
+      "  aspect; perspective: 600).\n" +
+      std::string(kCameraUsage);
+  std::vector<std::string> valued = {"-o", "--view", "--width", "--height"};
+  valued.insert(valued.end(), kCameraFlags.begin(), kCameraFlags.end());
+  Args a(argv, valued, {"--plain"});
   if (a.help()) {
     std::cout << usage << "\n";
     return 0;
@@ -34,6 +38,7 @@ int renderCommand(const ArgList& argv) {
   if (view != "top" && view != "perspective") throw InputError("--view: must be top or perspective, got '" + view + "'");
   const std::int64_t width = a.integer("--width", 800);
   const std::int64_t height = a.integer("--height", 600);
+  const render::OrbitView camera = orbitView(a);
   if (width < 16 || width > 8192) throw InputError("--width: must be between 16 and 8192");
   if (height < 16 || height > 8192) throw InputError("--height: must be between 16 and 8192");
 
@@ -69,7 +74,7 @@ int renderCommand(const ArgList& argv) {
   if (view == "top") {
     img = renderer.topDown(frame, static_cast<int>(width));
   } else {
-    img = renderer.perspective(frame, static_cast<int>(width), static_cast<int>(height));
+    img = renderer.perspective(frame, static_cast<int>(width), static_cast<int>(height), 2, camera);
   }
   if (plain) {
     render::writePng(out, img);

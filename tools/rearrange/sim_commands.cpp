@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "args.h"
+#include "camera_options.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/render/evidence.h"
@@ -16,10 +17,10 @@ namespace rearrange::cli {
 namespace tt = rearrange::tabletop;
 
 int simulateCommand(const ArgList& argv) {
-  const char* usage =
+  const std::string usage =
       "rearrange simulate INSTANCE PLAN [-o REPORT] [--tolerance MM] [--world-scale S]\n"
       "                   [--disk-height H] [--render DIR [--width PX] [--height PX] [--fps F]\n"
-      "                   [--id-resolution PX_PER_MM]]\n"
+      "                   [--id-resolution PX_PER_MM] [--view perspective|top] [camera flags]]\n"
       "  Executes PLAN with the instance's robot (stationary: KUKA KR5 arm at the middle of the\n"
       "  y = 0 side; mobile: the KR5 on a base driving around the table) in a fresh Bullet world\n"
       "  and writes a JSON report: success, max_goal_error_mm, objects, ee_path_m, base_path_m,\n"
@@ -30,10 +31,13 @@ int simulateCommand(const ArgList& argv) {
       "  animation.gif, and adds image_check to the report: every object located from an ID render\n"
       "  (unlit unique colours, orthographic, robot hidden), its goal error and its disagreement with\n"
       "  the physics position (flagged above 1 mm). Defaults: --width 640 --height 480 --fps 10\n"
-      "  --id-resolution 1 (pixel per instance millimetre).\n"
-      "  Exit 0 success, 1 execution failed, 2 bad input.";
-  Args a(argv, {"-o", "--tolerance", "--world-scale", "--disk-height", "--render", "--width", "--height", "--fps",
-                "--id-resolution"});
+      "  --id-resolution 1 (pixel per instance millimetre). --view top draws the start, place and\n"
+      "  animation frames from above (--width wide) instead of the three-quarter view.\n" +
+      std::string(kCameraUsage) + "  Exit 0 success, 1 execution failed, 2 bad input.";
+  std::vector<std::string> valued = {"-o",      "--tolerance", "--world-scale", "--disk-height",  "--render",
+                                     "--width", "--height",    "--fps",         "--id-resolution", "--view"};
+  valued.insert(valued.end(), kCameraFlags.begin(), kCameraFlags.end());
+  Args a(argv, valued);
   if (a.help()) {
     std::cout << usage << "\n";
     return 0;
@@ -62,6 +66,11 @@ int simulateCommand(const ArgList& argv) {
     if (!(def.id_px_per_mm >= 1 && def.id_px_per_mm <= 8))
       throw InputError("--id-resolution: must be in [1, 8] pixels per mm, got " + a.text("--id-resolution", ""));
     if (def.width < 16 || def.height < 16) throw InputError("--width/--height: must be between 16 and 8192");
+    const std::string view = a.text("--view", "perspective");
+    if (view != "top" && view != "perspective")
+      throw InputError("--view: must be perspective or top, got '" + view + "'");
+    def.top_frames = view == "top";
+    def.camera = orbitView(a);
     evidence = def;
   }
   std::unique_ptr<render::EvidenceRecorder> recorder;

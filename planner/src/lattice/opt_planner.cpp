@@ -35,7 +35,7 @@ class OptPlanner final : public Planner {
       return SolveStatus::kSolved;
     }
     ctx.countIteration();
-    const double bound = planDistance(inst, ctx.bestOperations());
+    const double bound = planDistance(inst, ctx.bestSteps());
     const OptSearchResult r = searchOptimalAtMinOperations(
         inst, bound, static_cast<std::size_t>(max_states_), stop);
     ctx.setCounter("expanded", static_cast<double>(r.expanded));

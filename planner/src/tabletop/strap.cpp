@@ -306,14 +306,14 @@ SolveStatus StrapPlanner::doSolve(SolveContext& ctx) {
   }
 
   // plan refinement (Algorithm 1), repeated while the cost improves
-  if (p_.refine && ctx.hasSolution() && !ctx.bestActions().empty()) {
+  if (p_.refine && ctx.hasSolution() && !ctx.bestSteps().empty()) {
     const Termination& t = ctx.termination();
     const Termination refine_stop =
         t.hasTimeLimit() ? t.withTimeLimit(std::max(t.timeLimitSeconds(), ctx.elapsedSeconds()) + p_.refine_time_s) : t;
     RefineParams rp;
     rp.buffer.samples = p_.refine_samples;
     rp.max_passes = p_.refine_passes;
-    std::vector<Action> plan = ctx.bestActions();
+    std::vector<Action> plan = ctx.bestSteps();
     const RefineStats rs = refinePlan(in, plan, rp, rng, refine_stop);
     ctx.offer(plan);
     ctx.setCounter("refine_passes", rs.passes);

@@ -84,14 +84,15 @@ void EvidenceRecorder::write(const std::string& name, const Image& image) {
   written_.push_back(path);
 }
 
-Image EvidenceRecorder::perspectiveView(const EvidenceSnapshot& s, const std::string& title) {
-  Image img = renderer_.perspective(frameOf(s, true, true), def_.width, def_.height, 1);
+Image EvidenceRecorder::frameView(const EvidenceSnapshot& s, const std::string& title) {
+  Image img = def_.top_frames ? renderer_.topDown(frameOf(s, true, true), def_.width, 0.04, 1)
+                              : renderer_.perspective(frameOf(s, true, true), def_.width, def_.height, 1, def_.camera);
   text_.draw(img, 8, 6, title, std::clamp(def_.height / 28, 10, 20), Rgb{30, 30, 30});
   return img;
 }
 
 void EvidenceRecorder::start(const EvidenceSnapshot& s) {
-  write("start.png", withLegend(text_, perspectiveView(s, "start"), "", legend()));
+  write("start.png", withLegend(text_, frameView(s, "start"), "", legend()));
   // goal outlines over the start, from above, each labelled with its object
   const TabletopFrame f = frameOf(s, true, false);
   Image top = renderer_.topDown(f, def_.top_width);
@@ -106,42 +107,25 @@ void EvidenceRecorder::start(const EvidenceSnapshot& s) {
 void EvidenceRecorder::frame(const EvidenceSnapshot& s) {
   if (s.time + 1e-9 < next_frame_time_) return;
   next_frame_time_ = s.time + 1.0 / def_.fps;
-  animation_.add(perspectiveView(s, "t = " + fixed(s.time, 1) + " s"));
+  animation_.add(frameView(s, "t = " + fixed(s.time, 1) + " s"));
 }
 
 void EvidenceRecorder::placed(int action, const EvidenceSnapshot& s) {
   char name[32];
   std::snprintf(name, sizeof name, "place_%03d.png", action);
-  write(name, perspectiveView(s, "after action " + std::to_string(action) + ", t = " + fixed(s.time, 1) + " s"));
+  write(name, frameView(s, "after action " + std::to_string(action) + ", t = " + fixed(s.time, 1) + " s"));
 }
 
 ImageCheck EvidenceRecorder::finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy,
                                     double tolerance_mm) {
-  ImageCheck check;
-  check.px_per_mm = def_.id_px_per_mm;
-  // pixels per world millimetre that give id_px_per_mm per instance millimetre
-  const TabletopFrame disks_only = frameOf(s, false, false);
-  const auto located = renderer_.locate(disks_only, instance_.size(), def_.id_px_per_mm / scale_);
-  check.success = true;
-  std::vector<std::string> extra(instance_.size());
-  for (std::size_t i = 0; i < instance_.size(); ++i) {
-    ObjectImageCheck o;
-    o.id = instance_.disk(i).id;
-    o.seen = located[i].seen;
-    if (o.seen) {
-      o.position = located[i].centre / scale_;
-      o.goal_error_mm = (o.position - instance_.disk(i).goal).norm() * 1000;
-      if (i < physics_xy.size()) o.disagreement_mm = (o.position - physics_xy[i]).norm() * 1000;
-    } else {
-      o.goal_error_mm = std::numeric_limits<double>::infinity();
-    }
-    check.success = check.success && o.seen && o.goal_error_mm <= tolerance_mm;
-    check.max_goal_error_mm = std::max(check.max_goal_error_mm, o.goal_error_mm);
-    check.max_disagreement_mm = std::max(check.max_disagreement_mm, o.disagreement_mm);
-    if (o.disagreement_mm > def_.flag_mm || !o.seen) check.flagged.push_back(o.id);
-    extra[i] = o.seen ? ": " + fixed(o.goal_error_mm, 2) + " mm" : ": not seen";
-    check.objects.push_back(o);
-  }
+  ImageCheckDef check_def;
+  check_def.px_per_mm = def_.id_px_per_mm;
+  check_def.tolerance_mm = tolerance_mm;
+  check_def.flag_mm = def_.flag_mm;
+  const ImageCheck check = checkFromPixels(renderer_, instance_, scale_, disk_height_, s.disks, physics_xy, check_def);
+  std::vector<std::string> extra;
+  for (const ObjectImageCheck& o : check.objects)
+    extra.push_back(o.seen ? ": " + fixed(o.goal_error_mm, 2) + " mm" : ": not seen");
   // final state from above with goal outlines and each object's error from pixels
   const TabletopFrame f = frameOf(s, true, false);
   Image top = renderer_.topDown(f, def_.top_width);

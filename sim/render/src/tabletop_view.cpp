@@ -160,21 +160,23 @@ Image TabletopRenderer::topDown(const TabletopFrame& frame, int width, double ma
   return renderer_.render(items(frame, true, overlayHeight(frame)), topDownCamera(frame.table, width, margin), o);
 }
 
-Camera TabletopRenderer::perspectiveCamera(const tabletop::Table& t, int width, int height) {
-  // from above the far right corner, so a robot at the near (y = 0) side faces the camera and
-  // never hides the table
-  const float W = static_cast<float>(t.width), H = static_cast<float>(t.height), s = std::max(W, H);
-  const Eigen::Vector3f target(W / 2, H * 0.3f, 0.35f * s);
-  const Eigen::Vector3f eye(W / 2 + 2.0f * s, H + 1.9f * s, 1.9f * s);
-  return Camera::perspective(eye, target, 40.0f, width, height);
+Camera TabletopRenderer::perspectiveCamera(const tabletop::Table& t, int width, int height, const OrbitView& view) {
+  const double s = std::max(t.width, t.height);
+  const double deg = std::acos(-1.0) / 180;
+  const double az = view.azimuth_deg * deg, el = view.elevation_deg * deg;
+  const Eigen::Vector3d target(t.width / 2, t.height * 0.3, 0.35 * s);
+  const Eigen::Vector3d eye =
+      target + view.distance * s * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  return Camera::perspective(eye.cast<float>(), target.cast<float>(), static_cast<float>(view.fov_y_deg), width, height);
 }
 
-Image TabletopRenderer::perspective(const TabletopFrame& frame, int width, int height, int supersample) {
+Image TabletopRenderer::perspective(const TabletopFrame& frame, int width, int height, int supersample,
+                                    const OrbitView& view) {
   RenderOptions o;
   o.supersample = supersample;
   o.background = Rgb{236, 240, 245};
   // seen from the side, outlines lie on the table rather than float above the disks
-  return renderer_.render(items(frame, true, 0.0005), perspectiveCamera(frame.table, width, height), o);
+  return renderer_.render(items(frame, true, 0.0005), perspectiveCamera(frame.table, width, height, view), o);
 }
 
 std::vector<LocatedObject> TabletopRenderer::locate(const TabletopFrame& frame, std::size_t objects, double px_per_mm,

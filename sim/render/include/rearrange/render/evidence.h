@@ -2,15 +2,13 @@
 // Rendered evidence of one executed episode, and the verdict read back from pixels.
 // The recorder is fed snapshots (poses only, so it knows nothing of the physics engine) and
 // writes into one directory:
-//   start.png      three-quarter view of the start with the robot
+//   start.png      three-quarter view (or top-down, EvidenceDef::top_frames) of the start
 //   goal.png       top-down view of the start with the goal outlines
-//   place_NNN.png  three-quarter view after action NNN released its object
+//   place_NNN.png  the same view after action NNN released its object
 //   final.png      top-down view of the final state, goal outlines, per-object goal error
-//   animation.gif  the whole rollout, three-quarter view (animation.mp4 too when ffmpeg is
+//   animation.gif  the whole rollout in the same view (animation.mp4 too when ffmpeg is
 //                  installed)
-// The image check renders the final disks as unlit unique colours from a true orthographic
-// camera (robot hidden), takes each object's pixel centroid as its position, and compares it with
-// the goal and with the physics engine's own position.
+// At the end it returns the image check of the final state (image_check.h).
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +17,7 @@
 
 #include "rearrange/render/annotate.h"
 #include "rearrange/render/image.h"
+#include "rearrange/render/image_check.h"
 #include "rearrange/render/robot_view.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/render/text.h"
@@ -43,23 +42,8 @@ struct EvidenceDef {
   double fps = 10;            // animation frames per simulated second
   double id_px_per_mm = 1.0;  // ID render: pixels per instance millimetre (>= 1)
   double flag_mm = 1.0;       // image vs physics disagreement that is flagged
-};
-
-struct ObjectImageCheck {
-  int id = 0;
-  bool seen = false;
-  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // from pixels, instance units
-  double goal_error_mm = 0;
-  double disagreement_mm = 0;  // image vs physics
-};
-
-struct ImageCheck {
-  bool success = false;  // every object seen and within tolerance of its goal
-  double max_goal_error_mm = 0;
-  double max_disagreement_mm = 0;
-  std::vector<int> flagged;  // ids whose disagreement exceeds flag_mm
-  double px_per_mm = 1;
-  std::vector<ObjectImageCheck> objects;
+  OrbitView camera;           // the three-quarter camera
+  bool top_frames = false;    // start, place and animation frames from above (width wide) instead
 };
 
 class EvidenceRecorder {
@@ -80,7 +64,7 @@ class EvidenceRecorder {
 
  private:
   TabletopFrame frameOf(const EvidenceSnapshot& s, bool with_goals, bool with_robot) const;
-  Image perspectiveView(const EvidenceSnapshot& s, const std::string& title);
+  Image frameView(const EvidenceSnapshot& s, const std::string& title);
   void write(const std::string& name, const Image& image);
   std::vector<LegendEntry> legend(const std::vector<std::string>& extra = {}) const;
 

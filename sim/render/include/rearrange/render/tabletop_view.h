@@ -61,6 +61,16 @@ struct LocatedObject {
   std::size_t pixels = 0;
 };
 
+// The three-quarter camera: it looks at a point above the table centre from azimuth (about z,
+// from the +x axis) and elevation (above the table plane), at `distance` times the table's larger
+// side. The defaults see a robot at the near (y = 0) side face on and never hide the table.
+struct OrbitView {
+  double azimuth_deg = 52.4;
+  double elevation_deg = 25.3;
+  double distance = 3.63;
+  double fov_y_deg = 40;
+};
+
 class TabletopRenderer {
  public:
   explicit TabletopRenderer(std::unique_ptr<GlContext> context = createOffscreenContext());
@@ -70,9 +80,10 @@ class TabletopRenderer {
   // Orthographic view of the table with a margin; the height follows from the aspect.
   Image topDown(const TabletopFrame& frame, int width, double margin = 0.04, int supersample = 2);
   static Camera topDownCamera(const tabletop::Table& table, int width, double margin);
-  // Three-quarter perspective view from the front-left corner, robot included.
-  Image perspective(const TabletopFrame& frame, int width, int height, int supersample = 2);
-  static Camera perspectiveCamera(const tabletop::Table& table, int width, int height);
+  // Three-quarter perspective view, robot included.
+  Image perspective(const TabletopFrame& frame, int width, int height, int supersample = 2,
+                    const OrbitView& view = {});
+  static Camera perspectiveCamera(const tabletop::Table& table, int width, int height, const OrbitView& view = {});
 
   // ID render of the disks only (robot hidden, unlit unique colours), exactly over the table at
   // px_per_mm pixels per millimetre, and every disk's pixel centroid in table coordinates.
