@@ -36,6 +36,9 @@ Tabletop rearrangement (disks on a table):
 Lattice rearrangement with pick-n-swaps and k buffers:
   lattice generate | validate | plan | analyze   (rearrange lattice --help)
 
+Experiments (scenes/experiments/*.json):
+  bench        SPEC [--size NAME] [-o LOG] [--shard I/N];  bench merge LOG... -o OUT
+
 Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input or usage.
 )";
 
@@ -62,6 +65,7 @@ int main(int argc, char** argv) {
     if (cmd == "render") return renderCommand(args);
     if (cmd == "simulate") return simulateCommand(args);
     if (cmd == "lattice") return latticeCommand(args);
+    if (cmd == "bench") return benchCommand(args);
     std::cerr << "rearrange: unknown command '" << cmd << "'\n" << kUsage;
     return 2;
   } catch (const rearrange::InputError& e) {

@@ -1,0 +1,18 @@
+# Experiments: `rearrange bench` specs, logs, shards, resume; every smoke spec.
+rearrange_add_test(bench_test bench_test.cpp)
+
+find_program(REARRANGE_BASH bash)
+if(REARRANGE_BASH)
+  # tools/plot on smoke logs of both families (skips without python3-matplotlib).
+  add_test(NAME BenchPlotSmoke
+           COMMAND ${REARRANGE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/bench_plot_test.sh
+                   $<TARGET_FILE:rearrange> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(BenchPlotSmoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  # The Slurm job array on a single-node cluster started for the test (label "slurm", ~15 s).
+  # It installs slurm-wlm and munge through apt when they are missing, and skips (exit 77)
+  # where it cannot install or start them; bounded by its timeout.
+  add_test(NAME SlurmJobArraySweep
+           COMMAND ${REARRANGE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/bench_slurm_test.sh
+                   $<TARGET_FILE:rearrange> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(SlurmJobArraySweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 420 LABELS slurm)
+endif()

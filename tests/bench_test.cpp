@@ -1,0 +1,296 @@
+// `rearrange bench`: strict specs, logs (header, typed rows, validator verdicts), seeds that
+// depend on what a run is rather than when it runs, resume after a torn write, and shards whose
+// merge equals the unsharded sweep. Lattice specs under iteration budgets keep it fast and
+// deterministic; the smoke size of every spec in scenes/experiments runs too.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <nlohmann/json.hpp>
+
+#include "support/cli_runner.h"
+
+namespace rearrange::testing {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+std::vector<Json> readLines(const std::string& path) {
+  std::vector<Json> out;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) out.push_back(Json::parse(line));
+  return out;
+}
+
+std::vector<Json> rowsOf(const std::string& path) {
+  std::vector<Json> lines = readLines(path);
+  if (!lines.empty()) lines.erase(lines.begin());
+  return lines;
+}
+
+// A row without what measures time or memory.
+Json untimed(Json row) {
+  for (const char* f :
+       {"time_to_first_s", "time_to_best_s", "planning_time_s", "trace_s", "peak_rss_mib"})
+    row.erase(f);
+  return row;
+}
+
+std::map<std::string, Json> untimedByKey(const std::vector<Json>& rows) {
+  std::map<std::string, Json> out;
+  for (const Json& r : rows) out[r["key"].get<std::string>()] = untimed(r);
+  return out;
+}
+
+// 1D lattices, three planners, two buffer counts, three instances: 36 runs in well under a second.
+Json latticeSpec() {
+  return Json::parse(R"({
+    "name": "test-lattice", "family": "lattice", "base_seed": 11,
+    "planners": [{"planner": "single"}, {"label": "DP", "planner": "dp"},
+                 {"label": "MCTS", "planner": "mcts", "options": {"max_iterations": 40}}],
+    "dimensions": [1], "n": [6, 9], "buffers": [2, 3], "costs": [[1, 1]],
+    "instances": 3, "time_limit_s": [20], "iterations": 40, "runs": 1,
+    "sizes": {"tiny": {"n": [6], "instances": 1}}
+  })");
+}
+
+std::string writeSpec(const ScratchDir& dir, const std::string& name, const Json& spec) {
+  return dir.write(name, spec.dump(2));
+}
+
+TEST(BenchSpec, StrictFieldsNameTheProblem) {
+  ScratchDir dir;
+  struct Case {
+    const char* field;
+    Json value;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {"familly", "lattice", "familly: unknown field"},
+      {"family", "lattices", "family: must be tabletop or lattice"},
+      {"n", Json::array(), "n: must not be empty"},
+      {"buffers", Json::array({0}), "buffers[0]: must be an integer in [1, 64]"},
+      {"costs", Json::array({Json::array({1})}), "costs[0]: must have 2 elements"},
+      {"time_limit_s", Json::array({-1}), "time_limit_s[0]: must be positive"},
+      {"planners", Json::parse(R"([{"planner": "dpp"}])"),
+       "planners[0].planner: unknown planner 'dpp'"},
+      {"planners", Json::parse(R"([{"planner": "dp", "options": {"memory_budget": 1}}])"),
+       "planners[0].options: "},
+      {"planners", Json::parse(R"([{"planner": "dp"}, {"planner": "dp"}])"),
+       "planners[1].label: must be unique"},
+      {"density", Json::array({0.2}), "density: unknown field"},
+  };
+  for (const Case& c : cases) {
+    Json spec = latticeSpec();
+    spec[c.field] = c.value;
+    const std::string path = writeSpec(dir, "bad.json", spec);
+    const CliResult r = runCli("bench " + path + " -o " + dir.file("log.jsonl"));
+    EXPECT_EQ(r.exit_code, 2) << c.field;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.field << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("log.jsonl"))) << c.field;
+  }
+  const std::string path = writeSpec(dir, "spec.json", latticeSpec());
+  const CliResult size = runCli("bench " + path + " --size huge");
+  EXPECT_EQ(size.exit_code, 2);
+  EXPECT_NE(size.err.find("--size: the spec has no size 'huge' (sizes: tiny)"), std::string::npos)
+      << size.err;
+  const CliResult shard = runCli("bench " + path + " --shard 4/3");
+  EXPECT_EQ(shard.exit_code, 2);
+  EXPECT_NE(shard.err.find("--shard: must be I/N"), std::string::npos) << shard.err;
+}
+
+TEST(BenchLog, HeaderAndTypedRowsEachCheckedByTheValidator) {
+  ScratchDir dir;
+  const std::string spec = writeSpec(dir, "spec.json", latticeSpec());
+  const CliResult r = runCli("bench " + spec + " -o " + dir.file("log.jsonl"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << "no progress when stderr is not a terminal: " << r.err;
+  const std::vector<Json> lines = readLines(dir.file("log.jsonl"));
+  ASSERT_EQ(lines.size(), 1u + 36u);
+  const Json& h = lines[0];
+  EXPECT_EQ(h["type"], "header");
+  EXPECT_EQ(h["format"], "rearrange-bench/1");
+  for (const char* f : {"version", "git_commit", "host", "cpu", "started"})
+    EXPECT_FALSE(h[f].get<std::string>().empty()) << f;
+  EXPECT_EQ(h["base_seed"], 11);
+  EXPECT_EQ(h["limits"]["iterations"], 40);
+  EXPECT_EQ(h["runs_total"], 36);
+  EXPECT_FALSE(h["spec"].contains("sizes"));
+  std::set<std::string> keys;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const Json& row = lines[i];
+    EXPECT_EQ(row["index"], i - 1);
+    EXPECT_TRUE(keys.insert(row["key"].get<std::string>()).second);
+    EXPECT_EQ(row["status"], "solved") << row["key"];
+    EXPECT_TRUE(row["valid"].get<bool>()) << row["verdict"];
+    EXPECT_EQ(row["verdict"], "valid");
+    EXPECT_TRUE(row["cost"].is_number());
+    EXPECT_TRUE(row["actions"].is_number_integer());
+    EXPECT_TRUE(row["distance"].is_number());
+    EXPECT_GE(row["cost"].get<double>() + 1e-9, row["lower_bound"].get<double>());
+    EXPECT_GT(row["peak_rss_mib"].get<double>(), 0);  // the child's own, from wait4
+    EXPECT_TRUE(row["time_to_first_s"].is_number());
+    EXPECT_TRUE(row["seed"].is_number_unsigned());
+  }
+  // the same instance for every planner and buffer count: single's plan ignores k
+  std::map<std::string, double> single;
+  for (std::size_t i = 1; i < lines.size(); ++i)
+    if (lines[i]["planner"] == "single") {
+      const std::string inst = lines[i]["n"].dump() + "/" + lines[i]["instance"].dump();
+      if (single.count(inst)) {
+        EXPECT_EQ(single[inst], lines[i]["distance"].get<double>());
+      }
+      single[inst] = lines[i]["distance"].get<double>();
+    }
+  EXPECT_EQ(single.size(), 6u);
+}
+
+TEST(BenchLog, SeedsDependOnTheRunNotOnItsPositionInTheSweep) {
+  ScratchDir dir;
+  Json full = latticeSpec();
+  Json part = latticeSpec();
+  part["n"] = Json::array({9});
+  part["planners"] = Json::array({full["planners"][2], full["planners"][0]});  // other order
+  ASSERT_EQ(runCli("bench " + writeSpec(dir, "full.json", full) + " -o " + dir.file("full.jsonl"))
+                .exit_code,
+            0);
+  ASSERT_EQ(runCli("bench " + writeSpec(dir, "part.json", part) + " -o " + dir.file("part.jsonl"))
+                .exit_code,
+            0);
+  const auto all = untimedByKey(rowsOf(dir.file("full.jsonl")));
+  const auto some = untimedByKey(rowsOf(dir.file("part.jsonl")));
+  ASSERT_EQ(some.size(), 12u);
+  for (auto [key, row] : some) {
+    ASSERT_TRUE(all.count(key)) << key;
+    Json expected = all.at(key);
+    expected.erase("index");
+    row.erase("index");
+    EXPECT_EQ(row, expected) << key;
+  }
+}
+
+TEST(BenchShards, MergedShardsEqualTheUnshardedSweep) {
+  ScratchDir dir;
+  const std::string spec = writeSpec(dir, "spec.json", latticeSpec());
+  ASSERT_EQ(runCli("bench " + spec + " -o " + dir.file("all.jsonl")).exit_code, 0);
+  std::string logs;
+  std::size_t rows = 0;
+  for (int i = 1; i <= 3; ++i) {
+    const std::string log = dir.file("shard" + std::to_string(i) + ".jsonl");
+    ASSERT_EQ(runCli("bench " + spec + " --shard " + std::to_string(i) + "/3 -o " + log).exit_code,
+              0);
+    rows += rowsOf(log).size();
+    logs += " " + log;
+  }
+  EXPECT_EQ(rows, 36u);  // a partition
+  // an incomplete merge says so
+  const CliResult partial =
+      runCli("bench merge " + dir.file("shard1.jsonl") + " -o " + dir.file("part.jsonl"));
+  EXPECT_EQ(partial.exit_code, 1);
+  EXPECT_NE(partial.err.find("24 of 36 runs are in no log"), std::string::npos) << partial.err;
+  const CliResult merge = runCli("bench merge" + logs + " -o " + dir.file("merged.jsonl"));
+  ASSERT_EQ(merge.exit_code, 0) << merge.err;
+  const std::vector<Json> merged = rowsOf(dir.file("merged.jsonl")),
+                          all = rowsOf(dir.file("all.jsonl"));
+  ASSERT_EQ(merged.size(), all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(untimed(merged[i]), untimed(all[i])) << i;
+  // logs of another sweep do not merge
+  Json other = latticeSpec();
+  other["base_seed"] = 12;
+  ASSERT_EQ(runCli("bench " + writeSpec(dir, "other.json", other) + " --size tiny -o " +
+                   dir.file("o.jsonl"))
+                .exit_code,
+            0);
+  const CliResult mixed = runCli("bench merge " + dir.file("shard1.jsonl") + " " +
+                                 dir.file("o.jsonl") + " -o " + dir.file("mixed.jsonl"));
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.err.find("differs"), std::string::npos) << mixed.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("mixed.jsonl")));
+}
+
+TEST(BenchResume, ATornLogResumesToTheFullSweep) {
+  ScratchDir dir;
+  const std::string spec = writeSpec(dir, "spec.json", latticeSpec());
+  ASSERT_EQ(runCli("bench " + spec + " -o " + dir.file("all.jsonl")).exit_code, 0);
+  // keep the header and 10 rows, then half of the 11th: a write cut by a kill
+  std::ifstream in(dir.file("all.jsonl"));
+  std::string text, line;
+  for (int i = 0; i < 11 && std::getline(in, line); ++i) text += line + "\n";
+  std::getline(in, line);
+  text += line.substr(0, line.size() / 2);
+  dir.write("resumed.jsonl", text);
+  const CliResult r = runCli("bench " + spec + " -o " + dir.file("resumed.jsonl"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("dropped a torn last line"), std::string::npos) << r.err;
+  const std::vector<Json> resumed = rowsOf(dir.file("resumed.jsonl")),
+                          all = rowsOf(dir.file("all.jsonl"));
+  ASSERT_EQ(resumed.size(), all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(untimed(resumed[i]), untimed(all[i])) << i;
+  // the first ten rows were kept, not rerun
+  EXPECT_EQ(resumed[3]["planning_time_s"], all[3]["planning_time_s"]);
+  // a finished log resumes to itself; a log of another sweep is refused
+  ASSERT_EQ(runCli("bench " + spec + " -o " + dir.file("resumed.jsonl")).exit_code, 0);
+  EXPECT_EQ(rowsOf(dir.file("resumed.jsonl")).size(), all.size());
+  const CliResult other = runCli("bench " + spec + " --size tiny -o " + dir.file("resumed.jsonl"));
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("is a log of another sweep"), std::string::npos) << other.err;
+}
+
+// Public-suite pairs (a, a+1): the row's plan is what `rearrange plan` makes of the imported pair
+// with the row's seed.
+TEST(BenchSpec, PublicSuitePairsAreTheImportedInstances) {
+  const std::string suite = std::string(REARRANGE_SHARED_DATA) + "/trlb-disks";
+  if (!std::filesystem::exists(suite + "/D=0.2/n=10"))
+    GTEST_SKIP() << "no public suite at " << suite;
+  ScratchDir dir;
+  Json spec =
+      Json::parse(R"({"name": "suite", "family": "tabletop", "planners": [{"planner": "trlb"}],
+    "robots": ["mobile"], "n": [10], "density": [0.2], "time_limit_s": [10]})");
+  spec["instances"] = {{"suite", suite}, {"pairs", 2}};
+  const std::string log = dir.file("log.jsonl");
+  ASSERT_EQ(runCli("bench " + writeSpec(dir, "spec.json", spec) + " -o " + log).exit_code, 0);
+  const std::vector<Json> rows = rowsOf(log);
+  ASSERT_EQ(rows.size(), 2u);
+  const Json& second = rows[1];  // pair (1, 2)
+  const std::string pair =
+      suite + "/D=0.2/n=10/1_10_0.2.json " + suite + "/D=0.2/n=10/2_10_0.2.json";
+  ASSERT_EQ(runCli("import-trlb " + pair + " --robot mobile -o " + dir.file("inst.json")).exit_code,
+            0);
+  ASSERT_EQ(runCli("plan " + dir.file("inst.json") + " --planner trlb --time-limit 10 --seed " +
+                   second["seed"].dump() + " -o " + dir.file("plan.json"))
+                .exit_code,
+            0);
+  const Json plan = Json::parse(readText(dir.file("plan.json")));
+  EXPECT_TRUE(second["valid"].get<bool>());
+  EXPECT_NEAR(second["cost"].get<double>(), plan["cost"]["total"].get<double>(), 1e-9);
+  EXPECT_EQ(second["actions"], plan["actions"].size());
+}
+
+// Every experiment spec at its smoke size: runs in seconds, and every plan passes the validator.
+TEST(BenchSmoke, EverySpecInScenesExperimentsRunsAtItsSmokeSize) {
+  ScratchDir dir;
+  std::size_t specs = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(REARRANGE_SCENES) + "/experiments")) {
+    if (e.path().extension() != ".json") continue;
+    ++specs;
+    const std::string log = dir.file(e.path().stem().string() + ".jsonl");
+    const CliResult r = runCli("bench " + e.path().string() + " --size smoke -o " + log);
+    EXPECT_EQ(r.exit_code, 0) << e.path() << ": " << r.err;
+    const std::vector<Json> rows = rowsOf(log);
+    EXPECT_FALSE(rows.empty()) << e.path();
+    for (const Json& row : rows) {
+      EXPECT_NE(row["status"], "crashed") << row["key"];
+      if (row["status"] == "solved") {
+        EXPECT_TRUE(row["valid"].get<bool>()) << row["key"] << ": " << row["verdict"];
+      }
+    }
+  }
+  EXPECT_GE(specs, 8u);  // at least STRAP paper Figs. 5-8, lattice paper Figs. 6-9
+}
+
+}  // namespace
+}  // namespace rearrange::testing

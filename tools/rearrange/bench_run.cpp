@@ -1,0 +1,262 @@
+#include "bench_run.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "rearrange/lattice/generator.h"
+#include "rearrange/lattice/planner.h"
+#include "rearrange/lattice/validator.h"
+#include "rearrange/tabletop/cost.h"
+#include "rearrange/tabletop/generator.h"
+#include "rearrange/tabletop/planner.h"
+#include "rearrange/tabletop/trlb_import.h"
+#include "rearrange/tabletop/validator.h"
+
+namespace rearrange::cli::bench {
+namespace {
+
+namespace tt = rearrange::tabletop;
+namespace lat = rearrange::lattice;
+
+// A run gets this long past its time limit (twice the limit, plus a grace) before it is killed.
+constexpr double kGraceSeconds = 30;
+
+Json rowHead(const Spec& spec, const RunDef& r) {
+  Json row{{"type", "run"},
+           {"index", r.index},
+           {"key", r.key},
+           {"planner", r.planner->label},
+           {"planner_name", r.planner->planner},
+           {"options", r.planner->options_json},
+           {"n", r.n}};
+  if (spec.family == Family::kTabletop) {
+    row["robot"] = r.robot;
+    row["density"] = r.density;
+  } else {
+    row["dimension"] = r.dimension;
+    row["buffers"] = r.buffers;
+    row["pick_swap_cost"] = r.pick_swap_cost;
+    row["travel_cost"] = r.travel_cost;
+  }
+  row["instance"] = r.instance;
+  row["instance_seed"] = r.instance_seed;
+  row["time_limit_s"] = r.time_limit_s;
+  row["iterations"] = spec.iterations ? Json(*spec.iterations) : Json(nullptr);
+  row["run"] = r.run;
+  row["seed"] = r.seed;
+  return row;
+}
+
+// The outcome fields every family shares.
+void addOutcome(Json& row, SolveStatus status, const PlanStats& stats, std::size_t actions,
+                double cost, bool valid, const std::string& verdict) {
+  const bool solved = status == SolveStatus::kSolved;
+  row["status"] = solveStatusName(status);
+  row["cost"] = solved ? Json(cost) : Json(nullptr);
+  row["actions"] = solved ? Json(actions) : Json(nullptr);
+  row["time_to_first_s"] = stats.time_to_first_s >= 0 ? Json(stats.time_to_first_s) : Json(nullptr);
+  row["time_to_best_s"] = stats.time_to_best_s >= 0 ? Json(stats.time_to_best_s) : Json(nullptr);
+  row["planning_time_s"] = stats.planning_time_s;
+  row["iterations_done"] = stats.iterations;
+  row["lower_bound"] = stats.lower_bound;
+  row["valid"] = valid;
+  row["verdict"] = verdict;
+  row["message"] = stats.message;
+  Json seconds = Json::array(), iterations = Json::array(), costs = Json::array();
+  for (const TracePoint& p : stats.trace) {
+    seconds.push_back(p.seconds);
+    iterations.push_back(p.iteration);
+    costs.push_back(p.cost);
+  }
+  row["trace_s"] = seconds;
+  row["trace_iteration"] = iterations;
+  row["trace_cost"] = costs;
+  row["counters"] = Json(stats.counters);
+  row["peak_rss_mib"] = nullptr;
+}
+
+// The validator's verdict on a solved plan: valid and costing what the planner says.
+std::string verdictOf(bool solved, bool valid, const std::string& reason, double planner_cost,
+                      double checked) {
+  if (!solved) return "no plan";
+  if (!valid) return reason;
+  if (std::abs(planner_cost - checked) > 1e-6 * std::max(1.0, std::abs(checked)))
+    return "cost mismatch: planner " + Json(planner_cost).dump() + ", validator " +
+           Json(checked).dump();
+  return "valid";
+}
+
+Termination terminationOf(const Spec& spec, const RunDef& r) {
+  Termination t = Termination::timeLimit(r.time_limit_s);
+  return spec.iterations ? t.withIterations(*spec.iterations) : t;
+}
+
+tt::Instance tabletopInstance(const Spec& spec, const RunDef& r) {
+  const tt::RobotType robot = tt::parseRobotType(r.robot, "robots");
+  if (!spec.instances.suite_dir.empty()) {
+    const std::string d = Json(r.density).dump(), n = std::to_string(r.n);
+    const std::string dir = spec.instances.suite_dir + "/D=" + d + "/n=" + n + "/";
+    auto file = [&](int id) { return dir + std::to_string(id) + "_" + n + "_" + d + ".json"; };
+    tt::TrlbImportDef def;
+    def.robot = robot;
+    return tt::importTrlbPair(file(r.instance), file(r.instance + 1), def);
+  }
+  tt::GeneratorDef def;
+  def.objects = r.n;
+  def.density = r.density;
+  def.robot = robot;
+  def.name = r.key;
+  Rng rng(r.instance_seed);
+  return tt::generateInstance(def, rng);
+}
+
+// A fresh planner of the run solves `inst` under the run's limits and seed; the validator
+// (found by argument-dependent lookup in the family's namespace) re-checks the plan.
+template <typename Registry, typename InstanceT, typename Steps>
+auto solveChecked(const Registry& registry, const InstanceT& inst, const Spec& spec,
+                  const RunDef& r, Json& row, Steps steps) {
+  auto planner = registry.create(r.planner->planner, r.planner->options);
+  Rng rng(r.seed);
+  const auto plan = planner->solve(inst, terminationOf(spec, r), rng);
+  const bool solved = plan.status == SolveStatus::kSolved;
+  const auto v = validatePlan(inst, steps(plan));
+  const std::string verdict = verdictOf(solved, v.valid, v.reason, plan.cost.total, v.cost.total);
+  addOutcome(row, plan.status, plan.stats, steps(plan).size(), plan.cost.total,
+             solved && verdict == "valid", verdict);
+  return plan;
+}
+
+Json runTabletop(const Spec& spec, const RunDef& r, Json row) {
+  const tt::Instance inst = tabletopInstance(spec, r);
+  const tt::Plan plan = solveChecked(
+      tt::tabletopPlanners(), inst, spec, r, row,
+      [](const tt::Plan& p) -> const auto& { return p.actions; });
+  row["travel"] = row["cost"].is_null() ? Json(nullptr) : Json(plan.cost.travel);
+  return row;
+}
+
+Json runLattice(const Spec& spec, const RunDef& r, Json row) {
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(r.n))));
+  lat::GeneratorDef def{r.dimension == 1 ? 1 : side, r.dimension == 1 ? r.n : side, r.buffers,
+                        r.pick_swap_cost, r.travel_cost};
+  Rng instance_rng(r.instance_seed);
+  const lat::Instance inst = lat::generateInstance(def, instance_rng);
+  const lat::Plan plan = solveChecked(
+      lat::latticePlanners(), inst, spec, r, row,
+      [](const lat::Plan& p) -> const auto& { return p.operations; });
+  row["cells"] = inst.cells();
+  row["distance"] = row["cost"].is_null() ? Json(nullptr) : Json(plan.cost.distance);
+  return row;
+}
+
+// A row for a run that ended without one of its own.
+Json failedRow(const Spec& spec, const RunDef& r, const std::string& status,
+               const std::string& message) {
+  Json row = rowHead(spec, r);
+  row["status"] = status;
+  for (const char* f : {"cost", "actions", "time_to_first_s", "time_to_best_s"}) row[f] = nullptr;
+  row["valid"] = false;
+  row["verdict"] = "no plan";
+  row["message"] = message;
+  row["peak_rss_mib"] = nullptr;
+  return row;
+}
+
+bool writeAll(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    done += static_cast<std::size_t>(w);
+  }
+  return true;
+}
+
+}  // namespace
+
+const std::vector<std::string>& timingFields() {
+  static const std::vector<std::string> fields = {"time_to_first_s", "time_to_best_s",
+                                                  "planning_time_s", "trace_s", "peak_rss_mib"};
+  return fields;
+}
+
+Json runInProcess(const Spec& spec, const RunDef& r) {
+  try {
+    Json row = rowHead(spec, r);
+    return spec.family == Family::kTabletop ? runTabletop(spec, r, std::move(row))
+                                            : runLattice(spec, r, std::move(row));
+  } catch (const std::exception& e) {
+    return failedRow(spec, r, "error", e.what());
+  }
+}
+
+Json runIsolated(const Spec& spec, const RunDef& r) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::close(fds[0]);
+    const bool ok = writeAll(fds[1], runInProcess(spec, r).dump());
+    ::_exit(ok ? 0 : 1);
+  }
+  ::close(fds[1]);
+  // read the child's row, killing it when it overruns
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double>(2 * r.time_limit_s + kGraceSeconds);
+  std::string text;
+  bool killed = false;
+  char buf[65536];
+  for (;;) {
+    const double left =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      ::kill(pid, SIGKILL);
+      killed = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = ::poll(&p, 1, static_cast<int>(std::min(left * 1000, 1000.0)) + 1);
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) continue;
+    const ssize_t got = ::read(fds[0], buf, sizeof buf);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;
+    text.append(buf, static_cast<std::size_t>(got));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  rusage usage{};
+  while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
+  }
+  const double peak_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB on Linux
+  Json row;
+  if (killed) {
+    row = failedRow(spec, r, "killed", "no result within twice the time limit plus 30 s");
+  } else if (WIFSIGNALED(status) || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
+             text.empty()) {
+    row = failedRow(spec, r, "crashed",
+                    WIFSIGNALED(status) ? std::string("signal ") + strsignal(WTERMSIG(status))
+                                        : "exit without a row");
+  } else {
+    row = Json::parse(text, nullptr, false);
+    if (row.is_discarded()) row = failedRow(spec, r, "crashed", "the run's row did not parse");
+  }
+  row["peak_rss_mib"] = peak_mib;
+  return row;
+}
+
+}  // namespace rearrange::cli::bench

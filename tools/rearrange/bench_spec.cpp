@@ -1,0 +1,286 @@
+#include "bench_spec.h"
+
+#include <cstdio>
+#include <set>
+
+#include "rearrange/common/rng.h"
+#include "rearrange/lattice/planner.h"
+#include "rearrange/tabletop/planner.h"
+
+namespace rearrange::cli::bench {
+namespace {
+
+// The fields a size may replace (everything but name, family, planners and base_seed, so a
+// size is the same experiment, smaller).
+const std::set<std::string> kSizedFields = {"robots",     "n",     "density",   "dimensions",
+                                            "buffers",    "costs", "instances", "time_limit_s",
+                                            "iterations", "runs"};
+
+// FNV-1a: a stable 64-bit stream id for a text key.
+std::uint64_t textHash(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+
+std::string number(double x) { return Json(x).dump(); }
+
+std::string padded(int value, int width) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%0*d", width, value);
+  return buf;
+}
+
+// A non-empty array at `key`, each element read by `read`.
+template <typename T, typename Read>
+std::vector<T> readList(JsonObjectReader& r, const char* key, Read read) {
+  const Json& arr = requireArray(r.required(key), r.fieldPath(key));
+  if (arr.empty()) throwField(r.fieldPath(key), "must not be empty");
+  std::vector<T> out;
+  for (std::size_t i = 0; i < arr.size(); ++i) out.push_back(read(arr[i], r.elementPath(key, i)));
+  return out;
+}
+
+int positiveInt(const Json& v, const std::string& path, std::int64_t max = 1 << 20) {
+  const std::int64_t x = readInteger(v, path);
+  if (x < 1 || x > max)
+    throwFieldValue(path, "must be an integer in [1, " + std::to_string(max) + "]", v);
+  return static_cast<int>(x);
+}
+
+double positiveNumber(const Json& v, const std::string& path) {
+  const double x = readFiniteNumber(v, path);
+  if (!(x > 0)) throwFieldValue(path, "must be positive", v);
+  return x;
+}
+
+std::string optionText(const Json& v, const std::string& path) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean() || v.is_number()) return v.dump();
+  throwFieldValue(path, "must be a string, number or boolean", v);
+}
+
+template <typename PlannerT>
+void checkPlanner(const Registry<PlannerT>& registry, const PlannerSpec& p,
+                  const std::string& path) {
+  if (!registry.find(p.planner)) {
+    std::string known;
+    for (const auto& name : registry.names()) known += (known.empty() ? "" : ", ") + name;
+    throwField(path + ".planner", "unknown planner '" + p.planner + "' (known: " + known + ")");
+  }
+  try {
+    registry.create(p.planner, p.options);
+  } catch (const InputError& e) {
+    throwField(path + ".options", e.what());
+  }
+}
+
+PlannerSpec readPlanner(const Json& v, const std::string& path, Family family) {
+  JsonObjectReader r(v, path);
+  PlannerSpec p;
+  p.planner = readString(r.required("planner"), r.fieldPath("planner"));
+  const Json* label = r.optional("label");
+  p.label = label ? readString(*label, r.fieldPath("label")) : p.planner;
+  if (p.label.empty() || p.label.find('/') != std::string::npos)
+    throwFieldValue(r.fieldPath("label"), "must be non-empty and without '/'", p.label);
+  if (const Json* opts = r.optional("options")) {
+    if (!opts->is_object()) throwFieldValue(r.fieldPath("options"), "must be an object", *opts);
+    p.options_json = *opts;
+    for (auto it = opts->begin(); it != opts->end(); ++it)
+      p.options.push_back(it.key() + "=" +
+                          optionText(it.value(), r.fieldPath("options") + "." + it.key()));
+  }
+  r.finish();
+  if (family == Family::kTabletop)
+    checkPlanner(tabletop::tabletopPlanners(), p, path);
+  else
+    checkPlanner(lattice::latticePlanners(), p, path);
+  return p;
+}
+
+InstanceSource readInstances(const Json& v, const std::string& path, const std::string& base_dir) {
+  InstanceSource s;
+  if (v.is_number()) {
+    s.count = positiveInt(v, path);
+    return s;
+  }
+  if (!v.is_object()) throwFieldValue(path, "must be a count or {\"suite\": DIR, \"pairs\": K}", v);
+  JsonObjectReader r(v, path);
+  const std::string dir = readString(r.required("suite"), r.fieldPath("suite"));
+  if (dir.empty()) throwField(r.fieldPath("suite"), "must not be empty");
+  s.suite_dir = dir.front() == '/' || base_dir.empty() ? dir : base_dir + "/" + dir;
+  s.count = positiveInt(r.required("pairs"), r.fieldPath("pairs"), 19);
+  r.finish();
+  return s;
+}
+
+}  // namespace
+
+Spec specFromJson(const Json& resolved, const std::string& base_dir) {
+  JsonObjectReader r(resolved, "");
+  Spec s;
+  s.resolved = resolved;
+  s.name = readString(r.required("name"), "name");
+  r.optional("description");
+  const std::string family = readString(r.required("family"), "family");
+  if (family == "tabletop")
+    s.family = Family::kTabletop;
+  else if (family == "lattice")
+    s.family = Family::kLattice;
+  else
+    throwFieldValue("family", "must be tabletop or lattice", family);
+  if (const Json* seed = r.optional("base_seed")) {
+    if (!seed->is_number_unsigned())
+      throwFieldValue("base_seed", "must be a non-negative integer", *seed);
+    s.base_seed = seed->get<std::uint64_t>();
+  }
+  s.planners = readList<PlannerSpec>(r, "planners", [&](const Json& v, const std::string& p) {
+    return readPlanner(v, p, s.family);
+  });
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < s.planners.size(); ++i)
+    if (!labels.insert(s.planners[i].label).second)
+      throwFieldValue("planners[" + std::to_string(i) + "].label", "must be unique",
+                      s.planners[i].label);
+  s.n = readList<int>(
+      r, "n", [](const Json& v, const std::string& p) { return positiveInt(v, p, 100000); });
+  s.instances = readInstances(r.required("instances"), "instances", base_dir);
+  s.time_limits_s = readList<double>(r, "time_limit_s", positiveNumber);
+  if (const Json* it = r.optional("iterations"))
+    s.iterations =
+        static_cast<std::uint64_t>(positiveInt(*it, "iterations", std::int64_t{1} << 40));
+  if (const Json* runs = r.optional("runs")) s.runs = positiveInt(*runs, "runs", 1000);
+  if (s.family == Family::kTabletop) {
+    s.robots = readList<std::string>(r, "robots", [](const Json& v, const std::string& p) {
+      const std::string robot = readString(v, p);
+      if (robot != "stationary" && robot != "mobile")
+        throwFieldValue(p, "must be stationary or mobile", v);
+      return robot;
+    });
+    s.densities = readList<double>(r, "density", [](const Json& v, const std::string& p) {
+      const double d = readFiniteNumber(v, p);
+      if (!(d > 0 && d <= 0.7)) throwFieldValue(p, "must be in (0, 0.7]", v);
+      return d;
+    });
+  } else {
+    if (!s.instances.suite_dir.empty())
+      throwField("instances", "the public suite is tabletop only");
+    s.dimensions = readList<int>(
+        r, "dimensions", [](const Json& v, const std::string& p) { return positiveInt(v, p, 2); });
+    s.buffers = readList<int>(
+        r, "buffers", [](const Json& v, const std::string& p) { return positiveInt(v, p, 64); });
+    s.costs =
+        readList<std::pair<double, double>>(r, "costs", [](const Json& v, const std::string& p) {
+          requireArray(v, p, 2);
+          const double cp = readFiniteNumber(v[0], p + "[0]"),
+                       ct = readFiniteNumber(v[1], p + "[1]");
+          if (cp < 0 || ct < 0) throwFieldValue(p, "must be [c_p, c_t], both >= 0", v);
+          return std::make_pair(cp, ct);
+        });
+  }
+  r.finish();
+  return s;
+}
+
+Spec readSpec(const std::string& path, const std::string& size) {
+  Json j = readJsonFile(path);
+  if (!j.is_object()) throwFieldValue(path, "must be a JSON object", j);
+  if (j.contains("sizes")) {
+    const Json sizes = j["sizes"];
+    j.erase("sizes");
+    if (!sizes.is_object()) throwFieldValue("sizes", "must be an object of named sizes", sizes);
+    for (auto it = sizes.begin(); it != sizes.end(); ++it) {
+      if (!it.value().is_object())
+        throwFieldValue("sizes." + it.key(), "must be an object", it.value());
+      for (auto f = it.value().begin(); f != it.value().end(); ++f)
+        if (!kSizedFields.count(f.key()))
+          throwField("sizes." + it.key() + "." + f.key(), "not a field a size may set");
+    }
+    if (!size.empty()) {
+      if (!sizes.contains(size)) {
+        std::string known;
+        for (auto it = sizes.begin(); it != sizes.end(); ++it)
+          known += (known.empty() ? "" : ", ") + it.key();
+        throw InputError("--size: the spec has no size '" + size + "' (sizes: " + known + ")");
+      }
+      for (auto f = sizes[size].begin(); f != sizes[size].end(); ++f) j[f.key()] = f.value();
+    }
+  } else if (!size.empty()) {
+    throw InputError("--size: the spec has no sizes");
+  }
+  const std::size_t slash = path.find_last_of('/');
+  try {
+    return specFromJson(j, slash == std::string::npos ? "." : path.substr(0, slash));
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+std::vector<RunDef> enumerateRuns(const Spec& s) {
+  std::vector<RunDef> out;
+  // the instance's own part of the key: what fixes its arrangement
+  auto add = [&](RunDef base, const std::string& setting, const std::string& instance_key) {
+    base.instance_seed = deriveSeed(s.base_seed, textHash("instance/" + instance_key));
+    for (double t : s.time_limits_s)
+      for (const PlannerSpec& p : s.planners)
+        for (int run = 0; run < s.runs; ++run) {
+          RunDef r = base;
+          r.index = out.size();
+          r.planner = &p;
+          r.time_limit_s = t;
+          r.run = run;
+          r.seed = deriveSeed(
+              deriveSeed(deriveSeed(s.base_seed, textHash(instance_key)), textHash(p.label)),
+              static_cast<std::uint64_t>(run));
+          r.key = setting + "/i=" + padded(r.instance, 3) + "/t=" + number(t) + "/" + p.label +
+                  "/r=" + std::to_string(run);
+          out.push_back(r);
+        }
+  };
+  for (int n : s.n)
+    for (int i = 0; i < s.instances.count; ++i) {
+      RunDef base;
+      base.n = n;
+      base.instance = i;
+      if (s.family == Family::kTabletop) {
+        for (double d : s.densities)
+          for (const std::string& robot : s.robots) {
+            base.robot = robot;
+            base.density = d;
+            add(base, robot + "/n=" + padded(n, 3) + "/D=" + number(d),
+                "n=" + std::to_string(n) + "/D=" + number(d) + "/i=" + std::to_string(i));
+          }
+      } else {
+        for (int dim : s.dimensions)
+          for (int k : s.buffers)
+            for (const auto& [cp, ct] : s.costs) {
+              base.dimension = dim;
+              base.buffers = k;
+              base.pick_swap_cost = cp;
+              base.travel_cost = ct;
+              add(base,
+                  std::to_string(dim) + "d/n=" + padded(n, 4) + "/k=" + std::to_string(k) +
+                      "/c=" + number(cp) + ":" + number(ct),
+                  std::to_string(dim) + "d/n=" + std::to_string(n) + "/i=" + std::to_string(i));
+            }
+      }
+    }
+  return out;
+}
+
+Shard parseShard(const std::string& text) {
+  Shard s;
+  int used = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%n", &s.index, &s.count, &used) != 2 ||
+      used != static_cast<int>(text.size()) || s.count < 1 || s.index < 1 || s.index > s.count)
+    throw InputError("--shard: must be I/N with 1 <= I <= N, got '" + text + "'");
+  return s;
+}
+
+// Round-robin, so every shard gets a share of each planner and size.
+bool inShard(const RunDef& run, const Shard& shard) {
+  return run.index % static_cast<std::size_t>(shard.count) ==
+         static_cast<std::size_t>(shard.index - 1);
+}
+
+}  // namespace rearrange::cli::bench

@@ -1,0 +1,89 @@
+#pragma once
+// An experiment spec (scenes/experiments/*.json, docs/results.md): planners x robots x n x
+// density x instances x time limits x runs for the tabletop family, or planners x dimensions x
+// n x buffers x costs x instances x time limits x runs for the lattice family. Read strictly:
+// every error names the field. A spec may carry named sizes ("smoke", "local", ...) whose
+// fields replace the top-level ones; the top level is the paper's size.
+//
+// enumerateRuns() lists every run in one fixed order; each run's key, instance seed and
+// planner seed depend only on what the run is (deriveSeed over its parts), never on the order,
+// the shard or what ran before.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rearrange/common/json_reader.h"
+
+namespace rearrange::cli::bench {
+
+enum class Family { kTabletop, kLattice };
+
+struct PlannerSpec {
+  std::string label;                 // how logs and plots name it (unique in the spec)
+  std::string planner;               // registry name
+  std::vector<std::string> options;  // "name=value", checked against the registry
+  Json options_json = Json::object();
+};
+
+// Instances: `count` seeded ones per cell, or public TRLB suite pairs (a, a+1), a < count,
+// read from suite_dir/D=<density>/n=<n>/ (a path relative to the spec file's folder).
+struct InstanceSource {
+  int count = 1;
+  std::string suite_dir;  // empty: seeded
+};
+
+struct Spec {
+  std::string name;
+  Family family = Family::kTabletop;
+  std::uint64_t base_seed = 1;
+  std::vector<PlannerSpec> planners;
+  std::vector<int> n;
+  InstanceSource instances;
+  std::vector<double> time_limits_s;
+  std::optional<std::uint64_t> iterations;  // budget per run, besides the time limit
+  int runs = 1;
+  // tabletop
+  std::vector<std::string> robots;
+  std::vector<double> densities;
+  // lattice
+  std::vector<int> dimensions;
+  std::vector<int> buffers;
+  std::vector<std::pair<double, double>> costs;  // (c_p, c_t)
+  Json resolved;  // the spec as run: top level with the chosen size applied, sizes removed
+};
+
+// Reads `path`, applies size `size` (empty: the top level) and checks everything, planner names
+// and options included. Throws InputError naming the field.
+Spec readSpec(const std::string& path, const std::string& size);
+// The same from JSON already read (a log header's "spec"); `base_dir` resolves suite paths.
+Spec specFromJson(const Json& resolved, const std::string& base_dir);
+
+// One run of the sweep.
+struct RunDef {
+  std::size_t index = 0;  // position in enumerateRuns()
+  std::string key;        // unique, sortable, e.g. "stationary/n=07/D=0.2/i=003/t=300/STRAP/r=0"
+  const PlannerSpec* planner = nullptr;
+  int n = 0;
+  int instance = 0;
+  double time_limit_s = 0;
+  int run = 0;
+  std::string robot;                           // tabletop
+  double density = 0;                          // tabletop
+  int dimension = 0;                           // lattice
+  int buffers = 0;                             // lattice
+  double pick_swap_cost = 0, travel_cost = 0;  // lattice
+  std::uint64_t instance_seed = 0;             // same for every planner, robot, limit, buffer count
+  std::uint64_t seed = 0;                      // the planner's: (base seed, instance, planner, run)
+};
+
+std::vector<RunDef> enumerateRuns(const Spec& spec);
+
+// "I/N" with 1 <= I <= N; throws InputError naming --shard.
+struct Shard {
+  int index = 1, count = 1;
+};
+Shard parseShard(const std::string& text);
+bool inShard(const RunDef& run, const Shard& shard);
+
+}  // namespace rearrange::cli::bench
