@@ -4,7 +4,7 @@
 // 1 s and after the cap, as a ratio to single-shot TRLB's, for both robots.
 //
 //   trlb_bench [--data DIR] [--densities 0.2,0.3] [--objects 10,20] [--pairs K] [--cap SEC]
-//              [--robot stationary|mobile] [--seed S] [--itrlb]
+//              [--robot stationary|mobile] [--seed S] [--itrlb] [--per-pair] [--repeat R]
 //              [--option NAME=VALUE]...
 #include <sys/resource.h>
 
@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -71,6 +72,8 @@ int main(int argc, char** argv) {
   double cap = 10.0;
   std::uint64_t seed = 1;
   bool itrlb = false;
+  bool per_pair = false;  // one line per pair too: time, actions and the planner's counters
+  int repeat = 1;  // runs per pair, same seed (the same plan): the fastest is its time
   std::vector<std::string> overrides;  // planner options NAME=VALUE
   tt::RobotType robot = tt::RobotType::kStationary;
   for (int i = 1; i < argc; ++i) {
@@ -98,6 +101,10 @@ int main(int argc, char** argv) {
       robot = tt::parseRobotType(value(), "--robot");
     else if (a == "--itrlb")
       itrlb = true;
+    else if (a == "--per-pair")
+      per_pair = true;
+    else if (a == "--repeat")
+      repeat = std::max(1, std::atoi(value().c_str()));
     else if (a == "--option")
       overrides.push_back(value());
     else {
@@ -112,9 +119,11 @@ int main(int argc, char** argv) {
     return 0;
   }
   const auto& registry = tt::tabletopPlanners();
-  std::printf("# trlb_bench: data %s, pairs (a, a+1) a < %d, cap %.1f s, seed %llu, robot %s\n",
-              data.c_str(), pairs, cap, static_cast<unsigned long long>(seed),
-              itrlb ? "both" : tt::robotTypeName(robot));
+  std::printf(
+      "# trlb_bench: data %s, pairs (a, a+1) a < %d, cap %.1f s, seed %llu, robot %s, "
+      "time = fastest of %d runs\n",
+      data.c_str(), pairs, cap, static_cast<unsigned long long>(seed),
+      itrlb ? "both" : tt::robotTypeName(robot), repeat);
 
   if (itrlb) {
     std::printf("%-5s %-4s %-11s %6s %12s %12s %12s\n", "D", "n", "robot", "pairs", "trlb_cost",
@@ -168,14 +177,28 @@ int main(int argc, char** argv) {
         tt::TrlbImportDef def;
         def.robot = robot;
         const tt::Instance inst = tt::importTrlbPair(s, g, def);
-        rearrange::Rng rng(rearrange::deriveSeed(seed, static_cast<std::uint64_t>(a)));
-        auto planner = registry.create("trlb", overrides);
-        const auto t0 = std::chrono::steady_clock::now();
-        const tt::Plan plan = planner->solve(inst, rearrange::Termination::timeLimit(cap), rng);
-        const double secs =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // on a shared machine one run's time is noisy; a pair's runs with one seed make one
+        // plan, so the fastest of them measures it
+        tt::Plan plan;
+        double secs = std::numeric_limits<double>::infinity();
+        for (int k = 0; k < repeat; ++k) {
+          rearrange::Rng rng(rearrange::deriveSeed(seed, static_cast<std::uint64_t>(a)));
+          auto planner = registry.create("trlb", overrides);
+          const auto t0 = std::chrono::steady_clock::now();
+          plan = planner->solve(inst, rearrange::Termination::timeLimit(cap), rng);
+          secs = std::min(
+              secs, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          if (plan.status != tt::SolveStatus::kSolved) break;  // the cap: once is enough
+        }
         ++total;
         times.push_back(secs * 1e3);
+        if (per_pair) {
+          std::printf("  pair %d: %s %.3f ms, %zu actions", a, tt::solveStatusName(plan.status),
+                      secs * 1e3, plan.actions.size());
+          for (const auto& [name, value] : plan.stats.counters)
+            std::printf(", %s %g", name.c_str(), value);
+          std::printf("\n");
+        }
         if (plan.status != tt::SolveStatus::kSolved) continue;
         // an independent re-check of every plan
         const tt::ValidationResult v = tt::validatePlan(inst, plan.actions);

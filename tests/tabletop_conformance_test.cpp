@@ -30,13 +30,15 @@ struct ConformanceEntry {
   int max_objects = 14;
   // Densest random instance it must solve (planners that are incomplete in dense scenes).
   double max_density = 0.4;
+  // Proves the no-room swap infeasible (rather than timing out).
+  bool proves_no_room = false;
 };
 
 // clang-format off
 const ConformanceEntry kPlanners[] = {
-    {"trlb", 2000, 14},
-    {"itrlb", 40, 14},
-    {"strap", 300, 12},
+    {"trlb", 2000, 14, 0.4, true},
+    {"itrlb", 40, 14, 0.4, true},
+    {"strap", 300, 12, 0.4, true},
     // ORLA* fixes each buffer pose over the whole interval the object sits there, so it is
     // incomplete where free space is fragmented: at D = 0.4 with n = 5 (r = 0.16 m) its search
     // space runs out on seed 1 (the paper runs it at D = 0.2 only)
@@ -79,6 +81,15 @@ Instance noRoomSwap(RobotType robot) {
   def.robot = {robot, {0.5, 0.0}};
   def.manipulation_cost = 0.001;
   def.disks = {{0, 0.25, {0.25, 0.25}, {0.75, 0.25}}, {1, 0.25, {0.75, 0.25}, {0.25, 0.25}}};
+  return Instance::create(def);
+}
+
+// The same swap on a table 1.5 wide: solvable, but only by putting one disk exactly against
+// the right wall, a pose of probability zero for a sampler; no proof of infeasibility holds.
+Instance exactRoomSwap() {
+  InstanceDef def = noRoomSwap(RobotType::kStationary).definition();
+  def.name = "exact-room swap";
+  def.table = {1.5, 0.5};
   return Instance::create(def);
 }
 
@@ -186,9 +197,10 @@ TEST_P(PlannerConformance, HonoursAnIterationBudget) {
 }
 
 TEST_P(PlannerConformance, HonoursTheTimeLimitWithin50ms) {
-  // an instance with no plan keeps every planner busy until the limit
+  // an instance whose only plans place a disk exactly against a wall keeps every sampling
+  // planner busy until the limit (the no-room swap may be proven infeasible at once)
   for (double limit : {0.05, 0.2}) {
-    const Instance inst = noRoomSwap(RobotType::kStationary);
+    const Instance inst = exactRoomSwap();
     const auto t0 = std::chrono::steady_clock::now();
     const Plan plan = solve(inst, Termination::timeLimit(limit), 1);
     const double wall =
@@ -225,6 +237,9 @@ TEST_P(PlannerConformance, NoRoomForABufferAndACycleEndsSensibly) {
       const Plan plan = solve(inst, term, 5);
       EXPECT_TRUE(plan.status == SolveStatus::kInfeasible || plan.status == SolveStatus::kTimedOut)
           << solveStatusName(plan.status);
+      if (GetParam().proves_no_room) {
+        EXPECT_EQ(plan.status, SolveStatus::kInfeasible) << plan.stats.message;
+      }
       EXPECT_TRUE(plan.actions.empty());
       EXPECT_FALSE(plan.stats.message.empty());
       EXPECT_EQ(plan.cost.total, 0);

@@ -15,6 +15,7 @@
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/trlb.h"
 #include "rearrange/tabletop/trlb_import.h"
+#include "rearrange/tabletop/trlb_infeasible.h"
 #include "rearrange/tabletop/trlb_primitive.h"
 #include "rearrange/tabletop/validator.h"
 
@@ -182,24 +183,80 @@ TEST(TrlbPostProcess, DropsNullMovesAndMergesMovesOfOneObject) {
   EXPECT_TRUE(samePose(a[1].place, {0.9, 0.9}));
 }
 
+// A random instance and TRLB's plan for it without post-processing.
+std::pair<Instance, std::vector<Action>> rawPlan(int n, double density, std::uint64_t seed) {
+  GeneratorDef def;
+  def.objects = n;
+  def.density = density;
+  Rng rng(seed);
+  Instance inst = generateInstance(def, rng);
+  TrlbOptions raw;
+  raw.post_process = false;
+  TrlbSolver solver(inst, raw);
+  TrlbResult r;
+  EXPECT_EQ(solver.solve(Termination::timeLimit(5), rng, r), TrlbStatus::kSolved);
+  return {std::move(inst), r.actions};
+}
+
 TEST(TrlbPostProcess, KeepsRandomValidPlansValidAndNeverLonger) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    GeneratorDef def;
-    def.objects = 20;
-    def.density = 0.4;
-    Rng rng(seed);
-    const Instance inst = generateInstance(def, rng);
-    TrlbOptions raw;
-    raw.post_process = false;
-    TrlbSolver solver(inst, raw);
-    TrlbResult r;
-    ASSERT_EQ(solver.solve(Termination::timeLimit(5), rng, r), TrlbStatus::kSolved);
-    ASSERT_TRUE(validatePlan(inst, r.actions).valid);
-    std::vector<Action> processed = r.actions;
+    const auto [inst, actions] = rawPlan(20, 0.4, seed);
+    ASSERT_TRUE(validatePlan(inst, actions).valid);
+    std::vector<Action> processed = actions;
     postProcessActions(processed);
-    EXPECT_LE(processed.size(), r.actions.size());
+    EXPECT_LE(processed.size(), actions.size());
     EXPECT_TRUE(validatePlan(inst, processed).valid) << "seed " << seed;
   }
+}
+
+TEST(TrlbPostProcess, MergesTwoMovesOfOneObjectAcrossOthers) {
+  InstanceDef def;
+  def.table = {1.0, 1.0};
+  def.manipulation_cost = 0.001;
+  def.disks = {{0, 0.05, {0.1, 0.1}, {0.9, 0.9}}, {1, 0.05, {0.1, 0.9}, {0.9, 0.1}}};
+  const Instance inst = Instance::create(def);
+  // 0 makes a detour through (0.5, 0.5) while 1 moves: the detour goes
+  std::vector<Action> plan = {{0, {0.1, 0.1}, {0.5, 0.5}},
+                              {1, {0.1, 0.9}, {0.9, 0.1}},
+                              {0, {0.5, 0.5}, {0.9, 0.9}}};
+  ASSERT_TRUE(validatePlan(inst, plan).valid);
+  const double before = actionsCost(inst, inst.robot().start, plan).total;
+  EXPECT_TRUE(mergeRepeatedMoves(inst, inst.startArrangement(), inst.robot().start, plan));
+  ASSERT_EQ(plan.size(), 2u);
+  EXPECT_TRUE(validatePlan(inst, plan).valid);
+  EXPECT_LE(actionsCost(inst, inst.robot().start, plan).total, before);
+  // a move in between lands on 0's first pick: 0 cannot wait there, but may go to its goal
+  // at once (then 1's two moves become one)
+  std::vector<Action> blocked = {{0, {0.1, 0.1}, {0.5, 0.5}},
+                                 {1, {0.1, 0.9}, {0.1, 0.1}},
+                                 {1, {0.1, 0.1}, {0.9, 0.1}},
+                                 {0, {0.5, 0.5}, {0.9, 0.9}}};
+  ASSERT_TRUE(validatePlan(inst, blocked).valid);
+  EXPECT_TRUE(mergeRepeatedMoves(inst, inst.startArrangement(), inst.robot().start, blocked));
+  ASSERT_EQ(blocked.size(), 2u);
+  EXPECT_EQ(blocked[0].object, 0);
+  EXPECT_TRUE(samePose(blocked[0].place, {0.9, 0.9}));
+  EXPECT_TRUE(validatePlan(inst, blocked).valid);
+  // nothing to merge: unchanged
+  std::vector<Action> single = {{0, {0.1, 0.1}, {0.9, 0.9}}};
+  EXPECT_FALSE(mergeRepeatedMoves(inst, inst.startArrangement(), inst.robot().start, single));
+}
+
+TEST(TrlbPostProcess, MergingKeepsDensePlansValidAndNeverDearer) {
+  int shorter = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const auto [inst, actions] = rawPlan(10, 0.5, seed);
+    ASSERT_TRUE(validatePlan(inst, actions).valid);
+    std::vector<Action> merged = actions;
+    postProcessActions(merged);
+    const std::size_t before = merged.size();
+    const double cost = actionsCost(inst, inst.robot().start, merged).total;
+    mergeRepeatedMoves(inst, inst.startArrangement(), inst.robot().start, merged);
+    EXPECT_TRUE(validatePlan(inst, merged).valid) << "seed " << seed;
+    EXPECT_LE(actionsCost(inst, inst.robot().start, merged).total, cost + 1e-12);
+    shorter += merged.size() < before ? 1 : 0;
+  }
+  EXPECT_GT(shorter, 0);
 }
 
 Instance denseInstance(int n, double density, RobotType robot, std::uint64_t seed) {
@@ -287,18 +344,97 @@ TEST(TrlbLocalSolver, AtTheGoalAlreadyIsSolvedWithoutIterations) {
   EXPECT_EQ(r.cost.total, 0);
 }
 
-TEST(TrlbLocalSolver, SmallBudgetOnANoRoomSwapTimesOut) {
+// Two disks of radius 0.25 that swap places on a table `width` x `height`.
+Instance swapInstance(double width, double height) {
   InstanceDef def;
-  def.table = {1.0, 0.5};
-  def.disks = {{0, 0.25, {0.25, 0.25}, {0.75, 0.25}}, {1, 0.25, {0.75, 0.25}, {0.25, 0.25}}};
-  const Instance inst = Instance::create(def);
+  def.table = {width, height};
+  const double y = 0.25;
+  def.disks = {{0, 0.25, {0.25, y}, {0.75, y}}, {1, 0.25, {0.75, y}, {0.25, y}}};
+  return Instance::create(def);
+}
+
+TEST(TrlbInfeasibility, ANoRoomSwapIsProvenAtOnce) {
+  // 1 x 0.5: each disk's only pose is its own, up to the contact tolerance; 1 x 0.6: each may
+  // wiggle by 0.1 but neither gets past the other
+  for (double height : {0.5, 0.6}) {
+    const Instance inst = swapInstance(1.0, height);
+    TrlbSolver solver(inst);
+    Rng rng(1);
+    TrlbResult r;
+    EXPECT_EQ(solver.solve(Termination::iterations(1000), rng, r), TrlbStatus::kInfeasible)
+        << height;
+    EXPECT_LT(r.iterations, 100u);  // at the first extension that finds nothing new
+    EXPECT_TRUE(r.actions.empty());
+    EXPECT_NE(r.message.find("can never reach its goal"), std::string::npos) << r.message;
+    const Plan plan = tabletopPlanners().create("trlb")->solve(inst, Termination::timeLimit(5), rng);
+    EXPECT_EQ(plan.status, SolveStatus::kInfeasible);
+    EXPECT_EQ(plan.stats.message, r.message);
+  }
+}
+
+TEST(TrlbInfeasibility, RoomForOneBufferIsNotInfeasible) {
+  // room for a third disk (1.6 wide), or room to pass (1.05 tall): solvable, and solved
+  for (auto [width, height] : {std::pair{1.6, 0.5}, std::pair{1.0, 1.05}}) {
+    const Instance inst = swapInstance(width, height);
+    TrlbSolver solver(inst);
+    Rng rng(2);
+    TrlbResult r;
+    ASSERT_EQ(solver.solve(Termination::iterations(2000), rng, r), TrlbStatus::kSolved)
+        << width << " x " << height << ": " << r.message;
+    EXPECT_TRUE(validatePlan(inst, r.actions).valid);
+  }
+}
+
+TEST(TrlbInfeasibility, ExactRoomOnlyTimesOutWithoutAProof) {
+  // 1.5 wide: solvable, but only by placing a disk exactly against the right wall, which
+  // sampling never hits; no proof may fire, so the limit ends it
+  const Instance inst = swapInstance(1.5, 0.5);
   TrlbSolver solver(inst);
-  Rng rng(1);
+  Rng rng(3);
   TrlbResult r;
-  EXPECT_EQ(solver.solve(Termination::iterations(3), rng, r), TrlbStatus::kTimedOut);
-  EXPECT_LE(r.iterations, 3u);
-  EXPECT_TRUE(r.actions.empty());
+  EXPECT_EQ(solver.solve(Termination::iterations(300), rng, r), TrlbStatus::kTimedOut);
+  EXPECT_LE(r.iterations, 300u);
   EXPECT_GT(r.buffer_failures, 0u);
+  EXPECT_TRUE(r.message.empty());
+}
+
+TEST(TrlbInfeasibility, NoProofOnSolvableInstances) {
+  // the proof must never fire where a plan exists: dense random instances that TRLB solves,
+  // from the start and from the goal
+  for (double density : {0.4, 0.5, 0.55}) {
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      const Instance inst = denseInstance(12, density, RobotType::kStationary, seed);
+      const DependencyGraph g = buildDependencyGraph(inst);
+      EXPECT_EQ(proveInfeasible(inst, inst.startArrangement(), stronglyConnectedComponents(g)), "")
+          << density << " " << seed;
+      std::vector<int> everyone(inst.size());
+      std::iota(everyone.begin(), everyone.end(), 0);
+      std::vector<double> radii;
+      for (std::size_t i = 0; i < inst.size(); ++i) radii.push_back(inst.radius(i));
+      std::size_t budget = 1u << 24;
+      EXPECT_EQ(proveGroupFrozen(inst.table(), radii, inst.goalArrangement(),
+                                 inst.startArrangement(), everyone, 0.5 * radii[0], budget),
+                -1);
+    }
+  }
+}
+
+TEST(TrlbInfeasibility, AFrozenGroupNeedsAFarGoal) {
+  // packed tight, but every goal is within the wiggle room: nothing to prove
+  const Instance inst = swapInstance(1.0, 0.5);
+  std::vector<double> radii = {0.25, 0.25};
+  std::size_t budget = 100000;
+  const Arrangement near = {{0.25 + 1e-3, 0.25}, {0.75, 0.25}};
+  EXPECT_EQ(proveGroupFrozen(inst.table(), radii, inst.startArrangement(), near, {0, 1}, 0.1,
+                             budget),
+            -1);
+  EXPECT_EQ(proveGroupFrozen(inst.table(), radii, inst.startArrangement(),
+                             inst.goalArrangement(), {0, 1}, 0.1, budget),
+            0);
+  // alone, a disk is not frozen: the other one might leave
+  EXPECT_EQ(proveGroupFrozen(inst.table(), radii, inst.startArrangement(),
+                             inst.goalArrangement(), {0}, 0.1, budget),
+            -1);
 }
 
 TEST(TrlbLocalSolver, RejectsAnArrangementOfTheWrongSize) {

@@ -14,6 +14,7 @@ set(REARRANGE_TABLETOP_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/strap_refine.cpp
   ${CMAKE_CURRENT_LIST_DIR}/trlb_buffers.cpp
   ${CMAKE_CURRENT_LIST_DIR}/trlb_import.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trlb_infeasible.cpp
   ${CMAKE_CURRENT_LIST_DIR}/trlb_local.cpp
   ${CMAKE_CURRENT_LIST_DIR}/trlb_planners.cpp
   ${CMAKE_CURRENT_LIST_DIR}/trlb_postprocess.cpp

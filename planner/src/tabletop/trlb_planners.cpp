@@ -75,7 +75,11 @@ class TrlbPlanner : public Planner {
       ctx.offer(r.actions);
       return SolveStatus::kSolved;
     }
-    return status == TrlbStatus::kInfeasible ? SolveStatus::kInfeasible : SolveStatus::kTimedOut;
+    if (status == TrlbStatus::kInfeasible) {
+      ctx.setMessage(r.message);
+      return SolveStatus::kInfeasible;
+    }
+    return SolveStatus::kTimedOut;
   }
 
  private:
@@ -98,7 +102,10 @@ class IterativeTrlbPlanner : public Planner {
       // each run continues the same generator: fresh random choices, still deterministic
       const TrlbStatus status = solver.solve(ctx.termination(), ctx.rng(), r, ctx.iterations());
       recordRun(ctx, r);
-      if (status == TrlbStatus::kInfeasible) return SolveStatus::kInfeasible;
+      if (status == TrlbStatus::kInfeasible) {
+        ctx.setMessage(r.message);
+        return SolveStatus::kInfeasible;
+      }
       if (status == TrlbStatus::kTimedOut) break;
       ++runs;
       ctx.offer(r.actions);

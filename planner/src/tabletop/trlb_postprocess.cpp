@@ -1,5 +1,6 @@
 // TRLB's post-processing, and plan cost from an arbitrary robot position.
 #include "rearrange/tabletop/cost.h"
+#include "rearrange/tabletop/geometry.h"
 #include "rearrange/tabletop/trlb.h"
 
 namespace rearrange::tabletop {
@@ -20,6 +21,59 @@ void postProcessActions(std::vector<Action>& actions) {
     actions[top++] = a;
   }
   actions.resize(top);
+}
+
+bool mergeRepeatedMoves(const Instance& instance, const Arrangement& start, const Vec2& robot,
+                        std::vector<Action>& actions) {
+  bool changed_any = false;
+  std::vector<int> index(actions.size());
+  Arrangement at;
+  std::vector<Action> trial;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t k = 0; k < actions.size(); ++k) index[k] = instance.indexOf(actions[k].object);
+    const double before = actionsCost(instance, robot, actions).total;
+    for (std::size_t k1 = 0; k1 < actions.size() && !changed; ++k1) {
+      const int o = index[k1];
+      std::size_t k2 = k1 + 1;
+      while (k2 < actions.size() && index[k2] != o) ++k2;
+      if (k2 >= actions.size()) continue;
+      const double r = instance.radius(o);
+      const Vec2 a = actions[k1].pick, c = actions[k2].place;
+      // (1) o waits at A until k2: nothing placed in between may overlap A
+      bool wait = true, early = true;
+      for (std::size_t t = k1 + 1; t < k2 && wait; ++t)
+        wait = !disksCollide(actions[t].place, instance.radius(index[t]), a, r);
+      // (2) o goes to C at k1: C is free then and nothing placed in between overlaps it
+      for (std::size_t t = k1 + 1; t < k2 && early; ++t)
+        early = !disksCollide(actions[t].place, instance.radius(index[t]), c, r);
+      if (early) {
+        at = start;
+        for (std::size_t t = 0; t < k1; ++t) at[index[t]] = actions[t].place;
+        for (std::size_t j = 0; j < at.size() && early; ++j)
+          early = static_cast<int>(j) == o || !disksCollide(c, r, at[j], instance.radius(j));
+      }
+      for (int option = 0; option < 2 && !changed; ++option) {
+        if (option == 0 ? !wait : !early) continue;
+        trial = actions;
+        if (option == 0) {
+          trial[k2].pick = a;
+          if (samePose(a, c)) trial.erase(trial.begin() + static_cast<long>(k2));
+          trial.erase(trial.begin() + static_cast<long>(k1));
+        } else {
+          trial[k1].place = c;
+          trial.erase(trial.begin() + static_cast<long>(k2));
+          if (samePose(a, c)) trial.erase(trial.begin() + static_cast<long>(k1));
+        }
+        // fewer actions, and never a dearer plan (the robot's path changes too)
+        if (actionsCost(instance, robot, trial).total <= before) {
+          actions.swap(trial);
+          changed = changed_any = true;
+        }
+      }
+    }
+  }
+  return changed_any;
 }
 
 PlanCost actionsCost(const Instance& instance, const Vec2& robot,

@@ -15,85 +15,152 @@ inline void setBit(Word* s, int i) { s[i >> 6] |= Word{1} << (i & 63); }
 inline void clearBit(Word* s, int i) { s[i >> 6] &= ~(Word{1} << (i & 63)); }
 
 int popcount(const Word* s, int words) {
+  // SWAR: the portable build has no popcnt instruction, and libgcc's call costs more
   int c = 0;
-  for (int w = 0; w < words; ++w) c += __builtin_popcountll(s[w]);
+  for (int w = 0; w < words; ++w) {
+    Word x = s[w];
+    x -= (x >> 1) & 0x5555555555555555ull;
+    x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+    x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+    c += static_cast<int>((x * 0x0101010101010101ull) >> 56);
+  }
   return c;
 }
 
 }  // namespace
 
+// uniformIndex(rng, n) without its two 64-bit divisions: the same rejection limit, taken from
+// a table, and x % n by Lemire's direct remainder (exact for 64-bit x with a 128-bit
+// multiplier), so the draws and results are those of shuffle() in rng.h.
+void RunningBufferPlanner::prepareDivisors(int k) {
+  for (int d = static_cast<int>(divisors_.size()); d <= k; ++d) {
+    Divisor div;
+    const std::uint64_t n = static_cast<std::uint64_t>(std::max(d, 1));
+    div.n = n;
+    div.limit = UINT64_MAX - UINT64_MAX % n;
+    div.magic = ~static_cast<Wide>(0) / n + 1;
+    divisors_.push_back(div);
+  }
+}
+
+inline std::uint64_t RunningBufferPlanner::uniform(Rng& rng, int n) const {
+  const Divisor& d = divisors_[static_cast<std::size_t>(n)];
+  std::uint64_t x;
+  do x = rng();
+  while (x >= d.limit);
+  const Wide low = d.magic * x;  // the fraction x / n, 128 bits
+  const Wide bottom = (static_cast<Wide>(static_cast<std::uint64_t>(low)) * d.n) >> 64;
+  const Wide top = static_cast<Wide>(static_cast<std::uint64_t>(low >> 64)) * d.n;
+  return static_cast<std::uint64_t>((bottom + top) >> 64);
+}
+
+template <int W>
 std::uint64_t RunningBufferPlanner::hashSet(const Word* set) const {
+  const int words = W > 0 ? W : words_;
   std::uint64_t h = 0x9E3779B97F4A7C15ull;
-  for (int w = 0; w < words_; ++w) {
+  for (int w = 0; w < words; ++w) {
     h ^= set[w] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
     h *= 0xBF58476D1CE4E5B9ull;
   }
   return h ^ (h >> 31);
 }
 
-int RunningBufferPlanner::findState(const Word* set) const {
+// The table outlives searches: a slot counts only when its stamp is the current search's, so
+// starting a search clears nothing and a large table is never rebuilt for the next one.
+template <int W>
+int RunningBufferPlanner::findState(const Word* set, std::size_t& slot) const {
+  const int words = W > 0 ? W : words_;
   const std::size_t mask = table_.size() - 1;
-  for (std::size_t slot = hashSet(set) & mask;; slot = (slot + 1) & mask) {
-    const int id = table_[slot];
-    if (id < 0) return -1;
-    if (std::memcmp(&sets_[static_cast<std::size_t>(id) * words_], set, sizeof(Word) * words_) == 0)
-      return id;
+  for (slot = hashSet<W>(set) & mask;; slot = (slot + 1) & mask) {
+    const Slot& e = table_[slot];
+    if (e.stamp != stamp_) return -1;
+    if (std::memcmp(&sets_[static_cast<std::size_t>(e.id) * words], set,
+                    sizeof(Word) * words) == 0)
+      return e.id;
   }
-}
-
-void RunningBufferPlanner::insertState(int id) {
-  // keep the load factor under one half
-  if (2 * (parent_.size() + 1) > table_.size()) growTable();
-  const std::size_t mask = table_.size() - 1;
-  std::size_t slot = hashSet(&sets_[static_cast<std::size_t>(id) * words_]) & mask;
-  while (table_[slot] >= 0) slot = (slot + 1) & mask;
-  table_[slot] = id;
 }
 
 void RunningBufferPlanner::growTable() {
-  std::vector<int> old;
+  std::vector<Slot> old;
   old.swap(table_);
-  table_.assign(std::max<std::size_t>(64, old.size() * 2), -1);
+  table_.assign(std::max<std::size_t>(64, old.size() * 2), Slot{});
   const std::size_t mask = table_.size() - 1;
-  for (int id : old) {
-    if (id < 0) continue;
-    std::size_t slot = hashSet(&sets_[static_cast<std::size_t>(id) * words_]) & mask;
-    while (table_[slot] >= 0) slot = (slot + 1) & mask;
-    table_[slot] = id;
+  for (const Slot& e : old) {
+    if (e.stamp != stamp_) continue;
+    std::size_t slot = hashSet<0>(&sets_[static_cast<std::size_t>(e.id) * words_]) & mask;
+    while (table_[slot].stamp == stamp_) slot = (slot + 1) & mask;
+    table_[slot] = e;
   }
 }
 
-int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int parent, int last) {
+template <int W>
+int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int parent, int last,
+                                   std::size_t slot) {
+  const int words = W > 0 ? W : words_;
   const int id = static_cast<int>(parent_.size());
-  sets_.insert(sets_.end(), set, set + words_);
-  buffers_.insert(buffers_.end(), buffer, buffer + words_);
+  for (int w = 0; w < words; ++w) {
+    sets_.push_back(set[w]);
+    buffers_.push_back(buffer[w]);
+  }
   parent_.push_back(parent);
   last_.push_back(last);
-  buffer_size_.push_back(popcount(buffer, words_));
+  buffer_size_.push_back(popcount(buffer, words));
   ++states_created_;
-  insertState(id);
+  // keep the load factor under one half; `slot` (from findState) is stale after a growth
+  if (2 * (parent_.size() + 1) > table_.size()) {
+    growTable();
+    findState<W>(set, slot);
+  }
+  table_[slot] = Slot{stamp_, id};
   return id;
 }
 
 int RunningBufferPlanner::search(int k, std::size_t max_states, Rng& rng, const Termination& stop) {
+  // nearly every component fits one or two words: a fixed size lets the compiler drop the
+  // word loops
+  switch (words_) {
+    case 1:
+      return searchWords<1>(k, max_states, rng, stop);
+    case 2:
+      return searchWords<2>(k, max_states, rng, stop);
+    default:
+      return searchWords<0>(k, max_states, rng, stop);
+  }
+}
+
+template <int W>
+int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
+                                      const Termination& stop) {
+  const int words = W > 0 ? W : words_;
   sets_.clear();
   buffers_.clear();
   parent_.clear();
   last_.clear();
   buffer_size_.clear();
-  stack_.clear();
-  // a small table per search: most components are tiny
-  table_.assign(64, -1);
-  scratch_.assign(6 * static_cast<std::size_t>(words_), 0);
+  if (table_.empty()) table_.assign(4096, Slot{});  // 32 KiB: most searches never grow it
+  if (++stamp_ == 0) {  // wrapped: stale stamps could match again
+    std::fill(table_.begin(), table_.end(), Slot{});
+    stamp_ = 1;
+  }
+  scratch_.assign(6 * static_cast<std::size_t>(words), 0);
   Word* old_set = scratch_.data();
-  Word* old_buf = old_set + words_;
-  Word* next_set = old_buf + words_;
-  Word* new_buf = next_set + words_;
-  Word* full = new_buf + words_;
-  const Word* zero = full + words_;
+  Word* old_buf = old_set + words;
+  Word* next_set = old_buf + words;
+  Word* new_buf = next_set + words;
+  Word* full = new_buf + words;
+  const Word* zero = full + words;
   for (int i = 0; i < k; ++i) setBit(full, i);
 
-  stack_.push_back(newState(zero, zero, -1, -1));
+  // ties are broken by one random order of the objects per search (a shuffle per expansion
+  // would cost a draw per candidate and buys nothing a DFS needs)
+  rank_.resize(k);
+  for (int i = 0; i < k; ++i) rank_[i] = i;
+  for (int i = k; i > 1; --i) std::swap(rank_[i - 1], rank_[uniform(rng, i)]);
+
+  stack_.clear();
+  std::size_t slot = 0;
+  findState<W>(zero, slot);
+  stack_.push_back(newState<W>(zero, zero, -1, -1, slot));
   std::uint64_t expansions = 0;
   int found = -1;
   while (!stack_.empty() && found < 0) {
@@ -101,59 +168,59 @@ int RunningBufferPlanner::search(int k, std::size_t max_states, Rng& rng, const 
     const int old = stack_.back();
     stack_.pop_back();
     // copy: the pools below may reallocate
-    std::memcpy(old_set, &sets_[static_cast<std::size_t>(old) * words_], sizeof(Word) * words_);
-    std::memcpy(old_buf, &buffers_[static_cast<std::size_t>(old) * words_], sizeof(Word) * words_);
+    std::memcpy(old_set, &sets_[static_cast<std::size_t>(old) * words], sizeof(Word) * words);
+    std::memcpy(old_buf, &buffers_[static_cast<std::size_t>(old) * words], sizeof(Word) * words);
     const int old_size = buffer_size_[old];
-    candidates_.clear();
-    for (int i = 0; i < k; ++i)
-      if (!testBit(old_set, i)) candidates_.push_back(i);
-    shuffle(candidates_, rng);
     // an object whose remaining blockers all sit in buffers already goes to its goal without
     // growing any later buffer (buffer(S + g) = buffer(S) - g for every later S): take it
     // alone, which keeps the search exact and shrinks it a lot
-    for (int next : candidates_) {
-      const Word* succ = &successors_[static_cast<std::size_t>(next) * words_];
+    candidates_.clear();
+    for (int i : rank_) {
+      if (testBit(old_set, i)) continue;
+      const Word* succ = &successors_[static_cast<std::size_t>(i) * words];
       bool free = true;
-      for (int w = 0; w < words_ && free; ++w) free = (succ[w] & ~old_set[w] & ~old_buf[w]) == 0;
+      for (int w = 0; w < words && free; ++w) free = (succ[w] & ~old_set[w] & ~old_buf[w]) == 0;
       if (free) {
-        candidates_.assign(1, next);
+        candidates_.assign(1, i);
         break;
       }
+      candidates_.push_back(i);
     }
     children_.clear();
     for (int next : candidates_) {
-      std::memcpy(next_set, old_set, sizeof(Word) * words_);
+      std::memcpy(next_set, old_set, sizeof(Word) * words);
       setBit(next_set, next);
-      if (findState(next_set) >= 0) continue;
+      if (findState<W>(next_set, slot) >= 0) continue;
       // new_buffer = (buffer(S) U (DG[next] \ S)) \ {next}
-      const Word* succ = &successors_[static_cast<std::size_t>(next) * words_];
-      for (int w = 0; w < words_; ++w) new_buf[w] = (old_buf[w] | (succ[w] & ~old_set[w]));
+      const Word* succ = &successors_[static_cast<std::size_t>(next) * words];
+      for (int w = 0; w < words; ++w) new_buf[w] = (old_buf[w] | (succ[w] & ~old_set[w]));
       clearBit(new_buf, next);
-      const int new_size = popcount(new_buf, words_);
+      const int new_size = popcount(new_buf, words);
       const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
       if (new_size > limit_) {
         // buffer(S) depends on S only: a dead end for every path at this limit
-        newState(next_set, new_buf, -2, next);
+        newState<W>(next_set, new_buf, -2, next, slot);
         continue;
       }
       if (cost > limit_) continue;  // another path into the same set may still be cheaper
-      const int id = newState(next_set, new_buf, old, next);
-      if (std::memcmp(next_set, full, sizeof(Word) * words_) == 0) {
+      const int id = newState<W>(next_set, new_buf, old, next, slot);
+      if (std::memcmp(next_set, full, sizeof(Word) * words) == 0) {
         found = id;
         break;
       }
-      {
-        // objects this step newly sends to a buffer: each costs an extra action
-        const int added = new_size - old_size + (testBit(old_buf, next) ? 1 : 0);
-        children_.push_back({added * (k + 1) + new_size, id});
-      }
+      // objects this step newly sends to a buffer: each costs an extra action
+      const int added = new_size - old_size + (testBit(old_buf, next) ? 1 : 0);
+      children_.push_back({added * (k + 1) + new_size, id});
     }
     // the child sending the fewest new objects to buffers is expanded first, then the one with
-    // the smallest buffer (ties stay random)
-    std::stable_sort(children_.begin(), children_.end(),
-                     [](const std::pair<int, int>& a, const std::pair<int, int>& b) {
-                       return a.first > b.first;
-                     });
+    // the smallest buffer (ties in the search's random order); a stable insertion sort, largest
+    // key first (the stack pops the smallest), with no allocation as std::stable_sort makes
+    for (std::size_t i = 1; i < children_.size(); ++i) {
+      const std::pair<int, int> c = children_[i];
+      std::size_t j = i;
+      for (; j > 0 && children_[j - 1].first < c.first; --j) children_[j] = children_[j - 1];
+      children_[j] = c;
+    }
     for (const auto& c : children_) stack_.push_back(c.second);
     if (found < 0 &&
         ((max_states > 0 && parent_.size() >= max_states) || parent_.size() >= kHardStateCap))
@@ -163,6 +230,56 @@ int RunningBufferPlanner::search(int k, std::size_t max_states, Rng& rng, const 
   order_.clear();
   for (int s = found; parent_[s] >= 0; s = parent_[s]) order_.push_back(last_[s]);
   std::reverse(order_.begin(), order_.end());
+  return 1;
+}
+
+template <int W>
+int RunningBufferPlanner::dive(int k, Rng& rng) {
+  const int words = W > 0 ? W : words_;
+  rank_.resize(k);
+  for (int i = 0; i < k; ++i) rank_[i] = i;
+  for (int i = k; i > 1; --i) std::swap(rank_[i - 1], rank_[uniform(rng, i)]);
+  scratch_.assign(4 * static_cast<std::size_t>(words), 0);
+  Word* set = scratch_.data();
+  Word* buf = set + words;
+  Word* cand = buf + words;
+  Word* best_buf = cand + words;
+  int size = 0;
+  order_.clear();
+  for (int step = 0; step < k; ++step) {
+    // the child the search would pop first: a free object, else the smallest key, the last
+    // in the search's order among equal keys
+    int best = -1, best_key = 0, best_size = 0;
+    for (int i : rank_) {
+      if (testBit(set, i)) continue;
+      const Word* succ = &successors_[static_cast<std::size_t>(i) * words];
+      bool free = true;
+      for (int w = 0; w < words && free; ++w) free = (succ[w] & ~set[w] & ~buf[w]) == 0;
+      for (int w = 0; w < words; ++w) cand[w] = buf[w] | (succ[w] & ~set[w]);
+      clearBit(cand, i);
+      const int new_size = popcount(cand, words);
+      if (free) {
+        best = i;
+        best_size = new_size;
+        std::memcpy(best_buf, cand, sizeof(Word) * words);
+        break;
+      }
+      const int was = testBit(buf, i) ? 1 : 0;
+      if (std::max(size, new_size + was) > limit_) continue;
+      const int key = (new_size - size + was) * (k + 1) + new_size;
+      if (best < 0 || key <= best_key) {
+        best = i;
+        best_key = key;
+        best_size = new_size;
+        std::memcpy(best_buf, cand, sizeof(Word) * words);
+      }
+    }
+    if (best < 0) return 0;
+    setBit(set, best);
+    std::memcpy(buf, best_buf, sizeof(Word) * words);
+    size = best_size;
+    order_.push_back(best);
+  }
   return 1;
 }
 
@@ -227,6 +344,7 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
       continue;
     }
     words_ = (k + 63) / 64;
+    prepareDivisors(k);
     for (int i = 0; i < k; ++i) local_of_[comp[i]] = i;
     successors_.assign(static_cast<std::size_t>(k) * words_, 0);
     for (int i = 0; i < k; ++i)
@@ -253,8 +371,13 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
     if (result > 0 && retries_ > 0) {
       best_order_ = order_;
       int best = bufferedCount(k);
-      for (int r = 0; r < retries_ && best > 0; ++r) {
-        const int again = search(k, limit_ >= k - 1 ? 0 : max_states, rng, stop);
+      // the spread of the count grows with the component: more tries on large ones
+      const int retries = retries_ * (k >= 64 ? k / 16 : 1);
+      for (int r = 0; r < retries && best > 1; ++r) {
+        // a greedy dive is the search's first path at a tenth of its cost (no states); the
+        // search itself only where the dive runs into a dead end
+        int again = words_ == 1 ? dive<1>(k, rng) : words_ == 2 ? dive<2>(k, rng) : dive<0>(k, rng);
+        if (again == 0) again = search(k, limit_ >= k - 1 ? 0 : max_states, rng, stop);
         if (again < 0) {
           result = -1;
           break;

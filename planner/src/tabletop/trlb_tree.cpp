@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "rearrange/tabletop/trlb_detail.h"
+#include "rearrange/tabletop/trlb_infeasible.h"
 
 namespace rearrange::tabletop {
 
@@ -158,7 +159,7 @@ TrlbStatus TrlbSolver::solve(const Arrangement& current, const Vec2& robot,
   // One extension of tree `side` from `from` toward node `to` of the other tree. Returns the
   // new node (-1: none), and sets bridge (start-tree node, goal-tree node) when they meet.
   std::pair<int, int> bridge{-1, -1};
-  bool stopped = false;
+  bool stopped = false, stalled = false, proof_tried = false;
   auto grow = [&](int side, int from, int to) -> int {
     ++out.iterations;
     s.loadPoses(from, s.from_scratch);
@@ -173,7 +174,10 @@ TrlbStatus TrlbSolver::solve(const Arrangement& current, const Vec2& robot,
       bridge = side == 0 ? std::make_pair(node, to) : std::make_pair(to, node);
       return node;
     }
-    if (!s.isNew(side, s.reached)) return -1;
+    if (!s.isNew(side, s.reached)) {
+      stalled = true;
+      return -1;
+    }
     const int node = s.addNode(side, s.reached, from, s.local_moves);
     const int equal = s.findEqual(1 - side, s.reached);
     if (equal >= 0) bridge = side == 0 ? std::make_pair(node, equal) : std::make_pair(equal, node);
@@ -187,6 +191,13 @@ TrlbStatus TrlbSolver::solve(const Arrangement& current, const Vec2& robot,
       const int from = nodes[uniformIndex(rng, nodes.size())];
       const int node = grow(side, from, roots[1 - side]);
       if (stopped) return finish(TrlbStatus::kTimedOut);
+      if (stalled && !proof_tried) {
+        // the first extension that found no new arrangement: perhaps there is no room at all
+        proof_tried = true;
+        const DependencyGraph graph = buildDependencyGraph(s.instance, current);
+        out.message = proveInfeasible(s.instance, current, stronglyConnectedComponents(graph));
+        if (!out.message.empty()) return finish(TrlbStatus::kInfeasible);
+      }
       if (node < 0 || bridge.first >= 0) continue;
       // a new node: let the other tree reach for it from its nearest node
       if (stopNow()) return finish(TrlbStatus::kTimedOut);
@@ -199,7 +210,10 @@ TrlbStatus TrlbSolver::solve(const Arrangement& current, const Vec2& robot,
   out.actions.reserve(s.plan_moves.size());
   for (const Move& m : s.plan_moves)
     out.actions.push_back(Action{s.instance.disk(m.object).id, m.from, m.to});
-  if (s.options.post_process) postProcessActions(out.actions);
+  if (s.options.post_process) {
+    postProcessActions(out.actions);
+    if (mergeRepeatedMoves(s.instance, current, robot, out.actions)) postProcessActions(out.actions);
+  }
   out.cost = actionsCost(s.instance, robot, out.actions);
   return finish(TrlbStatus::kSolved);
 }

@@ -7,7 +7,10 @@
 // the running-buffer-minimising primitive plan (trlb_primitive.h), and lazy buffer allocation
 // by sampling (trlb_buffers.h). A plan that stops short adds the arrangement it reached as a
 // node; the run ends when the trees meet. The plan is the start-tree path followed by the
-// reversed goal-tree path, post-processed.
+// reversed goal-tree path, post-processed (TRLB's clean-up, then mergeRepeatedMoves below).
+// When an extension first finds nothing new, the run tries to prove that no plan exists
+// (trlb_infeasible.h: a group of objects that cannot leave where they stand); with a proof
+// it ends `infeasible`, else it goes on until its limit (`timed_out`).
 //
 // TrlbSolver is the reusable entry point (STRAP's goal attempting calls it after every A*
 // expansion): it plans from any arrangement toward the instance's goal within a Termination,
@@ -36,8 +39,8 @@ struct TrlbOptions {
   // Primitive-plan search states per component and running-buffer limit before the limit is
   // raised (0: exact RBM, exponential on large dense components).
   std::size_t dfs_states_per_limit = 2000;
-  // Further primitive-plan searches at the final limit; the order with the fewest buffered
-  // objects is kept (each buffered object costs an action).
+  // Further primitive-plan searches at the final limit (more on components of 64 objects and
+  // more); the order with the fewest buffered objects is kept (each costs an action).
   int dfs_retries = 8;
 };
 
@@ -89,6 +92,13 @@ class TrlbSolver {
 // TRLB's post-processing, in place: drop moves whose pick and place coincide (samePose) and
 // merge consecutive moves of the same object, repeatedly. Keeps every valid plan valid.
 void postProcessActions(std::vector<Action>& actions);
+
+// Beyond TRLB: two moves of one object with other moves in between become one, where that
+// stays valid (the object waits at its first pick until the second move, or goes to its final
+// place at once) and the plan's cost does not rise; repeated until nothing changes. `actions`
+// must be valid from `start` with the robot at `robot`. True when anything changed.
+bool mergeRepeatedMoves(const Instance& instance, const Arrangement& start, const Vec2& robot,
+                        std::vector<Action>& actions);
 
 // MC * m + TC(robot, pick_1) + TC(pick_1, place_1) + ... under the instance's robot model.
 PlanCost actionsCost(const Instance& instance, const Vec2& robot,

@@ -10,8 +10,8 @@
 // Beyond the public code, three things keep the search fast on large dense components:
 //  - an object whose remaining blockers all sit in buffers is placed at once without
 //    branching (it never makes a later buffer larger, so the search stays exact);
-//  - children are tried fewest-new-buffers first (random ties), so a feasible order is found
-//    early when one exists;
+//  - children are tried fewest-new-buffers first (ties in one random order of the objects
+//    per search), so a feasible order is found early when one exists;
 //  - an optional state budget per limit: a limit not met within it counts as unmeetable, which
 //    may cost one running buffer but bounds time and memory; retries at the final limit keep
 //    the order with the fewest buffered objects.
@@ -38,7 +38,10 @@ class RunningBufferPlanner {
   // exponentially with the component; the budget trades an occasional extra running buffer
   // for bounded time and memory.
   // retries: further searches at the final limit, keeping the order with the fewest buffered
-  // objects. Whatever the budget, one search stops at kHardStateCap states (memory).
+  // objects (k / 16 times as many on a component of k >= 64 objects; none once a single
+  // object is buffered, the least a cycle needs; each a greedy dive first, the full search
+  // only where the dive dead-ends). Whatever the budget, one search stops at kHardStateCap
+  // states (memory).
   explicit RunningBufferPlanner(std::size_t states_per_limit = 0, int retries = 0)
       : state_budget_(states_per_limit), retries_(retries) {}
   void setStateBudget(std::size_t states_per_limit) { state_budget_ = states_per_limit; }
@@ -61,12 +64,35 @@ class RunningBufferPlanner {
   // DFS over subsets of one component (local vertex ids 0..k-1) within the current limit;
   // fills order_ on success. 1: found, 0: not within the limit, -1: stopped.
   int search(int k, std::size_t max_states, Rng& rng, const Termination& stop);
-  int newState(const Word* set, const Word* buffer, int parent, int last);
-  int findState(const Word* set) const;
-  void insertState(int id);
+  template <int W>  // W words per set, 0: words_
+  int searchWords(int k, std::size_t max_states, Rng& rng, const Termination& stop);
+  // findState: the state with this set, or -1 and the free slot where newState puts it
+  template <int W>
+  int newState(const Word* set, const Word* buffer, int parent, int last, std::size_t slot);
+  template <int W>
+  int findState(const Word* set, std::size_t& slot) const;
   void growTable();
+  template <int W>
   std::uint64_t hashSet(const Word* set) const;
+  // uniformIndex(rng, n) of rng.h, the same draws, with precomputed divisors for n <= k
+  void prepareDivisors(int k);
+  std::uint64_t uniform(Rng& rng, int n) const;
+  __extension__ typedef unsigned __int128 Wide;
+  struct Divisor {
+    std::uint64_t n = 1, limit = 0;
+    Wide magic = 0;  // 2^128 / n rounded up
+  };
+  std::vector<Divisor> divisors_;
+  struct Slot {
+    std::uint32_t stamp = 0;  // the search that filled it
+    int id = -1;
+  };
+  std::uint32_t stamp_ = 0;
 
+  // One greedy path at the current limit, the search's first: 1 with order_ filled, 0 at a
+  // dead end.
+  template <int W>
+  int dive(int k, Rng& rng);
   int bufferedCount(int k);  // of order_
   std::size_t state_budget_ = 0;
   int retries_ = 0;
@@ -78,12 +104,12 @@ class RunningBufferPlanner {
   std::vector<Word> sets_;        // per state: S
   std::vector<Word> buffers_;     // per state: buffer(S)
   std::vector<int> parent_, last_, buffer_size_;
-  std::vector<int> table_;  // open addressing over state ids, -1 empty
-  std::vector<int> stack_, candidates_, order_, best_order_;
+  std::vector<Slot> table_;  // open addressing over state ids
+  std::vector<int> stack_, candidates_, order_, best_order_, rank_;
   std::vector<char> buffered_;
   std::vector<int> comp_of_, waiting_, ready_, comp_order_;
   std::vector<std::pair<int, int>> dependents_;
-  std::vector<std::pair<int, int>> children_;  // (buffer size, state)
+  std::vector<std::pair<int, int>> children_;  // (order key, state)
   std::vector<Word> scratch_;                  // 6 * words_
 };
 
