@@ -10,7 +10,11 @@
 
 #include "rearrange/common/rng.h"
 #include "rearrange/common/termination.h"
+#include "rearrange/lattice/generator.h"
+#include "rearrange/lattice/io.h"
+#include "rearrange/lattice/planner.h"
 #include "rearrange/sim/executor.h"
+#include "rearrange/sim/lattice_executor.h"
 #include "rearrange/tabletop/generator.h"
 #include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/planner.h"
@@ -37,6 +41,19 @@ void row(const char* scene, const tt::Instance& inst, const tt::Plan& plan) {
               r.actions.empty() ? 0.0 : r.sim_time_s / r.actions.size(), longest,
               r.model_travel > 0 ? travel / r.model_travel : 0.0, r.max_goal_error_mm, r.median_goal_error_mm,
               r.failures.size());
+}
+
+// Lattice rollout: the KR5 with k + 1 cups over the tray; per-operation simulated time.
+void latticeRow(const char* scene, const rearrange::lattice::Instance& inst, const rearrange::lattice::Plan& plan) {
+  const sim::LatticeSimReport r = sim::simulateLatticePlan(inst, plan);
+  double longest = 0;
+  int correct = 0;
+  for (const auto& o : r.operations) longest = std::max(longest, o.sim_time_s);
+  for (const auto& c : r.cells) correct += c.correct ? 1 : 0;
+  std::printf("%-14s %dx%d k=%d %3zu %3s %8.2f %8.3f %7.1f %8.2f %8.2f %3d/%-3zu %9.3f %zu\n", scene, inst.rows(),
+              inst.cols(), inst.buffers(), r.operations.size(), r.success ? "yes" : "no", r.sim_time_s, r.wall_time_s,
+              r.sim_time_s / r.wall_time_s, r.operations.empty() ? 0.0 : r.sim_time_s / r.operations.size(), longest,
+              correct, r.cells.size(), r.max_position_error_mm, r.failures.size());
 }
 
 }  // namespace
@@ -68,6 +85,19 @@ int main() {
       row("gen20", withRobot(gen, type), gen_plan);
     else
       std::printf("gen20: no TRLB plan (%s)\n", tt::solveStatusName(gen_plan.status));
+  }
+
+  namespace lat = rearrange::lattice;
+  std::printf("\n# lattice rollouts: KR5 + k + 1 suction cups, cells of min(5 cm, 0.4 m / max(R, C))\n");
+  std::printf("%-14s %-7s %3s %3s %8s %8s %7s %8s %8s %7s %9s %s\n", "scene", "shape", "ops", "ok", "sim_s", "wall_s",
+              "rtf", "s/op", "max_op", "cells", "max_mm", "failures");
+  latticeRow("fig3-1x8", lat::readInstanceFile(scenes + "/lattice/fig3-1x8.json"),
+             lat::readPlanFile(scenes + "/lattice/fig3-1x8.plan.json"));
+  const lat::Instance ref = lat::readInstanceFile(scenes + "/lattice/ref-4x4.json");
+  for (const char* name : {"single", "dp"}) {
+    rearrange::Rng lrng(1);
+    const lat::Plan p = lat::latticePlanners().create(name, {})->solve(ref, rearrange::Termination::timeLimit(10.0), lrng);
+    latticeRow((std::string("ref-4x4.") + name).c_str(), ref, p);
   }
   return 0;
 }

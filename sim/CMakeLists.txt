@@ -9,6 +9,9 @@ add_library(rearrange_sim
   src/trajectory.cpp
   src/base_path.cpp
   src/executor.cpp
+  src/motion.cpp
+  src/lattice_tool.cpp
+  src/lattice_executor.cpp
 )
 add_library(rearrange::sim ALIAS rearrange_sim)
 target_include_directories(rearrange_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

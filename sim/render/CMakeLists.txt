@@ -11,6 +11,7 @@ add_library(rearrange_render
   src/camera.cpp
   src/evidence.cpp
   src/image.cpp
+  src/lattice_evidence.cpp
   src/image_check.cpp
   src/mesh.cpp
   src/osmesa_context.cpp

@@ -11,6 +11,7 @@
 
 #include "rearrange/robots/ik.h"
 #include "rearrange/sim/base_path.h"
+#include "rearrange/sim/motion.h"
 #include "rearrange/sim/trajectory.h"
 #include "rearrange/tabletop/cost.h"
 
@@ -246,27 +247,10 @@ class Episode {
 
   // Runs a trajectory; `stop` (checked after each step) ends it early. Returns true if stopped.
   bool follow(const JointTrajectory& traj, const std::function<bool()>& stop = {}) {
-    if (traj.empty()) return false;
-    VectorXd q, qd;
-    const double dt = cfg_.world.time_step;
-    const long steps = static_cast<long>(std::ceil(traj.duration() / dt - 1e-9));
-    for (long k = 1; k <= steps; ++k) {
-      traj.sample(static_cast<double>(k) * dt, q, qd);
-      q_cmd_ = q;
-      world_->setJointTargets(q, qd);
-      stepOnce();
-      if (stop && stop()) return true;
-    }
-    traj.sample(traj.duration(), q, qd);
-    q_cmd_ = q;
-    return false;
+    return followTrajectory(*world_, traj, q_cmd_, [this] { stepOnce(); }, stop);
   }
 
-  void hold(double seconds) {
-    const long steps = static_cast<long>(std::lround(seconds / cfg_.world.time_step));
-    world_->setJointTargets(q_cmd_, VectorXd::Zero(q_cmd_.size()));
-    for (long k = 0; k < steps; ++k) stepOnce();
-  }
+  void hold(double seconds) { holdPosture(*world_, q_cmd_, seconds, [this] { stepOnce(); }); }
 
   void stepOnce() {
     world_->step();
@@ -450,19 +434,10 @@ class Episode {
   }
 
   void settle() {
-    const double dt = cfg_.world.time_step;
     const double rest = cfg_.rest_speed;
-    world_->setJointTargets(q_cmd_, VectorXd::Zero(q_cmd_.size()));
-    long calm = 0;
-    const long needed = static_cast<long>(std::lround(0.25 / dt));
-    const long limit = static_cast<long>(std::lround(cfg_.settle_max_s / dt));
-    for (long k = 0; k < limit && calm < needed; ++k) {
-      stepOnce();
-      bool all = true;
-      for (std::size_t i = 0; i < world_->diskCount() && all; ++i)
-        all = world_->diskLinearVelocity(i).norm() < rest && world_->diskAngularVelocity(i).norm() < 10 * rest / s_;
-      calm = all ? calm + 1 : 0;
-    }
+    settleDisks(*world_, q_cmd_, cfg_.settle_max_s, [this] { stepOnce(); }, [&](std::size_t i) {
+      return world_->diskLinearVelocity(i).norm() < rest && world_->diskAngularVelocity(i).norm() < 10 * rest / s_;
+    });
   }
 
   void finish() {
@@ -503,6 +478,9 @@ class Episode {
 
 SimReport simulatePlan(const tt::Instance& instance, const tt::Plan& plan, const SimConfig& config) {
   if (!(config.world_scale > 0)) throw std::invalid_argument("simulatePlan: world_scale must be positive");
+  // a zero or NaN step would never advance the clock (absurd but positive steps diverge instead)
+  if (!(config.world.time_step > 0 && std::isfinite(config.world.time_step)))
+    throw std::invalid_argument("simulatePlan: world.time_step must be positive and finite");
   Episode episode(instance, plan, config);
   return episode.run();
 }

@@ -96,12 +96,12 @@ struct World::Impl {
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
 
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  std::vector<std::unique_ptr<btRigidBody>> statics;  // table
+  std::vector<std::unique_ptr<btRigidBody>> statics;  // table, walls
   std::vector<std::unique_ptr<btRigidBody>> disks;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
   std::unique_ptr<btMultiBody> body;
-  std::unique_ptr<btMultiBodyFixedConstraint> grasp;
+  std::vector<std::unique_ptr<btMultiBodyFixedConstraint>> grasps;  // as World::held_
   std::vector<Vector3d> link_com;  // Bullet link frames sit at the centre of mass, link axes
 
   explicit Impl(const WorldDef& def) {
@@ -169,12 +169,15 @@ World::World(const WorldDef& def, const std::vector<DiskDef>& disk_defs, const r
   Impl& w = *impl_;
   w.world->setGravity(btVector3(0, 0, -def.gravity));
 
-  // table: a static box whose top is z = 0
-  {
-    auto* shape = w.own(new btBoxShape(btVector3(def.table_width / 2, def.table_depth / 2, def.table_thickness / 2)));
+  // table: a static box whose top is z = 0; then the walls (of a tray), static boxes like it
+  std::vector<StaticBox> statics{{Vector3d(def.table_width / 2, def.table_depth / 2, -def.table_thickness / 2),
+                                  Vector3d(def.table_width, def.table_depth, def.table_thickness)}};
+  statics.insert(statics.end(), def.walls.begin(), def.walls.end());
+  for (const StaticBox& box : statics) {
+    auto* shape = w.own(new btBoxShape(bt(Vector3d(box.size / 2))));
     btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape);
     info.m_startWorldTransform.setIdentity();
-    info.m_startWorldTransform.setOrigin(btVector3(def.table_width / 2, def.table_depth / 2, -def.table_thickness / 2));
+    info.m_startWorldTransform.setOrigin(bt(box.centre));
     info.m_friction = def.table_friction;
     info.m_restitution = 0;
     w.statics.push_back(std::make_unique<btRigidBody>(info));
@@ -283,7 +286,7 @@ World::World(const WorldDef& def, const std::vector<DiskDef>& disk_defs, const r
 
 World::~World() {
   Impl& w = *impl_;
-  if (w.grasp) w.world->removeMultiBodyConstraint(w.grasp.get());
+  for (auto& g : w.grasps) w.world->removeMultiBodyConstraint(g.get());
   for (auto& m : w.motors) w.world->removeMultiBodyConstraint(m.get());
   for (auto& c : w.colliders) w.world->removeCollisionObject(c.get());
   w.world->removeMultiBody(w.body.get());
@@ -301,11 +304,11 @@ void World::setJointTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd)
 
 void World::step() {
   Impl& w = *impl_;
-  if (held_ >= 0) {
-    // the held disk's weight acts on the tool link (see attach); Bullet clears link forces
+  for (const auto& [model_link, held] : held_) {
+    // the held disk's weight acts on the holding link (see attach); Bullet clears link forces
     // after every step
-    btRigidBody& disk = *w.disks[static_cast<std::size_t>(held_)];
-    const int link = robot_.dof() - 1;
+    btRigidBody& disk = *w.disks[static_cast<std::size_t>(held)];
+    const int link = model_link - 1;
     const btVector3 weight(0, 0, -def_.gravity / disk.getInvMass());
     const btVector3 arm = disk.getCenterOfMassPosition() - w.body->getLink(link).m_cachedWorldTransform.getOrigin();
     w.body->addLinkForce(link, weight);
@@ -336,30 +339,40 @@ Vector3d World::diskAngularVelocity(std::size_t i) const { return eig(impl_->dis
 bool World::diskSleeping(std::size_t i) const { return impl_->disks.at(i)->getActivationState() == ISLAND_SLEEPING; }
 
 void World::attach(std::size_t i) {
-  if (held_ >= 0) throw std::logic_error("attach: already holding a disk");
+  // the tool is on the last link
+  attach(i, static_cast<int>(robot_.links.size()) - 1, toolPose().translation());
+}
+
+void World::attach(std::size_t i, int model_link, const Vector3d& pivot) {
+  if (heldBy(model_link) >= 0) throw std::logic_error("attach: the link already holds a disk");
+  if (model_link < 1 || model_link > robot_.dof()) throw std::invalid_argument("attach: not a moving link");
+  for (const auto& h : held_)
+    if (h.second == static_cast<int>(i)) throw std::logic_error("attach: the disk is already held");
   Impl& w = *impl_;
   btMultiBody& mb = *w.body;
-  const int link = robot_.dof() - 1;  // the tool is on the last link
+  const int link = model_link - 1;
   btRigidBody& disk = *w.disks.at(i);
   // the link's Bullet frame (centre of mass, link axes) from today's joint positions: the
   // collider's cached transform is a step old (0.2 mm at descent speed), while the solver
   // places the pivot with the current ones
-  Isometry3d link_pose = robot_.linkPoses(base_, jointPositions()).back();
-  link_pose.translation() += link_pose.linear() * w.link_com.back();
+  const auto ml = static_cast<std::size_t>(model_link);
+  Isometry3d link_pose = robot_.linkPoses(base_, jointPositions())[ml];
+  link_pose.translation() += link_pose.linear() * w.link_com[ml];
   const btTransform link_world = bt(link_pose);
   const btTransform disk_world = disk.getWorldTransform();
   // pivot at the tool point; frames keep today's relative orientation
-  const btVector3 tcp = bt(Vector3d(toolPose().translation()));
+  const btVector3 tcp = bt(pivot);
   const btVector3 pivot_a = link_world.inverse() * tcp;
   const btVector3 pivot_b = disk_world.inverse() * tcp;
   // Bullet turns the frames to world as R_link * frameInA for a link but frameInB^T * R_disk
   // for a rigid body, so frameInA = R_link^T R_disk, frameInB = I agree at today's relative
   // orientation (R_link^T and R_disk^T would turn a disk at yaw a to -a)
-  w.grasp = std::make_unique<btMultiBodyFixedConstraint>(&mb, link, &disk, pivot_a, pivot_b,
-                                                         link_world.getBasis().transpose() * disk_world.getBasis(),
-                                                         btMatrix3x3::getIdentity());
-  w.grasp->setMaxAppliedImpulse(50.0);
-  w.world->addMultiBodyConstraint(w.grasp.get());
+  auto grasp = std::make_unique<btMultiBodyFixedConstraint>(&mb, link, &disk, pivot_a, pivot_b,
+                                                            link_world.getBasis().transpose() * disk_world.getBasis(),
+                                                            btMatrix3x3::getIdentity());
+  grasp->setMaxAppliedImpulse(50.0);
+  w.world->addMultiBodyConstraint(grasp.get());
+  w.grasps.push_back(std::move(grasp));
   disk.setActivationState(DISABLE_DEACTIVATION);
   // Bullet's multibody constraint rows do not see a rigid body's gravity impulse of the step,
   // so a held disk would hang g dt^2 / erp (0.85 mm at 240 Hz) below where it was attached:
@@ -371,20 +384,34 @@ void World::attach(std::size_t i) {
   btBroadphaseProxy* proxy = disk.getBroadphaseHandle();
   proxy->m_collisionFilterMask = kGroupTable | kGroupDisk;
   w.world->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(proxy, &w.dispatcher);
-  held_ = static_cast<int>(i);
+  held_.emplace_back(model_link, static_cast<int>(i));
+}
+
+int World::held() const { return held_.empty() ? -1 : held_.front().second; }
+
+int World::heldBy(int link) const {
+  for (const auto& h : held_)
+    if (h.first == link) return h.second;
+  return -1;
 }
 
 void World::release() {
-  if (held_ < 0) return;
+  while (!held_.empty()) release(static_cast<std::size_t>(held_.front().second));
+}
+
+void World::release(std::size_t i) {
+  std::size_t g = 0;
+  while (g < held_.size() && held_[g].second != static_cast<int>(i)) ++g;
+  if (g == held_.size()) return;
   Impl& w = *impl_;
-  btRigidBody& disk = *w.disks.at(static_cast<std::size_t>(held_));
-  w.world->removeMultiBodyConstraint(w.grasp.get());
-  w.grasp.reset();
+  btRigidBody& disk = *w.disks.at(i);
+  w.world->removeMultiBodyConstraint(w.grasps[g].get());
+  w.grasps.erase(w.grasps.begin() + static_cast<std::ptrdiff_t>(g));
+  held_.erase(held_.begin() + static_cast<std::ptrdiff_t>(g));
   disk.setFlags(disk.getFlags() & ~BT_DISABLE_WORLD_GRAVITY);
   disk.setGravity(btVector3(0, 0, -def_.gravity));
   disk.forceActivationState(ACTIVE_TAG);
   disk.getBroadphaseHandle()->m_collisionFilterMask = kMaskDisk;
-  held_ = -1;
 }
 
 std::vector<Contact> World::contacts(double max_distance) const {

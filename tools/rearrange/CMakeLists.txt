@@ -5,6 +5,7 @@ add_executable(rearrange
   plan_request.cpp
   tabletop_commands.cpp
   lattice_commands.cpp
+  lattice_sim_command.cpp
   sim_commands.cpp
   render_commands.cpp
   bench_commands.cpp

@@ -17,6 +17,7 @@ int infoCommand(const ArgList& args);
 int renderCommand(const ArgList& args);  // pictures (sim/render)
 int simulateCommand(const ArgList& args);  // physics execution (sim/)
 int latticeCommand(const ArgList& args);  // lattice generate | validate | plan | analyze
+int latticeSimulateCommand(const ArgList& args);  // lattice simulate (sim/)
 int benchCommand(const ArgList& args);    // experiment specs -> JSON Lines logs; bench merge
 
 // Writes text to `path` atomically, or to stdout when path is empty.

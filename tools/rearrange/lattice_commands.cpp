@@ -25,6 +25,7 @@ constexpr const char* kLatticeUsage = R"(usage: rearrange lattice SUBCOMMAND [AR
   validate  INSTANCE PLAN
   plan      INSTANCE --planner NAME|list [--time-limit SEC] [--iterations N] [--seed S] [-o PLAN]
   analyze   INSTANCE
+  simulate  INSTANCE PLAN [-o REPORT] [--tolerance MM] [--render DIR ...]
 
 Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input or usage.
 )";
@@ -200,7 +201,8 @@ int latticeCommand(const ArgList& args) {
   if (sub == "validate") return validate(rest);
   if (sub == "plan") return plan(rest);
   if (sub == "analyze") return analyze(rest);
-  throw InputError("unknown subcommand '" + sub + "' (generate, validate, plan, analyze)");
+  if (sub == "simulate") return latticeSimulateCommand(rest);
+  throw InputError("unknown subcommand '" + sub + "' (generate, validate, plan, analyze, simulate)");
 }
 
 }  // namespace rearrange::cli

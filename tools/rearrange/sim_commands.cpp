@@ -47,9 +47,12 @@ int simulateCommand(const ArgList& argv) {
   cfg.tolerance_mm = a.number("--tolerance", cfg.tolerance_mm);
   if (!(cfg.tolerance_mm > 0)) throw InputError("--tolerance: must be positive, got " + a.text("--tolerance", ""));
   cfg.world_scale = a.number("--world-scale", cfg.world_scale);
-  if (!(cfg.world_scale > 0)) throw InputError("--world-scale: must be positive, got " + a.text("--world-scale", ""));
+  if (!(cfg.world_scale >= 1e-3 && cfg.world_scale <= 100))
+    throw InputError("--world-scale: must be in [0.001, 100] world metres per instance unit, got " +
+                     a.text("--world-scale", ""));
   cfg.disk_height = a.number("--disk-height", cfg.disk_height);
-  if (!(cfg.disk_height > 0)) throw InputError("--disk-height: must be positive, got " + a.text("--disk-height", ""));
+  if (!(cfg.disk_height > 0 && cfg.disk_height <= 10))
+    throw InputError("--disk-height: must be in (0, 10] instance units, got " + a.text("--disk-height", ""));
   const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
   const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
 

@@ -7,9 +7,22 @@
 
 namespace rearrange {
 
+namespace {
+
+// Our formats nest a few levels; far deeper input would exhaust the stack of the recursive
+// dump() that messages use, so it is rejected while parsing.
+constexpr int kMaxDepth = 100;
+
+}  // namespace
+
 Json parseJson(const std::string& text, const std::string& what) {
+  const auto limit_depth = [&](int depth, Json::parse_event_t, Json&) {
+    if (depth > kMaxDepth)
+      throw InputError(what + ": not valid JSON (nested deeper than " + std::to_string(kMaxDepth) + " levels)");
+    return true;
+  };
   try {
-    return Json::parse(text);
+    return Json::parse(text, limit_depth);
   } catch (const Json::exception& e) {
     // parse errors, and numbers out of double range such as 1e999
     throw InputError(what + ": not valid JSON (" + e.what() + ")");

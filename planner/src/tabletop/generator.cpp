@@ -19,9 +19,10 @@ constexpr int kRelaxationRestarts = 8;
 // grid of cells one effective diameter wide.
 class Grid {
  public:
-  Grid(const Table& t, double cell) : cell_(cell) {
-    nx_ = std::max(1, static_cast<int>(std::ceil(t.width / cell)));
-    ny_ = std::max(1, static_cast<int>(std::ceil(t.height / cell)));
+  // at most 1024 cells a side: tiny disks (--density 1e-12) would otherwise ask for 10^13 cells
+  Grid(const Table& t, double cell) : cell_(std::max(cell, std::max(t.width, t.height) / 1024)) {
+    nx_ = std::max(1, static_cast<int>(std::ceil(t.width / cell_)));
+    ny_ = std::max(1, static_cast<int>(std::ceil(t.height / cell_)));
     cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
   }
   void clear() {

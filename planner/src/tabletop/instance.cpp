@@ -43,9 +43,18 @@ RobotType parseRobotType(const std::string& text, const std::string& field) {
 std::pair<int, int> findOverlap(const std::vector<double>& radii, const Arrangement& arr) {
   const std::size_t n = arr.size();
   if (n < 2) return {-1, -1};
-  // uniform grid with cells as wide as the largest diameter: colliding disks are in
-  // neighbouring cells
-  const double cell = 2.0 * *std::max_element(radii.begin(), radii.end());
+  // uniform grid with cells at least as wide as the largest diameter: colliding disks are in
+  // neighbouring cells; at most 2^20 cells across the arrangement, so that tiny radii (1e-300)
+  // cannot overflow the cell indices
+  double lo_x = arr[0].x(), lo_y = arr[0].y(), hi_x = lo_x, hi_y = lo_y;
+  for (const Vec2& p : arr) {
+    lo_x = std::min(lo_x, p.x());
+    lo_y = std::min(lo_y, p.y());
+    hi_x = std::max(hi_x, p.x());
+    hi_y = std::max(hi_y, p.y());
+  }
+  const double cell = std::max(2.0 * *std::max_element(radii.begin(), radii.end()),
+                               std::max(hi_x - lo_x, hi_y - lo_y) / (1 << 20));
   if (!(cell > 0)) return {-1, -1};
   // cell coordinates packed into one key (two's-complement wrap-around keeps them distinct)
   const auto key = [](long cx, long cy) {
@@ -55,8 +64,8 @@ std::pair<int, int> findOverlap(const std::vector<double>& radii, const Arrangem
   grid.reserve(n * 2);
   std::pair<int, int> first{-1, -1};
   for (std::size_t i = 0; i < n; ++i) {
-    const long cx = static_cast<long>(std::floor(arr[i].x() / cell));
-    const long cy = static_cast<long>(std::floor(arr[i].y() / cell));
+    const long cx = static_cast<long>(std::floor((arr[i].x() - lo_x) / cell));
+    const long cy = static_cast<long>(std::floor((arr[i].y() - lo_y) / cell));
     for (long dx = -1; dx <= 1; ++dx)
       for (long dy = -1; dy <= 1; ++dy) {
         auto it = grid.find(key(cx + dx, cy + dy));

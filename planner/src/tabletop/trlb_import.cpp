@@ -12,8 +12,7 @@ struct TrlbFile {
   std::vector<Vec2> points;
 };
 
-TrlbFile readTrlbFile(const std::string& path) {
-  const Json j = readJsonFile(path);
+TrlbFile readTrlbFile(const Json& j, const std::string& path) {
   try {
     JsonObjectReader r(j, "");
     TrlbFile f;
@@ -42,14 +41,26 @@ TrlbFile readTrlbFile(const std::string& path) {
   }
 }
 
+void checkScale(const TrlbImportDef& def) {
+  if (!(std::isfinite(def.units_per_metre) && def.units_per_metre > 0))
+    throw InputError("--scale: must be a positive number");
+}
+
 }  // namespace
 
 Instance importTrlbPair(const std::string& start_path, const std::string& goal_path,
                         const TrlbImportDef& def) {
-  if (!(std::isfinite(def.units_per_metre) && def.units_per_metre > 0))
-    throw InputError("--scale: must be a positive number");
-  const TrlbFile s = readTrlbFile(start_path);
-  const TrlbFile g = readTrlbFile(goal_path);
+  checkScale(def);
+  const Json start = readJsonFile(start_path);
+  const Json goal = readJsonFile(goal_path);
+  return importTrlbJson(start, goal, def, start_path, goal_path);
+}
+
+Instance importTrlbJson(const Json& start, const Json& goal, const TrlbImportDef& def,
+                        const std::string& start_path, const std::string& goal_path) {
+  checkScale(def);
+  const TrlbFile s = readTrlbFile(start, start_path);
+  const TrlbFile g = readTrlbFile(goal, goal_path);
   if (s.points.size() != g.points.size())
     throw InputError(goal_path + ": point_list has " + std::to_string(g.points.size()) +
                      " objects, the start file " + std::to_string(s.points.size()));

@@ -7,6 +7,7 @@
 // valid TRLB arrangement is valid here.
 #include <string>
 
+#include "rearrange/common/json_reader.h"
 #include "rearrange/tabletop/instance.h"
 
 namespace rearrange::tabletop {
@@ -20,5 +21,8 @@ struct TrlbImportDef {
 
 Instance importTrlbPair(const std::string& start_path, const std::string& goal_path,
                         const TrlbImportDef& def);
+// The same from parsed files; the names prefix error messages as the paths do above.
+Instance importTrlbJson(const Json& start, const Json& goal, const TrlbImportDef& def,
+                        const std::string& start_name = "start", const std::string& goal_name = "goal");
 
 }  // namespace rearrange::tabletop

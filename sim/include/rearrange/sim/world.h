@@ -7,6 +7,7 @@
 // Frames: the world frame is the table frame scaled to metres (x, y on the table, z up), the
 // table top at z = 0. Callers scale instances before they get here (see executor.h).
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,6 +16,12 @@
 #include "rearrange/robots/model.h"
 
 namespace rearrange::sim {
+
+// A static box beside the table (walls of a tray): it collides with disks, as the table does.
+struct StaticBox {
+  Eigen::Vector3d centre{0, 0, 0};  // [m] world frame
+  Eigen::Vector3d size{0, 0, 0};    // [m] full extents along x, y, z
+};
 
 struct WorldDef {
   double time_step = 1.0 / 240.0;   // [s], fixed
@@ -31,6 +38,7 @@ struct WorldDef {
   double collision_margin = 0.0005; // [m] of the robot's hulls
   double broadphase_padding = 0.001; // [m] added to every body's box for the broadphase
   double broadphase_margin = 0.002;  // [m] and this more once the body has moved
+  std::vector<StaticBox> walls;      // added after the table, reported as the table in contacts
 };
 
 struct DiskDef {
@@ -80,8 +88,14 @@ class World {
   // Suction: a fixed constraint between the tool link and disk i at their current relative
   // pose; collisions between the two are switched off while held.
   void attach(std::size_t i);
-  void release();
-  int held() const { return held_; }  // -1 when none
+  // The same for any robot link (index into the RobotModel's links) with the constraint's pivot
+  // at a world point, e.g. the tip of one of several cups. A link holds one disk at a time, and
+  // several links may hold disks at once.
+  void attach(std::size_t i, int link, const Eigen::Vector3d& pivot);
+  void release();               // every held disk
+  void release(std::size_t i);  // disk i, if held
+  int held() const;             // the first held disk, -1 when none
+  int heldBy(int link) const;   // the disk that link holds, -1 when none
 
   // Contacts with negative or zero distance now, in a fixed order.
   std::vector<Contact> contacts(double max_distance = 0.0) const;
@@ -93,7 +107,7 @@ class World {
   Eigen::Isometry3d base_;
   std::unique_ptr<Impl> impl_;
   std::size_t disk_count_ = 0;
-  int held_ = -1;
+  std::vector<std::pair<int, int>> held_;  // (link, disk) in attach order
   long steps_ = 0;
 };
 

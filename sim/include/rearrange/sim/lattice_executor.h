@@ -1,0 +1,100 @@
+#pragma once
+// Executes a lattice plan with the KR5 arm and the k-buffer cup tool (lattice_tool.h) in a fresh
+// Bullet world and judges, cell by cell, which object really ends up where.
+//
+// The arm stands at the middle of the tray's y = 0 side (the tabletop mount) and carries the
+// tool at one working height, with the cups retracted: every held object then hangs above the
+// stored ones and the walls. Per operation (cell, pick, place):
+//   pick:  move the free cup over the cell -> lower it until it touches the stored object ->
+//          attach -> retract it;
+//   place: move the cup that holds `place` over the cell (less the object's offset in the
+//          cup) -> lower it until the object is just above the floor -> release -> retract.
+// A pick-n-swap does both at the cell, pick first. Arm moves are straight lines of the cup's
+// tip at the working height turned into joint waypoints by IK; cup strokes are joint moves;
+// both are timed with velocity and acceleration limits (trajectory.h). At the end the world
+// runs until every object is at rest, then a quarter second more to check that they stay.
+#include <string>
+#include <vector>
+
+#include "rearrange/common/json_reader.h"
+#include "rearrange/lattice/instance.h"
+#include "rearrange/lattice/plan.h"
+#include "rearrange/robots/presets.h"
+#include "rearrange/sim/executor.h"
+#include "rearrange/sim/lattice_tool.h"
+#include "rearrange/sim/world.h"
+
+namespace rearrange::sim {
+
+struct LatticeSimConfig {
+  double cell_size = 0;               // [m]; 0: LatticeTray::sized's default for the instance
+  double tolerance_mm = 5.0;          // a cell is correct when its object is this close to its centre
+  double joint_speed_fraction = 0.5;  // of the URDF velocity limits
+  double joint_acceleration = 4.0;    // [rad/s^2] arm joints
+  double cup_speed = 0.08;            // [m/s] stroke moves
+  double cup_acceleration = 1.0;      // [m/s^2]
+  double tool_speed = 0.25;           // [m/s] arm moves between cells
+  double fine_tool_speed = 0.05;      // [m/s] small corrections over a cell
+  double waypoint_spacing = 0.005;    // [m]
+  double dwell_s = 0.1;               // [s] after attach and release
+  double settle_max_s = 3.0;          // [s]
+  double rest_speed = 1e-3;           // [m/s] settling ends when every object is slower
+  double rest_motion = 1e-4;          // [m] at rest: moved less during the final 0.25 s
+  double contact_depth = 1e-4;        // [m] penetration that counts as a collision
+  WorldDef world;                     // time step, friction, motors (tray sizes set here)
+  robots::StationaryMount mount;
+  // Called at the start, every observer_period_s, after each operation (kPlaced, with the
+  // operation's index) and at the end. Observing never changes the physics.
+  SimObserver observer;
+  double observer_period_s = 0.1;
+};
+
+struct CellResult {
+  int cell = 0;
+  int expected = 0;               // the goal object
+  int found = 0;                  // the object whose centre lies in the cell, 0 when none
+  double position_error_mm = 0;   // found object's centre to the cell centre, world mm
+  bool upright = false;           // the found object stands on the floor
+  bool at_rest = false;           // and moved less than rest_motion in the final 0.25 s
+  bool correct = false;           // found == expected alone in the cell, within tolerance, upright, at rest
+};
+
+struct OperationResult {
+  int index = 0;
+  int cell = 0;
+  int pick = 0, place = 0;        // objects, 0 for none
+  int pick_cup = -1, place_cup = -1;
+  double sim_time_s = 0;
+  bool completed = false;
+};
+
+struct LatticeFailure {
+  int operation = -1;  // index into the plan; -1: not tied to one
+  std::string kind;    // invalid_operation, cell_occupied, wrong_object, unreachable,
+                       // ik_failed, grasp_failed, object_dropped, collision, physics_diverged
+  std::string message;
+};
+
+struct LatticeSimReport {
+  std::string model;
+  bool success = false;  // every operation done, every cell correct, nothing held
+  double tolerance_mm = 5;
+  int cups = 0;
+  double cell_size_m = 0;
+  double max_position_error_mm = 0;
+  std::vector<CellResult> cells;
+  std::vector<OperationResult> operations;
+  double sim_time_s = 0;
+  double wall_time_s = 0;
+  long steps = 0;
+  double time_step_s = 0;
+  std::vector<LatticeFailure> failures;
+};
+
+// Throws InputError for plans the tool cannot attempt at all (more than 8 buffers).
+LatticeSimReport simulateLatticePlan(const lattice::Instance& instance, const lattice::Plan& plan,
+                                     const LatticeSimConfig& config = {});
+
+Json latticeReportToJson(const LatticeSimReport& report);
+
+}  // namespace rearrange::sim

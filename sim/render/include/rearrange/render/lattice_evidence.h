@@ -1,0 +1,90 @@
+#pragma once
+// Rendered evidence of one executed lattice episode, and the per-cell verdict read back from
+// pixels. Like EvidenceRecorder (evidence.h) it is fed pose snapshots only, and writes:
+//   start.png    three-quarter view of the start: tray, objects, arm and its cups
+//   goal.png     the tray from above: cell numbers, each object labelled, the goal object of
+//                every cell as an outline in its colour
+//   op_NNN.png   three-quarter view after operation NNN (objects held by the cups visible)
+//   final.png    the final state from above with the per-cell verdict from pixels
+//   animation.gif (and animation.mp4 when ffmpeg is installed)
+// The image check renders the final objects as unlit unique colours from a true orthographic
+// camera (robot hidden), takes each object's pixel centroid, assigns it to the cell whose
+// square holds it, and sets that beside the physics engine's answer.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rearrange/render/evidence.h"
+
+namespace rearrange::render {
+
+// The tray as the renderer sees it (world metres); the simulation fills it in.
+struct LatticeScene {
+  int rows = 1, cols = 1;
+  double cell = 0.05;
+  double object_radius = 0.015, object_height = 0.02;
+  std::vector<Eigen::Vector2d> cell_centres;  // by cell - 1
+  std::vector<int> goal;                      // goal object of each cell, by cell - 1
+  struct Box {
+    Eigen::Vector3d centre, size;
+  };
+  std::vector<Box> walls;
+};
+
+struct LatticeCellImageCheck {
+  int cell = 0;
+  int found = 0;                   // object seen in the cell, 0 when none
+  double position_error_mm = 0;    // its pixel centroid to the cell centre, world mm
+  int physics_found = 0;           // what the physics engine says is in the cell
+  double disagreement_mm = 0;      // image vs physics position of the found object
+  bool agrees = true;              // same object, disagreement within flag_mm
+};
+
+struct LatticeImageCheck {
+  bool success = false;  // every cell holds its goal object within tolerance, from pixels
+  double max_position_error_mm = 0;
+  double max_disagreement_mm = 0;
+  std::vector<int> flagged;  // cells where image and physics disagree
+  double px_per_mm = 1;
+  std::vector<LatticeCellImageCheck> cells;
+};
+
+// Located objects by pixels -> the cell verdicts (separate from rendering so tests can feed it).
+LatticeImageCheck checkCells(const LatticeScene& scene, const std::vector<LocatedObject>& located,
+                             const std::vector<Eigen::Vector2d>& physics_xy, double tolerance_mm, double flag_mm);
+
+class LatticeEvidenceRecorder {
+ public:
+  // The model must outlive the recorder. def.id_px_per_mm is per world millimetre here.
+  LatticeEvidenceRecorder(LatticeScene scene, const robots::RobotModel& robot, EvidenceDef def);
+
+  void start(const EvidenceSnapshot& s);
+  void frame(const EvidenceSnapshot& s);
+  void operation(int index, const EvidenceSnapshot& s);
+  // Writes final.png and the animation; physics_xy: the engine's final object centres (world
+  // metres) by object - 1.
+  LatticeImageCheck finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy,
+                           double tolerance_mm);
+
+  const std::vector<std::string>& written() const { return written_; }
+
+ private:
+  TabletopFrame frameOf(const EvidenceSnapshot& s, bool with_robot) const;
+  Image view(const EvidenceSnapshot& s, const std::string& title);
+  Image topView(const EvidenceSnapshot& s, bool goal_outlines);
+  void write(const std::string& name, const Image& image);
+  std::vector<LegendEntry> legend() const;
+
+  LatticeScene scene_;
+  EvidenceDef def_;
+  TabletopRenderer renderer_;
+  RobotDrawer robot_;
+  MeshId box_;
+  TextPainter text_;
+  GifAnimation animation_;
+  double next_frame_time_ = 0;
+  std::vector<std::string> written_;
+};
+
+}  // namespace rearrange::render

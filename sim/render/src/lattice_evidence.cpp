@@ -1,0 +1,208 @@
+#include "rearrange/render/lattice_evidence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "rearrange/common/input_error.h"
+
+namespace rearrange::render {
+namespace {
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+// The cell whose square holds p, 0 when none.
+int cellOf(const LatticeScene& scene, const Eigen::Vector2d& p) {
+  for (std::size_t c = 0; c < scene.cell_centres.size(); ++c) {
+    const Eigen::Vector2d d = (p - scene.cell_centres[c]).cwiseAbs();
+    if (d.x() < scene.cell / 2 && d.y() < scene.cell / 2) return static_cast<int>(c) + 1;
+  }
+  return 0;
+}
+
+// Three-quarter view from the far side of the tray, towards the arm: the cups and the objects
+// they hold are seen in front of the arm rather than behind it.
+OrbitView latticeView() {
+  OrbitView v;
+  v.azimuth_deg = 70;
+  v.elevation_deg = 14;
+  v.distance = 2.6;
+  return v;
+}
+
+Eigen::Matrix4f boxMatrix(const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {
+  Eigen::Affine3d t = Eigen::Affine3d::Identity();
+  t.translate(centre);
+  t.scale(size);
+  return t.matrix().cast<float>();
+}
+
+}  // namespace
+
+LatticeImageCheck checkCells(const LatticeScene& scene, const std::vector<LocatedObject>& located,
+                             const std::vector<Eigen::Vector2d>& physics_xy, double tolerance_mm, double flag_mm) {
+  LatticeImageCheck check;
+  const int cells = static_cast<int>(scene.cell_centres.size());
+  std::map<int, std::vector<std::size_t>> seen_in, physics_in;
+  for (const LocatedObject& o : located)
+    if (o.seen) seen_in[cellOf(scene, o.centre)].push_back(o.index);
+  for (std::size_t i = 0; i < physics_xy.size(); ++i) physics_in[cellOf(scene, physics_xy[i])].push_back(i);
+  check.success = true;
+  for (int c = 1; c <= cells; ++c) {
+    LatticeCellImageCheck r;
+    r.cell = c;
+    const auto& here = seen_in[c];
+    const auto& there = physics_in[c];
+    if (!there.empty()) r.physics_found = static_cast<int>(there.front()) + 1;
+    if (!here.empty()) {
+      const std::size_t i = here.front();
+      r.found = static_cast<int>(i) + 1;
+      r.position_error_mm = (located[i].centre - scene.cell_centres[static_cast<std::size_t>(c - 1)]).norm() * 1000;
+      if (i < physics_xy.size()) r.disagreement_mm = (located[i].centre - physics_xy[i]).norm() * 1000;
+      check.max_position_error_mm = std::max(check.max_position_error_mm, r.position_error_mm);
+      check.max_disagreement_mm = std::max(check.max_disagreement_mm, r.disagreement_mm);
+    }
+    r.agrees = r.found == r.physics_found && here.size() == there.size() && r.disagreement_mm <= flag_mm;
+    if (!r.agrees) check.flagged.push_back(c);
+    const int goal = c - 1 < static_cast<int>(scene.goal.size()) ? scene.goal[static_cast<std::size_t>(c - 1)] : 0;
+    check.success = check.success && here.size() == 1 && r.found == goal && r.position_error_mm <= tolerance_mm;
+    check.cells.push_back(r);
+  }
+  return check;
+}
+
+LatticeEvidenceRecorder::LatticeEvidenceRecorder(LatticeScene scene, const robots::RobotModel& robot, EvidenceDef def)
+    : scene_(std::move(scene)),
+      def_(std::move(def)),
+      robot_(renderer_.renderer(), robot),
+      box_(renderer_.renderer().upload(boxMesh(Eigen::Vector3f(1, 1, 1)))),
+      animation_(def_.fps) {
+  if (!(def_.id_px_per_mm >= 1.0)) throw InputError("--id-resolution: must be at least 1 pixel per mm");
+  if (def_.width < 16 || def_.height < 16 || def_.top_width < 16)
+    throw InputError("--width/--height: must be at least 16 pixels");
+  std::error_code ec;
+  std::filesystem::create_directories(def_.directory, ec);
+  if (ec || !std::filesystem::is_directory(def_.directory))
+    throw InputError("--render: cannot create directory " + def_.directory + (ec ? ": " + ec.message() : ""));
+}
+
+TabletopFrame LatticeEvidenceRecorder::frameOf(const EvidenceSnapshot& s, bool with_robot) const {
+  TabletopFrame f;
+  f.table = tabletop::Table{scene_.cols * scene_.cell, scene_.rows * scene_.cell};
+  for (std::size_t i = 0; i < s.disks.size(); ++i) {
+    DiskPose d;
+    d.index = i;
+    d.radius = scene_.object_radius;
+    d.height = scene_.object_height;
+    d.pose = s.disks[i];
+    f.disks.push_back(d);
+  }
+  for (const LatticeScene::Box& w : scene_.walls) f.robot.push_back({box_, boxMatrix(w.centre, w.size), Rgb{150, 120, 90}, false});
+  if (with_robot) {
+    const std::vector<DrawItem> arm = robot_.items(s.links);
+    f.robot.insert(f.robot.end(), arm.begin(), arm.end());
+    if (s.pedestal_top) {
+      // a 10 cm square column from the base plate down to 0.6 m below the tray floor
+      const Eigen::Vector3d& p = *s.pedestal_top;
+      f.robot.push_back({box_, boxMatrix(Eigen::Vector3d(p.x(), p.y(), (p.z() - 0.6) / 2), Eigen::Vector3d(0.1, 0.1, p.z() + 0.6)),
+                         Rgb{120, 124, 130}, false});
+    }
+  }
+  return f;
+}
+
+std::vector<LegendEntry> LatticeEvidenceRecorder::legend() const {
+  std::vector<LegendEntry> out;
+  for (std::size_t i = 0; i < scene_.cell_centres.size(); ++i)
+    out.push_back({objectColour(i), "object " + std::to_string(i + 1)});
+  return out;
+}
+
+void LatticeEvidenceRecorder::write(const std::string& name, const Image& image) {
+  const std::string path = (std::filesystem::path(def_.directory) / name).string();
+  writePng(path, image);
+  written_.push_back(path);
+}
+
+Image LatticeEvidenceRecorder::view(const EvidenceSnapshot& s, const std::string& title) {
+  Image img = renderer_.perspective(frameOf(s, true), def_.width, def_.height, 1, latticeView());
+  text_.draw(img, 8, 6, title, std::clamp(def_.height / 28, 10, 20), Rgb{30, 30, 30});
+  return img;
+}
+
+Image LatticeEvidenceRecorder::topView(const EvidenceSnapshot& s, bool goal_outlines) {
+  TabletopFrame f = frameOf(s, false);
+  if (goal_outlines)
+    for (std::size_t c = 0; c < scene_.goal.size(); ++c)
+      f.outlines.push_back({scene_.cell_centres[c], scene_.object_radius * 1.2,
+                            objectColour(static_cast<std::size_t>(scene_.goal[c] - 1)), false});
+  Image top = renderer_.topDown(f, def_.top_width);
+  const Camera cam = TabletopRenderer::topDownCamera(f.table, def_.top_width, 0.04);
+  const double px_per_m = cam.width / (cam.x1 - cam.x0);
+  // cell numbers in each cell's upper left corner, object numbers on the objects
+  const int small = std::max(8, static_cast<int>(px_per_m * scene_.cell * 0.16));
+  for (std::size_t c = 0; c < scene_.cell_centres.size(); ++c)
+    labelAt(text_, top, cam, scene_.cell_centres[c] + Eigen::Vector2d(-0.36, 0.38) * scene_.cell, "c" + std::to_string(c + 1), small);
+  const int size = std::max(9, static_cast<int>(px_per_m * scene_.object_radius * 0.8));
+  for (std::size_t i = 0; i < s.disks.size(); ++i)
+    labelAt(text_, top, cam, s.disks[i].translation().head<2>(), std::to_string(i + 1), size);
+  return top;
+}
+
+void LatticeEvidenceRecorder::start(const EvidenceSnapshot& s) {
+  write("start.png", withLegend(text_, view(s, "start"), "", legend()));
+  write("goal.png", withLegend(text_, topView(s, true), "start; rings: the object each cell must hold", legend()));
+  frame(s);
+}
+
+void LatticeEvidenceRecorder::frame(const EvidenceSnapshot& s) {
+  if (s.time + 1e-9 < next_frame_time_) return;
+  next_frame_time_ = s.time + 1.0 / def_.fps;
+  animation_.add(view(s, "t = " + fixed(s.time, 1) + " s"));
+}
+
+void LatticeEvidenceRecorder::operation(int index, const EvidenceSnapshot& s) {
+  char name[32];
+  std::snprintf(name, sizeof name, "op_%03d.png", index);
+  // objects above the floor hang from the cups
+  std::string held;
+  for (std::size_t i = 0; i < s.disks.size(); ++i)
+    if (s.disks[i].translation().z() > scene_.object_height) held += " " + std::to_string(i + 1);
+  write(name, view(s, "after operation " + std::to_string(index) + ", t = " + fixed(s.time, 1) + " s, cups hold:" +
+                          (held.empty() ? std::string(" nothing") : held)));
+}
+
+LatticeImageCheck LatticeEvidenceRecorder::finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy,
+                                                  double tolerance_mm) {
+  const TabletopFrame objects = frameOf(s, false);
+  TabletopFrame disks_only;
+  disks_only.table = objects.table;
+  disks_only.disks = objects.disks;
+  const auto located = renderer_.locate(disks_only, s.disks.size(), def_.id_px_per_mm);
+  LatticeImageCheck check = checkCells(scene_, located, physics_xy, tolerance_mm, def_.flag_mm);
+  check.px_per_mm = def_.id_px_per_mm;
+  int correct = 0;
+  for (const LatticeCellImageCheck& c : check.cells)
+    correct += c.found == scene_.goal[static_cast<std::size_t>(c.cell - 1)] && c.position_error_mm <= tolerance_mm;
+  const std::string title = "final (from pixels): " + std::to_string(correct) + " of " +
+                            std::to_string(check.cells.size()) + " cells correct, max error " +
+                            fixed(check.max_position_error_mm, 2) + " mm" + (check.flagged.empty() ? "" : ", DISAGREES with physics");
+  write("final.png", withLegend(text_, topView(s, true), title, legend()));
+  frame(s);
+  if (animation_.frames() > 0) {
+    const std::string path = (std::filesystem::path(def_.directory) / "animation.gif").string();
+    animation_.write(path);
+    written_.push_back(path);
+    const std::string mp4 = (std::filesystem::path(def_.directory) / "animation.mp4").string();
+    if (writeMp4IfFfmpeg(mp4, animation_.images(), animation_.framesPerSecond())) written_.push_back(mp4);
+  }
+  return check;
+}
+
+}  // namespace rearrange::render

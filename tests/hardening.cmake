@@ -1,0 +1,11 @@
+# Hardening (issue 9): fuzz corpus replay, the bad-input catalogue, determinism and faults.
+rearrange_add_test(fuzz_corpus_test fuzz_corpus_test.cpp ${CMAKE_SOURCE_DIR}/fuzz/targets.cpp)
+target_include_directories(fuzz_corpus_test PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)
+target_compile_definitions(fuzz_corpus_test PRIVATE REARRANGE_FUZZ_CORPUS="${CMAKE_SOURCE_DIR}/fuzz/corpus")
+rearrange_add_test(bad_input_catalogue_test bad_input_catalogue_test.cpp)
+rearrange_add_test(determinism_test determinism_test.cpp)
+rearrange_add_sim_test(fault_test fault_test.cpp)
+if(REARRANGE_SANITIZE)
+  # wider wall-clock safety nets under the sanitizers (see the test's header)
+  target_compile_definitions(fault_test PRIVATE REARRANGE_SANITIZE_BUILD)
+endif()
