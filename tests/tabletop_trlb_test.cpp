@@ -165,6 +165,22 @@ TEST(TrlbRunningBuffer, LargeDenseGraphStaysWithinItsBudget) {
   EXPECT_EQ(replayRunningBuffer(g, steps), 39);
 }
 
+TEST(TrlbRunningBuffer, DeadEndsAreNotStoredAsStates) {
+  // on a complete graph every first step buffers all others: below limit k - 1 the root's
+  // children are all dead ends, recognised without a state, so each such limit stores the root
+  // alone (storing them took k + 1 states per limit)
+  const int k = 20;
+  RunningBufferPlanner rbm;
+  Rng rng(2);
+  std::vector<PrimitiveStep> steps;
+  ASSERT_TRUE(rbm.plan(complete(k), rng, Termination(), steps));
+  EXPECT_EQ(rbm.runningBuffer(), k - 1);
+  EXPECT_EQ(replayRunningBuffer(complete(k), steps), k - 1);
+  // k - 1 roots, then at limit k - 1: the root, its k children, and one child per later step
+  // (every object left is free once the first is placed)
+  EXPECT_EQ(rbm.statesCreated(), static_cast<std::uint64_t>(3 * k - 1));
+}
+
 TEST(TrlbPostProcess, DropsNullMovesAndMergesMovesOfOneObject) {
   std::vector<Action> a = {
       {1, {0.1, 0.1}, {0.1, 0.1}},                               // null: dropped

@@ -16,8 +16,9 @@ std::vector<OptionSpec> commonSpecs() {
       {"node_tolerance", OptionType::kDouble, "0.001",
        "arrangements closer than this (L2, fraction of the longer table side) are one tree node"},
       {"post_process", OptionType::kBool, "true", "drop null moves, merge consecutive moves"},
-      {"dfs_states", OptionType::kInt, "2000",
-       "primitive-plan search states per component and buffer limit (0: exact RBM)"},
+      {"dfs_states", OptionType::kInt, "3000",
+       "primitive-plan search states (dead ends met included) per component and buffer limit "
+       "(0: exact RBM)"},
       {"dfs_retries", OptionType::kInt, "8",
        "further primitive-plan searches at the final limit, fewest buffered objects kept"},
   };

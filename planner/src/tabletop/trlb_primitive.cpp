@@ -94,8 +94,8 @@ void RunningBufferPlanner::growTable() {
 }
 
 template <int W>
-int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int parent, int last,
-                                   std::size_t slot) {
+int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int size, int parent,
+                                   int last, std::size_t slot) {
   const int words = W > 0 ? W : words_;
   const int id = static_cast<int>(parent_.size());
   for (int w = 0; w < words; ++w) {
@@ -104,7 +104,7 @@ int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int pare
   }
   parent_.push_back(parent);
   last_.push_back(last);
-  buffer_size_.push_back(popcount(buffer, words));
+  buffer_size_.push_back(size);
   ++states_created_;
   // keep the load factor under one half; `slot` (from findState) is stale after a growth
   if (2 * (parent_.size() + 1) > table_.size()) {
@@ -137,6 +137,15 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
   parent_.clear();
   last_.clear();
   buffer_size_.clear();
+  // the pools of a bounded search: reserved once, so no search copies them while growing
+  if (max_states > 0) {
+    const std::size_t cap = max_states + static_cast<std::size_t>(k) + 1;
+    sets_.reserve(cap * words);
+    buffers_.reserve(cap * words);
+    parent_.reserve(cap);
+    last_.reserve(cap);
+    buffer_size_.reserve(cap);
+  }
   if (table_.empty()) table_.assign(4096, Slot{});  // 32 KiB: most searches never grow it
   if (++stamp_ == 0) {  // wrapped: stale stamps could match again
     std::fill(table_.begin(), table_.end(), Slot{});
@@ -160,8 +169,9 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
   stack_.clear();
   std::size_t slot = 0;
   findState<W>(zero, slot);
-  stack_.push_back(newState<W>(zero, zero, -1, -1, slot));
+  stack_.push_back(newState<W>(zero, zero, 0, -1, -1, slot));
   std::uint64_t expansions = 0;
+  std::size_t dead_ends = 0;  // met, each time: they count toward the budget like states
   int found = -1;
   while (!stack_.empty() && found < 0) {
     if ((++expansions & 63) == 0 && stop.shouldStopNow()) return -1;
@@ -188,22 +198,23 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
     }
     children_.clear();
     for (int next : candidates_) {
-      std::memcpy(next_set, old_set, sizeof(Word) * words);
-      setBit(next_set, next);
-      if (findState<W>(next_set, slot) >= 0) continue;
       // new_buffer = (buffer(S) U (DG[next] \ S)) \ {next}
       const Word* succ = &successors_[static_cast<std::size_t>(next) * words];
       for (int w = 0; w < words; ++w) new_buf[w] = (old_buf[w] | (succ[w] & ~old_set[w]));
       clearBit(new_buf, next);
       const int new_size = popcount(new_buf, words);
-      const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
       if (new_size > limit_) {
-        // buffer(S) depends on S only: a dead end for every path at this limit
-        newState<W>(next_set, new_buf, -2, next, slot);
+        // buffer(S) depends on S only: a dead end for every path at this limit, known again
+        // at once without a state (most children are dead ends)
+        ++dead_ends;
         continue;
       }
+      std::memcpy(next_set, old_set, sizeof(Word) * words);
+      setBit(next_set, next);
+      if (findState<W>(next_set, slot) >= 0) continue;
+      const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
       if (cost > limit_) continue;  // another path into the same set may still be cheaper
-      const int id = newState<W>(next_set, new_buf, old, next, slot);
+      const int id = newState<W>(next_set, new_buf, new_size, old, next, slot);
       if (std::memcmp(next_set, full, sizeof(Word) * words) == 0) {
         found = id;
         break;
@@ -222,8 +233,8 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
       children_[j] = c;
     }
     for (const auto& c : children_) stack_.push_back(c.second);
-    if (found < 0 &&
-        ((max_states > 0 && parent_.size() >= max_states) || parent_.size() >= kHardStateCap))
+    if (found < 0 && ((max_states > 0 && parent_.size() + dead_ends >= max_states) ||
+                      parent_.size() >= kHardStateCap))
       return 0;
   }
   if (found < 0) return 0;

@@ -37,8 +37,9 @@ struct TrlbOptions {
   double node_tolerance = 1e-3;
   bool post_process = true;  // drop null moves and merge consecutive moves of one object
   // Primitive-plan search states per component and running-buffer limit before the limit is
-  // raised (0: exact RBM, exponential on large dense components).
-  std::size_t dfs_states_per_limit = 2000;
+  // raised (0: exact RBM, exponential on large dense components); dead ends met count too, each
+  // time (3000 plans as 2000 did when each dead end was stored once, at 60% of the work).
+  std::size_t dfs_states_per_limit = 3000;
   // Further primitive-plan searches at the final limit (more on components of 64 objects and
   // more); the order with the fewest buffered objects is kept (each costs an action).
   int dfs_retries = 8;

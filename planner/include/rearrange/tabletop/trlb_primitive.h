@@ -34,9 +34,10 @@ struct PrimitiveStep {
 class RunningBufferPlanner {
  public:
   // states_per_limit: search states one component may create at one limit before the limit is
-  // raised (0: unbounded, exact RBM). The exhaustive proof that a limit is too small grows
-  // exponentially with the component; the budget trades an occasional extra running buffer
-  // for bounded time and memory.
+  // raised (0: unbounded, exact RBM); each child met whose buffer is over the limit counts as
+  // one too (such dead ends are not stored, so one met twice counts twice). The exhaustive
+  // proof that a limit is too small grows exponentially with the component; the budget trades
+  // an occasional extra running buffer for bounded time and memory.
   // retries: further searches at the final limit, keeping the order with the fewest buffered
   // objects (k / 16 times as many on a component of k >= 64 objects; none once a single
   // object is buffered, the least a cycle needs; each a greedy dive first, the full search
@@ -68,7 +69,8 @@ class RunningBufferPlanner {
   int searchWords(int k, std::size_t max_states, Rng& rng, const Termination& stop);
   // findState: the state with this set, or -1 and the free slot where newState puts it
   template <int W>
-  int newState(const Word* set, const Word* buffer, int parent, int last, std::size_t slot);
+  int newState(const Word* set, const Word* buffer, int size, int parent, int last,
+               std::size_t slot);
   template <int W>
   int findState(const Word* set, std::size_t& slot) const;
   void growTable();
