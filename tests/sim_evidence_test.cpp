@@ -54,7 +54,9 @@ TEST_P(EvidenceTest, SimulateWritesDecodableEvidenceAndTheImageVerdictAgreesWith
   EXPECT_GT(gif.frames, 10);
   const bool mp4 = render::ffmpegAvailable();
   EXPECT_EQ(report["evidence"].size(), mp4 ? 10u : 9u);
-  if (mp4) EXPECT_GT(std::filesystem::file_size(ev + "/animation.mp4"), 1000u);
+  if (mp4) {
+    EXPECT_GT(std::filesystem::file_size(ev + "/animation.mp4"), 1000u);
+  }
 }
 
 TEST(EvidenceViewTest, TopViewFramesAndCameraFlagsAreHonouredAndCheckedBeforeSimulating) {

@@ -198,6 +198,22 @@ TEST(SimLattice, EvidenceDecodesAndThePixelVerdictAgreesWithPhysics) {
   EXPECT_GT(gif.frames, 5);
 }
 
+TEST(SimLattice, TopViewAndCameraFlagsAreTheTabletopOnes) {
+  testing::ScratchDir dir;
+  const std::string inst = dir.write("inst.json", lat::toText(lat::instanceToJson(threeCycle())));
+  const std::string plan = dir.write("plan.json", lat::toText(lat::planToJson(threeCyclePlan())));
+  const std::string base = "lattice simulate " + inst + " " + plan + " -o " + dir.file("report.json") + " --render " +
+                           dir.file("ev") + " --fps 1 --width 160";
+  testing::CliResult r = testing::runCli(base + " --view top");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(render::readGifInfo(dir.file("ev") + "/animation.gif").width, 160);
+  std::filesystem::remove(dir.file("report.json"));
+  r = testing::runCli(base + " --azimuth 999");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--azimuth"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("report.json")));
+}
+
 TEST(SimLattice, BadInputExitsWithTwoAndNoReport) {
   testing::ScratchDir dir;
   const testing::CliResult r = testing::runCli("lattice simulate " + kScenes + "/lattice/fig3-1x8.json " + kScenes +

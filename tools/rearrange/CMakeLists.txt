@@ -1,7 +1,7 @@
 add_executable(rearrange
   main.cpp
   args.cpp
-  camera_options.cpp
+  evidence_options.cpp
   plan_request.cpp
   tabletop_commands.cpp
   lattice_commands.cpp

@@ -1,4 +1,4 @@
-#include "camera_options.h"
+#include "evidence_options.h"
 
 #include <cmath>
 
@@ -7,9 +7,16 @@
 namespace rearrange::cli {
 
 const std::vector<std::string> kCameraFlags = {"--azimuth", "--elevation", "--distance", "--fov"};
+const std::vector<std::string> kEvidenceFlags = {"--render", "--width",   "--height",    "--fps",      "--id-resolution",
+                                                 "--view",   "--azimuth", "--elevation", "--distance", "--fov"};
 const char* const kCameraUsage =
-    "  Three-quarter camera: --azimuth DEG (about z from +x; default 52.4) --elevation DEG (above\n"
-    "  the table; 25.3) --distance D (table sizes from the target; 3.63) --fov DEG (vertical; 40).\n";
+    "  Three-quarter camera: --azimuth DEG (about z from +x) --elevation DEG (above the table)\n"
+    "  --distance D (table sizes from the target) --fov DEG (vertical); the defaults look from\n"
+    "  above the far side at the robot.\n";
+const char* const kEvidenceUsage =
+    "  Evidence: --width PX --height PX (default 640 x 480) --fps F (animation frames per simulated\n"
+    "  second, default 10) --id-resolution PX_PER_MM (ID render, 1-8) --view perspective|top (the\n"
+    "  start, per-step and animation frames; top: from above, --width wide).\n";
 
 namespace {
 
@@ -23,13 +30,34 @@ double inRange(const Args& a, const std::string& flag, double fallback, double l
 
 }  // namespace
 
-render::OrbitView orbitView(const Args& a) {
-  render::OrbitView v;
+render::OrbitView orbitView(const Args& a, const render::OrbitView& defaults) {
+  render::OrbitView v = defaults;
   v.azimuth_deg = inRange(a, "--azimuth", v.azimuth_deg, -360, 360);
   v.elevation_deg = inRange(a, "--elevation", v.elevation_deg, 1, 89);
   v.distance = inRange(a, "--distance", v.distance, 0.5, 100);
   v.fov_y_deg = inRange(a, "--fov", v.fov_y_deg, 5, 150);
   return v;
+}
+
+std::optional<render::EvidenceDef> evidenceDef(const Args& a, const render::EvidenceDef& defaults) {
+  if (!a.has("--render")) return std::nullopt;
+  render::EvidenceDef def = defaults;
+  def.directory = a.text("--render", "");
+  const std::int64_t width = a.integer("--width", def.width), height = a.integer("--height", def.height);
+  if (width < 16 || width > 8192 || height < 16 || height > 8192)
+    throw InputError("--width/--height: must be between 16 and 8192");
+  def.width = static_cast<int>(width);
+  def.height = static_cast<int>(height);
+  def.fps = a.number("--fps", def.fps);
+  if (!(def.fps > 0 && def.fps <= 60)) throw InputError("--fps: must be in (0, 60], got " + a.text("--fps", ""));
+  def.id_px_per_mm = a.number("--id-resolution", def.id_px_per_mm);
+  if (!(def.id_px_per_mm >= 1 && def.id_px_per_mm <= 8))
+    throw InputError("--id-resolution: must be in [1, 8] pixels per mm, got " + a.text("--id-resolution", ""));
+  const std::string view = a.text("--view", "perspective");
+  if (view != "top" && view != "perspective") throw InputError("--view: must be perspective or top, got '" + view + "'");
+  def.top_frames = view == "top";
+  def.camera = orbitView(a, def.camera);
+  return def;
 }
 
 }  // namespace rearrange::cli

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "args.h"
+#include "evidence_options.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/lattice/io.h"
@@ -52,9 +53,9 @@ Json imageCheckToJson(const render::LatticeImageCheck& c) {
 }  // namespace
 
 int latticeSimulateCommand(const ArgList& argv) {
-  const char* usage =
+  const std::string usage =
       "rearrange lattice simulate INSTANCE PLAN [-o REPORT] [--tolerance MM] [--cell-size M]\n"
-      "                           [--render DIR [--width PX] [--height PX] [--fps F] [--id-resolution PX_PER_MM]]\n"
+      "                           [--render DIR [evidence flags] [camera flags]]\n"
       "  Executes PLAN in a fresh Bullet world: a tray of rows x cols cells with low walls, one\n"
       "  cylinder per cell, and the KUKA KR5 at the middle of the tray's y = 0 side carrying k + 1\n"
       "  suction cups in a ring (k buffers and the swap slot), each lowered on its own stroke.\n"
@@ -64,9 +65,11 @@ int latticeSimulateCommand(const ArgList& argv) {
       "  --render DIR writes start.png, goal.png, op_NNN.png after every operation, final.png and\n"
       "  animation.gif (animation.mp4 with ffmpeg), and adds image_check: the object in every cell\n"
       "  located from an ID render beside the physics answer, disagreements above 1 mm flagged.\n"
-      "  Defaults: --width 640 --height 480 --fps 10 --id-resolution 2 (pixels per world mm).\n"
-      "  Exit 0 success, 1 execution failed, 2 bad input.";
-  Args a(argv, {"-o", "--tolerance", "--cell-size", "--render", "--width", "--height", "--fps", "--id-resolution"});
+      "  --id-resolution is in pixels per world mm (default 2).\n" +
+      std::string(kEvidenceUsage) + kCameraUsage + "  Exit 0 success, 1 execution failed, 2 bad input.";
+  std::vector<std::string> valued = {"-o", "--tolerance", "--cell-size"};
+  valued.insert(valued.end(), kEvidenceFlags.begin(), kEvidenceFlags.end());
+  Args a(argv, valued);
   if (a.help()) {
     std::cout << usage << "\n";
     return 0;
@@ -81,20 +84,10 @@ int latticeSimulateCommand(const ArgList& argv) {
   const lat::Instance inst = lat::readInstanceFile(a.positional()[0]);
   const lat::Plan plan = lat::readPlanFile(a.positional()[1]);
 
-  std::optional<render::EvidenceDef> evidence;
-  if (a.has("--render")) {
-    render::EvidenceDef def;
-    def.directory = a.text("--render", "");
-    def.width = static_cast<int>(std::clamp<std::int64_t>(a.integer("--width", def.width), 0, 8192));
-    def.height = static_cast<int>(std::clamp<std::int64_t>(a.integer("--height", def.height), 0, 8192));
-    def.fps = a.number("--fps", def.fps);
-    def.id_px_per_mm = a.number("--id-resolution", 2.0);
-    if (!(def.fps > 0 && def.fps <= 60)) throw InputError("--fps: must be in (0, 60], got " + a.text("--fps", ""));
-    if (!(def.id_px_per_mm >= 1 && def.id_px_per_mm <= 8))
-      throw InputError("--id-resolution: must be in [1, 8] pixels per mm, got " + a.text("--id-resolution", ""));
-    if (def.width < 16 || def.height < 16) throw InputError("--width/--height: must be between 16 and 8192");
-    evidence = def;
-  }
+  render::EvidenceDef evidence_defaults;
+  evidence_defaults.id_px_per_mm = 2.0;
+  evidence_defaults.camera = render::latticeDefaultView();
+  const std::optional<render::EvidenceDef> evidence = evidenceDef(a, evidence_defaults);
   const sim::LatticeTray tray = sim::LatticeTray::sized(inst.rows(), inst.cols(), cfg.cell_size);
   std::unique_ptr<render::LatticeEvidenceRecorder> recorder;
   std::optional<render::LatticeImageCheck> image_check;

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "args.h"
-#include "camera_options.h"
+#include "evidence_options.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/render/annotate.h"

@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "args.h"
-#include "camera_options.h"
+#include "evidence_options.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/render/evidence.h"
@@ -30,13 +30,11 @@ int simulateCommand(const ArgList& argv) {
       "  --render DIR writes start.png, goal.png, place_NNN.png after every place, final.png and\n"
       "  animation.gif, and adds image_check to the report: every object located from an ID render\n"
       "  (unlit unique colours, orthographic, robot hidden), its goal error and its disagreement with\n"
-      "  the physics position (flagged above 1 mm). Defaults: --width 640 --height 480 --fps 10\n"
-      "  --id-resolution 1 (pixel per instance millimetre). --view top draws the start, place and\n"
-      "  animation frames from above (--width wide) instead of the three-quarter view.\n" +
-      std::string(kCameraUsage) + "  Exit 0 success, 1 execution failed, 2 bad input.";
-  std::vector<std::string> valued = {"-o",      "--tolerance", "--world-scale", "--disk-height",  "--render",
-                                     "--width", "--height",    "--fps",         "--id-resolution", "--view"};
-  valued.insert(valued.end(), kCameraFlags.begin(), kCameraFlags.end());
+      "  the physics position (flagged above 1 mm); --id-resolution is in pixels per instance mm\n"
+      "  (default 1).\n" +
+      std::string(kEvidenceUsage) + kCameraUsage + "  Exit 0 success, 1 execution failed, 2 bad input.";
+  std::vector<std::string> valued = {"-o", "--tolerance", "--world-scale", "--disk-height"};
+  valued.insert(valued.end(), kEvidenceFlags.begin(), kEvidenceFlags.end());
   Args a(argv, valued);
   if (a.help()) {
     std::cout << usage << "\n";
@@ -57,25 +55,7 @@ int simulateCommand(const ArgList& argv) {
   const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
 
   // evidence: the recorder lives from the episode's start to its end, inside the episode
-  std::optional<render::EvidenceDef> evidence;
-  if (a.has("--render")) {
-    render::EvidenceDef def;
-    def.directory = a.text("--render", "");
-    def.width = static_cast<int>(std::clamp<std::int64_t>(a.integer("--width", def.width), 0, 8192));
-    def.height = static_cast<int>(std::clamp<std::int64_t>(a.integer("--height", def.height), 0, 8192));
-    def.fps = a.number("--fps", def.fps);
-    def.id_px_per_mm = a.number("--id-resolution", def.id_px_per_mm);
-    if (!(def.fps > 0 && def.fps <= 60)) throw InputError("--fps: must be in (0, 60], got " + a.text("--fps", ""));
-    if (!(def.id_px_per_mm >= 1 && def.id_px_per_mm <= 8))
-      throw InputError("--id-resolution: must be in [1, 8] pixels per mm, got " + a.text("--id-resolution", ""));
-    if (def.width < 16 || def.height < 16) throw InputError("--width/--height: must be between 16 and 8192");
-    const std::string view = a.text("--view", "perspective");
-    if (view != "top" && view != "perspective")
-      throw InputError("--view: must be perspective or top, got '" + view + "'");
-    def.top_frames = view == "top";
-    def.camera = orbitView(a);
-    evidence = def;
-  }
+  const std::optional<render::EvidenceDef> evidence = evidenceDef(a);
   std::unique_ptr<render::EvidenceRecorder> recorder;
   std::optional<render::ImageCheck> image_check;
   if (evidence) {

@@ -28,13 +28,17 @@ int cellOf(const LatticeScene& scene, const Eigen::Vector2d& p) {
 
 // Three-quarter view from the far side of the tray, towards the arm: the cups and the objects
 // they hold are seen in front of the arm rather than behind it.
-OrbitView latticeView() {
+}  // namespace
+
+OrbitView latticeDefaultView() {
   OrbitView v;
   v.azimuth_deg = 70;
   v.elevation_deg = 14;
   v.distance = 2.6;
   return v;
 }
+
+namespace {
 
 Eigen::Matrix4f boxMatrix(const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {
   Eigen::Affine3d t = Eigen::Affine3d::Identity();
@@ -131,7 +135,8 @@ void LatticeEvidenceRecorder::write(const std::string& name, const Image& image)
 }
 
 Image LatticeEvidenceRecorder::view(const EvidenceSnapshot& s, const std::string& title) {
-  Image img = renderer_.perspective(frameOf(s, true), def_.width, def_.height, 1, latticeView());
+  Image img = def_.top_frames ? renderer_.topDown(frameOf(s, true), def_.width, 0.04, 1)
+                              : renderer_.perspective(frameOf(s, true), def_.width, def_.height, 1, def_.camera);
   text_.draw(img, 8, 6, title, std::clamp(def_.height / 28, 10, 20), Rgb{30, 30, 30});
   return img;
 }

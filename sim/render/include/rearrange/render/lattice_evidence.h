@@ -54,6 +54,9 @@ struct LatticeImageCheck {
 LatticeImageCheck checkCells(const LatticeScene& scene, const std::vector<LocatedObject>& located,
                              const std::vector<Eigen::Vector2d>& physics_xy, double tolerance_mm, double flag_mm);
 
+// The default three-quarter camera of lattice evidence: low, from the tray's far side.
+OrbitView latticeDefaultView();
+
 class LatticeEvidenceRecorder {
  public:
   // The model must outlive the recorder. def.id_px_per_mm is per world millimetre here.
