@@ -10,6 +10,7 @@ add_library(rearrange_render
   src/annotate.cpp
   src/camera.cpp
   src/evidence.cpp
+  src/evidence_files.cpp
   src/image.cpp
   src/lattice_evidence.cpp
   src/image_check.cpp

@@ -31,16 +31,7 @@ EvidenceRecorder::EvidenceRecorder(const tabletop::Instance& instance, double wo
       def_(std::move(def)),
       robot_(renderer_.renderer(), robot),
       pedestal_(renderer_.renderer().upload(boxMesh(Eigen::Vector3f(1, 1, 1)))),
-      animation_(def_.fps) {
-  if (!(def_.id_px_per_mm >= 1.0)) throw InputError("--id-resolution: must be at least 1 pixel per mm");
-  if (def_.width < 16 || def_.height < 16 || def_.top_width < 16)
-    throw InputError("--width/--height: must be at least 16 pixels");
-  if (!(def_.fps > 0 && def_.fps <= 60)) throw InputError("--fps: must be in (0, 60]");
-  std::error_code ec;
-  std::filesystem::create_directories(def_.directory, ec);
-  if (ec || !std::filesystem::is_directory(def_.directory))
-    throw InputError("--render: cannot create directory " + def_.directory + (ec ? ": " + ec.message() : ""));
-}
+      files_(def_) {}
 
 TabletopFrame EvidenceRecorder::frameOf(const EvidenceSnapshot& s, bool with_goals, bool with_robot) const {
   TabletopFrame f;
@@ -78,12 +69,6 @@ std::vector<LegendEntry> EvidenceRecorder::legend(const std::vector<std::string>
   return out;
 }
 
-void EvidenceRecorder::write(const std::string& name, const Image& image) {
-  const std::string path = (std::filesystem::path(def_.directory) / name).string();
-  writePng(path, image);
-  written_.push_back(path);
-}
-
 Image EvidenceRecorder::frameView(const EvidenceSnapshot& s, const std::string& title) {
   Image img = def_.top_frames ? renderer_.topDown(frameOf(s, true, true), def_.width, 0.04, 1)
                               : renderer_.perspective(frameOf(s, true, true), def_.width, def_.height, 1, def_.camera);
@@ -92,7 +77,7 @@ Image EvidenceRecorder::frameView(const EvidenceSnapshot& s, const std::string& 
 }
 
 void EvidenceRecorder::start(const EvidenceSnapshot& s) {
-  write("start.png", withLegend(text_, frameView(s, "start"), "", legend()));
+  files_.png("start.png", withLegend(text_, frameView(s, "start"), "", legend()));
   // goal outlines over the start, from above, each labelled with its object
   const TabletopFrame f = frameOf(s, true, false);
   Image top = renderer_.topDown(f, def_.top_width);
@@ -100,20 +85,18 @@ void EvidenceRecorder::start(const EvidenceSnapshot& s) {
   const int size = std::max(9, static_cast<int>(cam.width * f.disks.front().radius / (cam.x1 - cam.x0) * 0.7));
   for (std::size_t i = 0; i < instance_.size(); ++i)
     labelAt(text_, top, cam, s.disks[i].translation().head<2>(), std::to_string(instance_.disk(i).id), size);
-  write("goal.png", withLegend(text_, top, "start with goal outlines", legend()));
+  files_.png("goal.png", withLegend(text_, top, "start with goal outlines", legend()));
   frame(s);
 }
 
 void EvidenceRecorder::frame(const EvidenceSnapshot& s) {
-  if (s.time + 1e-9 < next_frame_time_) return;
-  next_frame_time_ = s.time + 1.0 / def_.fps;
-  animation_.add(frameView(s, "t = " + fixed(s.time, 1) + " s"));
+  if (files_.frameDue(s.time)) files_.addFrame(frameView(s, "t = " + fixed(s.time, 1) + " s"));
 }
 
 void EvidenceRecorder::placed(int action, const EvidenceSnapshot& s) {
   char name[32];
   std::snprintf(name, sizeof name, "place_%03d.png", action);
-  write(name, frameView(s, "after action " + std::to_string(action) + ", t = " + fixed(s.time, 1) + " s"));
+  files_.png(name, frameView(s, "after action " + std::to_string(action) + ", t = " + fixed(s.time, 1) + " s"));
 }
 
 ImageCheck EvidenceRecorder::finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy,
@@ -135,15 +118,9 @@ ImageCheck EvidenceRecorder::finish(const EvidenceSnapshot& s, const std::vector
     labelAt(text_, top, cam, s.disks[i].translation().head<2>(), std::to_string(instance_.disk(i).id), size);
   const std::string title = std::string("final: ") + (check.success ? "all" : "NOT all") + " within " +
                             fixed(tolerance_mm, 1) + " mm (from pixels), max " + fixed(check.max_goal_error_mm, 2) + " mm";
-  write("final.png", withLegend(text_, top, title, legend(extra)));
+  files_.png("final.png", withLegend(text_, top, title, legend(extra)));
   frame(s);
-  if (animation_.frames() > 0) {
-    const std::string path = (std::filesystem::path(def_.directory) / "animation.gif").string();
-    animation_.write(path);
-    written_.push_back(path);
-    const std::string mp4 = (std::filesystem::path(def_.directory) / "animation.mp4").string();
-    if (writeMp4IfFfmpeg(mp4, animation_.images(), animation_.framesPerSecond())) written_.push_back(mp4);
-  }
+  files_.writeAnimation();
   return check;
 }
 

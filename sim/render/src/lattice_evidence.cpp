@@ -86,15 +86,7 @@ LatticeEvidenceRecorder::LatticeEvidenceRecorder(LatticeScene scene, const robot
       def_(std::move(def)),
       robot_(renderer_.renderer(), robot),
       box_(renderer_.renderer().upload(boxMesh(Eigen::Vector3f(1, 1, 1)))),
-      animation_(def_.fps) {
-  if (!(def_.id_px_per_mm >= 1.0)) throw InputError("--id-resolution: must be at least 1 pixel per mm");
-  if (def_.width < 16 || def_.height < 16 || def_.top_width < 16)
-    throw InputError("--width/--height: must be at least 16 pixels");
-  std::error_code ec;
-  std::filesystem::create_directories(def_.directory, ec);
-  if (ec || !std::filesystem::is_directory(def_.directory))
-    throw InputError("--render: cannot create directory " + def_.directory + (ec ? ": " + ec.message() : ""));
-}
+      files_(def_) {}
 
 TabletopFrame LatticeEvidenceRecorder::frameOf(const EvidenceSnapshot& s, bool with_robot) const {
   TabletopFrame f;
@@ -128,12 +120,6 @@ std::vector<LegendEntry> LatticeEvidenceRecorder::legend() const {
   return out;
 }
 
-void LatticeEvidenceRecorder::write(const std::string& name, const Image& image) {
-  const std::string path = (std::filesystem::path(def_.directory) / name).string();
-  writePng(path, image);
-  written_.push_back(path);
-}
-
 Image LatticeEvidenceRecorder::view(const EvidenceSnapshot& s, const std::string& title) {
   Image img = def_.top_frames ? renderer_.topDown(frameOf(s, true), def_.width, 0.04, 1)
                               : renderer_.perspective(frameOf(s, true), def_.width, def_.height, 1, def_.camera);
@@ -161,15 +147,13 @@ Image LatticeEvidenceRecorder::topView(const EvidenceSnapshot& s, bool goal_outl
 }
 
 void LatticeEvidenceRecorder::start(const EvidenceSnapshot& s) {
-  write("start.png", withLegend(text_, view(s, "start"), "", legend()));
-  write("goal.png", withLegend(text_, topView(s, true), "start; rings: the object each cell must hold", legend()));
+  files_.png("start.png", withLegend(text_, view(s, "start"), "", legend()));
+  files_.png("goal.png", withLegend(text_, topView(s, true), "start; rings: the object each cell must hold", legend()));
   frame(s);
 }
 
 void LatticeEvidenceRecorder::frame(const EvidenceSnapshot& s) {
-  if (s.time + 1e-9 < next_frame_time_) return;
-  next_frame_time_ = s.time + 1.0 / def_.fps;
-  animation_.add(view(s, "t = " + fixed(s.time, 1) + " s"));
+  if (files_.frameDue(s.time)) files_.addFrame(view(s, "t = " + fixed(s.time, 1) + " s"));
 }
 
 void LatticeEvidenceRecorder::operation(int index, const EvidenceSnapshot& s) {
@@ -179,7 +163,7 @@ void LatticeEvidenceRecorder::operation(int index, const EvidenceSnapshot& s) {
   std::string held;
   for (std::size_t i = 0; i < s.disks.size(); ++i)
     if (s.disks[i].translation().z() > scene_.object_height) held += " " + std::to_string(i + 1);
-  write(name, view(s, "after operation " + std::to_string(index) + ", t = " + fixed(s.time, 1) + " s, cups hold:" +
+  files_.png(name, view(s, "after operation " + std::to_string(index) + ", t = " + fixed(s.time, 1) + " s, cups hold:" +
                           (held.empty() ? std::string(" nothing") : held)));
 }
 
@@ -198,15 +182,9 @@ LatticeImageCheck LatticeEvidenceRecorder::finish(const EvidenceSnapshot& s, con
   const std::string title = "final (from pixels): " + std::to_string(correct) + " of " +
                             std::to_string(check.cells.size()) + " cells correct, max error " +
                             fixed(check.max_position_error_mm, 2) + " mm" + (check.flagged.empty() ? "" : ", DISAGREES with physics");
-  write("final.png", withLegend(text_, topView(s, true), title, legend()));
+  files_.png("final.png", withLegend(text_, topView(s, true), title, legend()));
   frame(s);
-  if (animation_.frames() > 0) {
-    const std::string path = (std::filesystem::path(def_.directory) / "animation.gif").string();
-    animation_.write(path);
-    written_.push_back(path);
-    const std::string mp4 = (std::filesystem::path(def_.directory) / "animation.mp4").string();
-    if (writeMp4IfFfmpeg(mp4, animation_.images(), animation_.framesPerSecond())) written_.push_back(mp4);
-  }
+  files_.writeAnimation();
   return check;
 }
 

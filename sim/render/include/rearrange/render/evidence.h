@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 
 #include "rearrange/render/annotate.h"
+#include "rearrange/render/evidence_files.h"
 #include "rearrange/render/image.h"
 #include "rearrange/render/image_check.h"
 #include "rearrange/render/robot_view.h"
@@ -60,12 +61,11 @@ class EvidenceRecorder {
   // positions in instance units, by index.
   ImageCheck finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy, double tolerance_mm);
 
-  const std::vector<std::string>& written() const { return written_; }
+  const std::vector<std::string>& written() const { return files_.written(); }
 
  private:
   TabletopFrame frameOf(const EvidenceSnapshot& s, bool with_goals, bool with_robot) const;
   Image frameView(const EvidenceSnapshot& s, const std::string& title);
-  void write(const std::string& name, const Image& image);
   std::vector<LegendEntry> legend(const std::vector<std::string>& extra = {}) const;
 
   const tabletop::Instance& instance_;
@@ -75,9 +75,7 @@ class EvidenceRecorder {
   RobotDrawer robot_;
   MeshId pedestal_;
   TextPainter text_;
-  GifAnimation animation_;
-  double next_frame_time_ = 0;
-  std::vector<std::string> written_;
+  EvidenceFiles files_;
 };
 
 }  // namespace rearrange::render

@@ -70,13 +70,12 @@ class LatticeEvidenceRecorder {
   LatticeImageCheck finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy,
                            double tolerance_mm);
 
-  const std::vector<std::string>& written() const { return written_; }
+  const std::vector<std::string>& written() const { return files_.written(); }
 
  private:
   TabletopFrame frameOf(const EvidenceSnapshot& s, bool with_robot) const;
   Image view(const EvidenceSnapshot& s, const std::string& title);
   Image topView(const EvidenceSnapshot& s, bool goal_outlines);
-  void write(const std::string& name, const Image& image);
   std::vector<LegendEntry> legend() const;
 
   LatticeScene scene_;
@@ -85,9 +84,7 @@ class LatticeEvidenceRecorder {
   RobotDrawer robot_;
   MeshId box_;
   TextPainter text_;
-  GifAnimation animation_;
-  double next_frame_time_ = 0;
-  std::vector<std::string> written_;
+  EvidenceFiles files_;
 };
 
 }  // namespace rearrange::render
