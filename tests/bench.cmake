@@ -1,5 +1,7 @@
 # Experiments: `rearrange bench` specs, logs, shards, resume; every smoke spec.
 rearrange_add_test(bench_test bench_test.cpp)
+# Two writers, runs killed from outside, a kill-and-resume soak, edited logs.
+rearrange_add_test(bench_reliability_test bench_reliability_test.cpp)
 
 find_program(REARRANGE_BASH bash)
 if(REARRANGE_BASH)

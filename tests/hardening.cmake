@@ -4,6 +4,8 @@ target_include_directories(fuzz_corpus_test PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)
 target_compile_definitions(fuzz_corpus_test PRIVATE REARRANGE_FUZZ_CORPUS="${CMAKE_SOURCE_DIR}/fuzz/corpus")
 rearrange_add_test(bad_input_catalogue_test bad_input_catalogue_test.cpp)
 rearrange_add_test(determinism_test determinism_test.cpp)
+# Outputs never destroy what is at their path (issue 19).
+rearrange_add_test(output_safety_test output_safety_test.cpp)
 rearrange_add_sim_test(fault_test fault_test.cpp)
 if(REARRANGE_SANITIZE)
   # wider wall-clock safety nets under the sanitizers (see the test's header)

@@ -2,12 +2,33 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <regex>
 
+#include "rearrange/common/file_io.h"
 #include "rearrange/common/input_error.h"
 
 namespace rearrange::cli {
+namespace {
+
+// Plain decimal notation only: strtod alone would also take "0x10", "inf" and "nan".
+bool isDecimal(const std::string& text) {
+  static const std::regex decimal(R"([+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)");
+  return std::regex_match(text, decimal);
+}
+
+// A decimal number in double range; a value too small to represent becomes 0 or a denormal,
+// which is what was written, not an error.
+bool parseDecimal(const std::string& text, double& out) {
+  if (!isDecimal(text)) return false;
+  errno = 0;
+  out = std::strtod(text.c_str(), nullptr);
+  return std::isfinite(out);
+}
+
+}  // namespace
 
 Args::Args(const std::vector<std::string>& argv, const std::vector<std::string>& valued,
            const std::vector<std::string>& switches, const std::vector<std::string>& repeatable) {
@@ -41,9 +62,18 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<std::string>&
       if (i + 1 >= argv.size()) throw InputError(name + ": missing value");
       value = argv[++i];
     }
+    if (value.empty()) throw InputError(name + ": must not be empty");
     auto& slot = values_[name];
     if (!slot.empty() && !contains(repeatable, name)) throw InputError(name + ": given more than once");
     slot.push_back(value);
+  }
+  // Before any work: an output must not be one of the command's inputs (positional files, or
+  // files named by other flags).
+  if (const auto out = text("-o")) {
+    std::vector<std::string> inputs = positional_;
+    for (const auto& [flag, vals] : values_)
+      if (flag != "-o") inputs.insert(inputs.end(), vals.begin(), vals.end());
+    refuseOutputOverInput("-o", *out, inputs);
   }
 }
 
@@ -70,11 +100,9 @@ std::string Args::text(const std::string& flag, const std::string& fallback) con
 double Args::number(const std::string& flag, double fallback) const {
   const auto t = text(flag);
   if (!t) return fallback;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(t->c_str(), &end);
-  if (t->empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
-    throw InputError(flag + ": must be a finite number, got '" + *t + "'");
+  double v = 0;
+  if (!parseDecimal(*t, v))
+    throw InputError(flag + ": must be a finite number in decimal notation, got '" + *t + "'");
   return v;
 }
 
@@ -84,8 +112,9 @@ std::int64_t Args::integer(const std::string& flag, std::int64_t fallback) const
   char* end = nullptr;
   errno = 0;
   const long long v = std::strtoll(t->c_str(), &end, 10);
-  if (t->empty() || *end != '\0' || errno != 0)
+  if (t->empty() || std::isspace(static_cast<unsigned char>((*t)[0])) || *end != '\0')
     throw InputError(flag + ": must be an integer, got '" + *t + "'");
+  if (errno == ERANGE) throw InputError(flag + ": must be an integer from -2^63 to 2^63 - 1, got '" + *t + "'");
   return v;
 }
 
@@ -95,8 +124,9 @@ std::uint64_t Args::seed(const std::string& flag, std::uint64_t fallback) const 
   char* end = nullptr;
   errno = 0;
   const unsigned long long v = std::strtoull(t->c_str(), &end, 10);
-  if (t->empty() || (*t)[0] == '-' || *end != '\0' || errno != 0)
+  if (t->empty() || !std::isdigit(static_cast<unsigned char>((*t)[0])) || *end != '\0')
     throw InputError(flag + ": must be a non-negative integer, got '" + *t + "'");
+  if (errno == ERANGE) throw InputError(flag + ": is out of range (at most 2^64 - 1), got '" + *t + "'");
   return v;
 }
 
@@ -111,11 +141,8 @@ std::pair<double, double> Args::pair(const std::string& flag, std::pair<double, 
   const auto pos = t->find(separator);
   if (pos == std::string::npos) return bad();
   const std::string a = t->substr(0, pos), b = t->substr(pos + 1);
-  char* e1 = nullptr;
-  char* e2 = nullptr;
-  const double x = std::strtod(a.c_str(), &e1), y = std::strtod(b.c_str(), &e2);
-  if (a.empty() || b.empty() || *e1 != '\0' || *e2 != '\0' || !std::isfinite(x) || !std::isfinite(y))
-    return bad();
+  double x = 0, y = 0;
+  if (!parseDecimal(a, x) || !parseDecimal(b, y)) return bad();
   return {x, y};
 }
 

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <optional>
 #include <set>
@@ -31,11 +32,6 @@ constexpr const char* kUsage =
     "  when it is a terminal. Exit 0 when every run finished, 1 when a run crashed, was killed or\n"
     "  its plan failed the validator (the rows say which), or when merged logs miss runs.\n"
     "  --check: only check the spec and print {runs_total, runs_in_shard}.";
-
-bool fileExists(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
-}
 
 // done/total, rate and ETA, rewritten in place; only when stderr is a terminal.
 class Progress {
@@ -116,41 +112,61 @@ int benchCommand(const ArgList& argv) {
     return 0;
   }
 
-  // resume: keep the rows of an existing log of the same sweep and shard
+  // One writer per log: the lock is held from here to the end of the sweep.
+  std::optional<bench::LogFile> log;
   std::set<std::string> done;
-  std::uint64_t whole_bytes = 0;
   bool failed = false;
-  if (!out.empty() && fileExists(out)) {
-    const bench::Log log = bench::readLog(out);
-    for (const char* field : {"spec", "size", "shard"})
-      if (log.header[field] != header[field])
-        throw InputError(out + ": is a log of another sweep (header." + field +
-                         " differs); remove it or choose another -o");
-    for (const Json& row : log.rows) {
-      done.insert(row["key"].get<std::string>());
-      failed = failed || isFailure(row);
+  if (!out.empty()) {
+    log.emplace(out);
+    const std::string text = log->readAll();
+    if (text.find('\n') == std::string::npos) {
+      // new, or a sweep killed before its header was whole
+      log->reset(header);
+    } else {
+      const bench::Log old = bench::parseLog(text, out);
+      for (const char* field : {"spec", "size", "shard"})
+        if (old.header[field] != header[field])
+          throw InputError(out + ": is a log of another sweep (header." + field +
+                           " differs); remove it or choose another -o");
+      bench::checkRows(old, bench::enumerateRuns(spec), shard, out);
+      for (const Json& row : old.rows) {
+        done.insert(row["key"].get<std::string>());
+        failed = failed || isFailure(row);
+      }
+      if (old.torn_tail) std::cerr << "bench: " << out << ": dropped a torn last line; resuming\n";
+      log->truncate(old.whole_bytes);
     }
-    whole_bytes = log.whole_bytes;
-    if (log.torn_tail) std::cerr << "bench: " << out << ": dropped a torn last line; resuming\n";
-  } else if (!out.empty()) {
-    writeFileAtomically(out, header.dump() + "\n");
-    whole_bytes = header.dump().size() + 1;
   } else {
     std::cout << header.dump() << "\n" << std::flush;
   }
 
-  std::optional<bench::LogAppender> appender;
-  if (!out.empty()) appender.emplace(out, whole_bytes);
+  const bench::StopOnSignals stop;
   Progress progress(runs.size(), done.size());
+  std::size_t interrupted = 0;
   for (const bench::RunDef& r : runs) {
+    if (bench::StopOnSignals::signal() != 0) break;
     if (done.count(r.key)) continue;
-    const Json row = bench::runIsolated(spec, r);
-    failed = failed || isFailure(row);
-    if (appender)
-      appender->append(row);
-    else
+    const Json row = bench::runIsolated(spec, r, log ? log->fd() : -1);
+    if (bench::isInterrupted(row)) {
+      ++interrupted;
+      std::cerr << "bench: run " << r.key << " interrupted (" << row["message"].get<std::string>()
+                << "); not logged, a resume runs it again\n";
+    } else if (log) {
+      log->append(row);
+    } else {
       std::cout << row.dump() << "\n" << std::flush;
+    }
+    failed = failed || isFailure(row);
     progress.step();
+  }
+  if (const int sig = bench::StopOnSignals::signal()) {
+    std::cerr << "bench: stopped by " << strsignal(sig) << "; every finished run is logged"
+              << (out.empty() ? std::string() : "; the same command resumes the sweep") << "\n";
+    return 128 + sig;
+  }
+  if (interrupted > 0) {
+    std::cerr << "bench: " << interrupted << " runs were interrupted and are not in the log\n";
+    return 1;
   }
   return failed ? 1 : 0;
 }

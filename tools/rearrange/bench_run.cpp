@@ -2,6 +2,7 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +11,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -184,7 +186,46 @@ bool writeAll(int fd, const std::string& text) {
   return true;
 }
 
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void onStopSignal(int sig) { g_stop_signal = sig; }
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
+// Signals a process raises by what it does itself; any other signal came from outside.
+bool selfInflicted(int sig) {
+  for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP, SIGSYS, SIGXCPU, SIGXFSZ})
+    if (sig == s) return true;
+  return false;
+}
+
+// In the forked child: die with the sweep, default signal actions, no copy of the log.
+// The stop signals are blocked across fork(), so one that arrives before the child has its
+// default actions back is not swallowed by the sweep's handler but kills the child afterwards.
+void becomeRunChild(pid_t parent, int close_in_child, const sigset_t& before) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(1);  // the sweep died before prctl took effect
+  for (int sig : kStopSignals) std::signal(sig, SIG_DFL);
+  ::sigprocmask(SIG_SETMASK, &before, nullptr);
+  if (close_in_child >= 0) ::close(close_in_child);
+}
+
 }  // namespace
+
+StopOnSignals::StopOnSignals() {
+  g_stop_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: the wait for the child wakes up
+  for (int sig : kStopSignals) ::sigaction(sig, &sa, nullptr);
+}
+
+StopOnSignals::~StopOnSignals() {
+  for (int sig : kStopSignals) std::signal(sig, SIG_DFL);
+}
+
+int StopOnSignals::signal() { return g_stop_signal; }
+
+bool isInterrupted(const Json& row) { return row.value("status", "") == "interrupted"; }
 
 const std::vector<std::string>& timingFields() {
   static const std::vector<std::string> fields = {"time_to_first_s", "time_to_best_s",
@@ -202,12 +243,23 @@ Json runInProcess(const Spec& spec, const RunDef& r) {
   }
 }
 
-Json runIsolated(const Spec& spec, const RunDef& r) {
+Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   std::fflush(nullptr);
+  const pid_t parent = ::getpid();
+  sigset_t stop_set, before;
+  sigemptyset(&stop_set);
+  for (int sig : kStopSignals) sigaddset(&stop_set, sig);
+  ::sigprocmask(SIG_BLOCK, &stop_set, &before);
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) becomeRunChild(parent, close_in_child, before);
+  if (pid > 0) ::sigprocmask(SIG_SETMASK, &before, nullptr);
+  if (pid < 0) {
+    const int err = errno;
+    ::sigprocmask(SIG_SETMASK, &before, nullptr);
+    throw std::runtime_error(std::string("fork: ") + std::strerror(err));
+  }
   if (pid == 0) {
     ::close(fds[0]);
     const bool ok = writeAll(fds[1], runInProcess(spec, r).dump());
@@ -218,9 +270,14 @@ Json runIsolated(const Spec& spec, const RunDef& r) {
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::duration<double>(2 * r.time_limit_s + kGraceSeconds);
   std::string text;
-  bool killed = false;
+  bool killed = false, stopped = false;
   char buf[65536];
   for (;;) {
+    if (g_stop_signal != 0) {
+      ::kill(pid, SIGKILL);
+      stopped = true;
+      break;
+    }
     const double left =
         std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0) {
@@ -244,7 +301,11 @@ Json runIsolated(const Spec& spec, const RunDef& r) {
   }
   const double peak_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB on Linux
   Json row;
-  if (killed) {
+  if (stopped || (WIFSIGNALED(status) && !killed && !selfInflicted(WTERMSIG(status)))) {
+    const int sig = stopped ? static_cast<int>(g_stop_signal) : WTERMSIG(status);
+    row = failedRow(spec, r, "interrupted",
+                    std::string(stopped ? "the sweep got " : "the run got ") + strsignal(sig));
+  } else if (killed) {
     row = failedRow(spec, r, "killed", "no result within twice the time limit plus 30 s");
   } else if (WIFSIGNALED(status) || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
              text.empty()) {

@@ -11,7 +11,25 @@
 namespace rearrange::cli::bench {
 
 Json runInProcess(const Spec& spec, const RunDef& run);
-Json runIsolated(const Spec& spec, const RunDef& run);
+// `close_in_child`: a descriptor the child must not keep (the locked log). The child dies with
+// the sweep (PR_SET_PDEATHSIG), so a killed sweep leaves no run behind.
+Json runIsolated(const Spec& spec, const RunDef& run, int close_in_child = -1);
+
+// A run stopped from outside, by a signal the runner did not send (to the child, or to the sweep
+// itself: see StopOnSignals), gets status "interrupted". Such rows are never logged, so resuming
+// runs them again; a crash the child caused itself (SIGSEGV, SIGABRT, ...) stays "crashed".
+bool isInterrupted(const Json& row);
+
+// While alive, SIGINT, SIGTERM and SIGHUP stop the sweep instead of killing it: the running
+// child is killed and reported interrupted, and signal() says which signal came (0: none).
+class StopOnSignals {
+ public:
+  StopOnSignals();
+  ~StopOnSignals();
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+  static int signal();
+};
 
 // The row fields that measure time or memory, so differ between repeats of the same run.
 const std::vector<std::string>& timingFields();

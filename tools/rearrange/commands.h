@@ -20,7 +20,8 @@ int latticeCommand(const ArgList& args);  // lattice generate | validate | plan 
 int latticeSimulateCommand(const ArgList& args);  // lattice simulate (sim/)
 int benchCommand(const ArgList& args);    // experiment specs -> JSON Lines logs; bench merge
 
-// Writes text to `path` atomically, or to stdout when path is empty.
+// Writes text to `path` (as rearrange::OutputFile: never destroying what is there), or to
+// stdout when path is empty or "-".
 void emit(const std::string& text, const std::string& path);
 
 }  // namespace rearrange::cli

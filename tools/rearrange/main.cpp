@@ -1,4 +1,5 @@
 // rearrange: the command-line front end of the testbed.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -13,8 +14,9 @@ namespace rearrange::cli {
 void emit(const std::string& text, const std::string& path) {
   if (path.empty() || path == "-") {
     std::cout << text << std::flush;
+    if (!std::cout) throw rearrange::InputError("stdout: cannot write");
   } else {
-    writeFileAtomically(path, text);
+    writeOutputFile(path, text);
   }
 }
 
@@ -46,6 +48,8 @@ Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input o
 
 int main(int argc, char** argv) {
   using namespace rearrange::cli;
+  // A reader that goes away (a FIFO output, a pipe on stdout) is a write error, not a kill.
+  std::signal(SIGPIPE, SIG_IGN);
   if (argc < 2) {
     std::cerr << kUsage;
     return 2;

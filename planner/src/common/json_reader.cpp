@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
+#include <vector>
 
 #include "rearrange/common/file_io.h"
 
@@ -16,13 +18,21 @@ constexpr int kMaxDepth = 100;
 }  // namespace
 
 Json parseJson(const std::string& text, const std::string& what) {
-  const auto limit_depth = [&](int depth, Json::parse_event_t, Json&) {
+  // Reading is strict, so a key given twice in one object (where nlohmann keeps the last) is an
+  // error too: one set of keys per open object.
+  std::vector<std::set<std::string>> keys;
+  const auto check = [&](int depth, Json::parse_event_t event, Json& parsed) {
     if (depth > kMaxDepth)
       throw InputError(what + ": not valid JSON (nested deeper than " + std::to_string(kMaxDepth) + " levels)");
+    using E = Json::parse_event_t;
+    if (event == E::object_start) keys.emplace_back();
+    if (event == E::object_end) keys.pop_back();
+    if (event == E::key && !keys.back().insert(parsed.get<std::string>()).second)
+      throw InputError(what + ": not valid JSON (key " + parsed.dump() + " appears twice in one object)");
     return true;
   };
   try {
-    return Json::parse(text, limit_depth);
+    return Json::parse(text, check);
   } catch (const Json::exception& e) {
     // parse errors, and numbers out of double range such as 1e999
     throw InputError(what + ": not valid JSON (" + e.what() + ")");

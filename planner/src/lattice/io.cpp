@@ -11,7 +11,8 @@ namespace {
 int readIntIn(const Json& j, const std::string& path, std::int64_t lo, std::int64_t hi,
               const char* problem) {
   const std::int64_t v = readInteger(j, path);
-  if (v < lo || v > hi) throwFieldValue(path, problem, j);
+  if (v > hi) throwFieldValue(path, "is too large (at most " + std::to_string(hi) + ")", j);
+  if (v < lo) throwFieldValue(path, problem, j);
   return static_cast<int>(v);
 }
 

@@ -63,7 +63,7 @@ std::vector<std::uint8_t> encodePng(const Image& image) {
 
 void writePng(const std::string& path, const Image& image) {
   const std::vector<std::uint8_t> bytes = encodePng(image);
-  writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+  writeOutputFile(path, std::string(bytes.begin(), bytes.end()));
 }
 
 Image readPng(const std::string& path) {
@@ -173,7 +173,7 @@ std::vector<std::uint8_t> GifAnimation::encode() const {
 
 void GifAnimation::write(const std::string& path) const {
   const std::vector<std::uint8_t> bytes = encode();
-  writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+  writeOutputFile(path, std::string(bytes.begin(), bytes.end()));
 }
 
 // --- MP4 through the ffmpeg program ----------------------------------------------------------
