@@ -159,6 +159,13 @@ std::vector<BadFile> badTabletopInstances() {
        "manipulation_cost: is missing"},
       {tabletop(R"({"id": 0, "radius": 0.1, "start": [0.5, 0.5], "goal": [0.5, 0.5], "colour": "red"})"),
        "objects[0].colour: unknown field"},
+      // issue 19: numbers beyond the range in which costs stay finite, and repeated keys
+      {replaceAll(tabletop(kDiskA), "\"manipulation_cost\": 0.001", "\"manipulation_cost\": 1e308"),
+       "manipulation_cost: must be at most 1000000, got 1e+308"},
+      {tabletop(kDiskA, "[1, 1]", R"({"type": "stationary", "start": [1e308, 0]})"),
+       "robot.start[0]: must be within +-1000000 m, got 1e+308"},
+      {tabletop(kDiskA, "[1, 1]", R"({"type": "mobile", "start": [0.5, 0], "start": [0.2, 0]})"),
+       "key \"start\" appears twice in one object"},
   };
 }
 
@@ -208,6 +215,11 @@ std::vector<BadFile> badLatticeInstances() {
       {latticeText("[1, 3]", "[1, 2, 3]", "[1, 2, 3]", "1", "-1"), "travel_cost: must be non-negative"},
       {latticeText("[1, 3]", "[1, 2, 3]", "[1, 2, 3]", "1", "NaN"), "bad.json: not valid JSON"},
       {latticeText("[1, 3]", "[1, 2, 3]", "[1, 2, 3]", "1", "\"cheap\""), "travel_cost: must be a number"},
+      {latticeText("[1, 3]", "[1, 2, 3]", "[1, 2, 3]", "1", "1e308"), "travel_cost: must be at most 1000000"},
+      {replaceAll(latticeText("[1, 3]", "[1, 2, 3]", "[1, 2, 3]"), "\"pick_swap_cost\": 1", "\"pick_swap_cost\": 1e308"),
+       "pick_swap_cost: must be at most 1000000"},
+      {latticeText("[1, 3]", "[1, 2, 3]", "[1, 2, 3]", "9223372036854775807"),
+       "buffers: is too large (at most 2147483647)"},
       {readText(kScenes + "/swap4.json"), "type: must be \"lattice\""},
   };
 }
@@ -326,6 +338,10 @@ TEST(BadInputCatalogue, PlanFlags) {
         {cmd + " --option broken -o {d}/out.json", "--option: must be NAME=VALUE"},
         {cmd + " {d}/plan.json -o {d}/out.json", "usage"},
         {cmd + " --iterations 1 -o {d}/inst.json/out.json", "cannot write"},
+        {cmd + " --time-limit 0x10 -o {d}/out.json", "--time-limit: must be a finite number in decimal notation"},
+        {cmd + " --iterations 1 -o ''", "-o: must not be empty"},
+        {cmd + " --iterations 1 -o " + cmd.substr(cmd.find("{d}"), cmd.find(".json") + 5 - cmd.find("{d}")),
+         "is also an input"},
     });
   }
 }

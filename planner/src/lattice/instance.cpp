@@ -18,6 +18,8 @@ std::string num(double x) {
 void requireCost(double x, const char* field) {
   if (!std::isfinite(x)) throw InputError(std::string(field) + ": must be finite, got " + num(x));
   if (x < 0) throw InputError(std::string(field) + ": must be non-negative, got " + num(x));
+  if (x > kMaxUnitCost)
+    throw InputError(std::string(field) + ": must be at most " + num(kMaxUnitCost) + ", got " + num(x));
 }
 
 // Fills cell_of[object] = cell; throws naming `field` unless `arr` is a permutation of 1..m.

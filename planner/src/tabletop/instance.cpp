@@ -14,6 +14,10 @@ namespace {
 // Limits that separate absurd input from merely large input.
 constexpr double kMaxTableSide = 1000.0;   // [m]
 constexpr std::size_t kMaxObjects = 100000;
+// The robot's start and MC: with these, every cost the other limits allow stays far from
+// overflow (a plan of 10^9 actions costs at most about 10^15).
+constexpr double kMaxCoordinate = 1e6;         // [m], |robot.start[i]|
+constexpr double kMaxManipulationCost = 1e6;   // [m]
 
 std::string num(double x) {
   std::ostringstream ss;
@@ -94,11 +98,19 @@ Instance Instance::create(InstanceDef def) {
   if (t.width > kMaxTableSide || t.height > kMaxTableSide)
     throw InputError("table.size: each side must be at most " + num(kMaxTableSide) + " m, got [" +
                      num(t.width) + ", " + num(t.height) + "]");
-  requireFinite(def.robot.start.x(), "robot.start[0]");
-  requireFinite(def.robot.start.y(), "robot.start[1]");
+  for (int i = 0; i < 2; ++i) {
+    const std::string field = "robot.start[" + std::to_string(i) + "]";
+    requireFinite(def.robot.start[i], field);
+    if (std::abs(def.robot.start[i]) > kMaxCoordinate)
+      throw InputError(field + ": must be within +-" + num(kMaxCoordinate) + " m, got " +
+                       num(def.robot.start[i]));
+  }
   requireFinite(def.manipulation_cost, "manipulation_cost");
   if (def.manipulation_cost < 0)
     throw InputError("manipulation_cost: must be non-negative, got " + num(def.manipulation_cost));
+  if (def.manipulation_cost > kMaxManipulationCost)
+    throw InputError("manipulation_cost: must be at most " + num(kMaxManipulationCost) + ", got " +
+                     num(def.manipulation_cost));
   if (def.disks.size() > kMaxObjects)
     throw InputError("objects: at most " + std::to_string(kMaxObjects) + " objects, got " +
                      std::to_string(def.disks.size()));

@@ -14,6 +14,8 @@ namespace rearrange::lattice {
 // Limits that separate absurd input from merely large input.
 constexpr std::int64_t kMaxCells = 1000000;
 constexpr int kMaxBuffers = 1024;
+// pick_swap_cost and travel_cost: any plan the limits allow then costs far less than 1e300.
+constexpr double kMaxUnitCost = 1e6;
 
 // The definition a caller fills in; create() validates it.
 struct InstanceDef {
