@@ -2,8 +2,11 @@
 // any failure.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
+#include "support/cli_process.h"
 #include "support/cli_runner.h"
 
 namespace rearrange::testing {
@@ -102,6 +105,20 @@ TEST(CliTest, ImportTrlbFromThePublicSuite) {
   const std::string text = readText(dir.file("i.json"));
   EXPECT_NE(text.find("\"mobile\""), std::string::npos);
   EXPECT_NE(text.find("\"id\": 29"), std::string::npos);
+}
+
+// Ctrl-C before any plan is an interruption, said as such (exit 130), not "no plan within the
+// limit" (exit 1).
+TEST(CliTest, CtrlCBeforeAnyPlanIsReportedAsAnInterruption) {
+  ScratchDir dir;
+  ASSERT_EQ(runCli("generate --objects 60 --density 0.6 --seed 3 -o " + dir.file("big.json")).exit_code, 0);
+  CliProcess plan({"plan", dir.file("big.json"), "--planner", "orla", "--time-limit", "60", "-o",
+                   dir.file("plan.json")});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  plan.signal(SIGINT);
+  const CliResult r = plan.wait();
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_NE(r.err.find("orla: interrupted by Ctrl-C; no plan yet"), std::string::npos) << r.err;
 }
 
 }  // namespace

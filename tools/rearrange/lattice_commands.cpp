@@ -101,7 +101,7 @@ int plan(const ArgList& argv) {
       "                       [--option NAME=VALUE]... [-o PLAN]\n"
       "rearrange lattice plan --planner list\n"
       "  Exit 0 solved, 1 no plan within the limit, 2 bad input. Ctrl-C stops the planner and\n"
-      "  keeps the best plan so far.";
+      "  keeps the best plan so far (exit 0), or exits 130 when it had none.";
   const Args a = parsePlanArgs(argv);
   if (a.help()) {
     std::cout << usage << "\n";
@@ -128,7 +128,7 @@ int plan(const ArgList& argv) {
   std::cerr << name << ": " << lat::solveStatusName(result.status) << ", " << result.operations.size()
             << " operations, distance " << result.cost.distance << ", cost " << result.cost.total
             << " (lower bound " << result.stats.lower_bound << ") in " << result.stats.planning_time_s << " s\n";
-  return result.status == lat::SolveStatus::kSolved ? 0 : 1;
+  return planExitCode(name, result.status == lat::SolveStatus::kSolved);
 }
 
 int analyze(const ArgList& argv) {

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <iostream>
 
 #include "rearrange/common/input_error.h"
 
@@ -33,6 +34,15 @@ PlanRequest readPlanRequest(const Args& a, const std::string& usage) {
   r.termination = Termination::timeLimit(limit).withStopFlag(&g_stop);
   if (iterations > 0) r.termination = r.termination.withIterations(static_cast<std::uint64_t>(iterations));
   return r;
+}
+
+int planExitCode(const std::string& planner, bool solved) {
+  if (g_stop.load()) {
+    std::cerr << planner << ": interrupted by Ctrl-C; "
+              << (solved ? "the best plan so far is written" : "no plan yet") << "\n";
+    if (!solved) return 130;
+  }
+  return solved ? 0 : 1;
 }
 
 InterruptGuard::InterruptGuard() { std::signal(SIGINT, onInterrupt); }

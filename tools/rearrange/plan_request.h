@@ -37,6 +37,11 @@ struct PlanRequest {
 // InputError naming the flag.
 PlanRequest readPlanRequest(const Args& args, const std::string& usage);
 
+// The plan commands' exit code: 0 solved, 1 no plan within the limit, and 130 when Ctrl-C
+// stopped the planner before any plan. An interruption is said on stderr (the planner itself
+// only reports that it stopped early, status timed_out).
+int planExitCode(const std::string& planner, bool solved);
+
 // While alive, Ctrl-C sets the stop flag of every request's termination instead of killing us.
 class InterruptGuard {
  public:

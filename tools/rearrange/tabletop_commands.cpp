@@ -177,7 +177,7 @@ int planCommand(const ArgList& argv) {
       "               [--option NAME=VALUE]... [-o PLAN]\n"
       "rearrange plan --planner list\n"
       "  Exit 0 solved, 1 no plan within the limit, 2 bad input. Ctrl-C stops the planner and\n"
-      "  keeps the best plan so far.";
+      "  keeps the best plan so far (exit 0), or exits 130 when it had none.";
   const Args a = parsePlanArgs(argv);
   if (a.help()) {
     std::cout << usage << "\n";
@@ -204,7 +204,7 @@ int planCommand(const ArgList& argv) {
   std::cerr << name << ": " << tt::solveStatusName(plan.status) << ", " << plan.actions.size()
             << " actions, cost " << plan.cost.total << " (lower bound " << plan.stats.lower_bound << ") in "
             << plan.stats.planning_time_s << " s\n";
-  return plan.status == tt::SolveStatus::kSolved ? 0 : 1;
+  return planExitCode(name, plan.status == tt::SolveStatus::kSolved);
 }
 
 }  // namespace rearrange::cli
