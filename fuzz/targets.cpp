@@ -1,6 +1,7 @@
 #include "targets.h"
 
 #include <cmath>
+#include <set>
 #include <stdexcept>
 
 #include "rearrange/common/input_error.h"
@@ -10,6 +11,8 @@
 #include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/trlb_import.h"
 #include "rearrange/tabletop/validator.h"
+#include "bench_log.h"
+#include "bench_spec.h"
 
 namespace rearrange::fuzz {
 namespace {
@@ -70,6 +73,40 @@ void trlbImport(const std::string& input) {
   roundTrip(tt::instanceToJson(inst), tt::instanceFromJson, tt::instanceToJson, tt::toText);
 }
 
+namespace bench = rearrange::cli::bench;
+
+// Sweeps small enough to list in a fuzz iteration; larger ones are only counted.
+constexpr std::uint64_t kListedRuns = 5000;
+
+// Every run of a sweep has its position as index and a key of its own.
+void checkRuns(const std::vector<bench::RunDef>& runs, std::uint64_t count) {
+  require(runs.size() == count, "runCount() equals the runs listed");
+  std::set<std::string> keys;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    require(runs[i].index == i, "runs are indexed in order");
+    require(keys.insert(runs[i].key).second, "run keys are unique");
+  }
+}
+
+void benchSpec(const std::string& input) {
+  const bench::Spec spec = bench::specFromJson(parseJson(input, "input"), "");
+  const std::uint64_t count = bench::runCount(spec);
+  require(count <= bench::kMaxRuns, "a spec read has at most kMaxRuns runs");
+  if (count <= kListedRuns) checkRuns(bench::enumerateRuns(spec), count);
+}
+
+// A log read, then checked against the sweep its header names, as resume and merge do.
+void benchLog(const std::string& input) {
+  const bench::Log log = bench::parseLog(input, "log");
+  require(log.rows.size() == log.row_lines.size(), "a line number per row");
+  require(log.whole_bytes <= input.size(), "whole lines lie inside the input");
+  const bench::Spec spec = bench::specFromJson(log.header["spec"], "");
+  if (bench::runCount(spec) > kListedRuns) return;
+  bench::checkRows(log, bench::enumerateRuns(spec), bench::headerShard(log.header, "log"), "log");
+  const bench::Merged m = bench::mergeLogs({log}, {"log"});
+  require(m.rows.size() + m.missing == bench::runCount(spec), "merge never invents runs");
+}
+
 // InputError is the expected answer to bad input.
 template <void (*F)(const std::string&)>
 void acceptingInputErrors(const std::string& input) {
@@ -90,6 +127,8 @@ const std::vector<FuzzTarget>& fuzzTargets() {
       {"tabletop_validator", acceptingInputErrors<tabletopValidator>},
       {"lattice_validator", acceptingInputErrors<latticeValidator>},
       {"trlb_import", acceptingInputErrors<trlbImport>},
+      {"bench_spec", acceptingInputErrors<benchSpec>},
+      {"bench_log", acceptingInputErrors<benchLog>},
   };
   return targets;
 }

@@ -32,7 +32,7 @@ std::vector<fs::path> corpusFiles(const std::string& target) {
 }
 
 TEST(FuzzCorpus, EveryTargetHasSeedsAndEverySeedPasses) {
-  ASSERT_EQ(fuzz::fuzzTargets().size(), 7u);
+  ASSERT_EQ(fuzz::fuzzTargets().size(), 9u);
   for (const fuzz::FuzzTarget& t : fuzz::fuzzTargets()) {
     const auto files = corpusFiles(t.name);
     EXPECT_GE(files.size(), 3u) << t.name;

@@ -1,5 +1,6 @@
 #include "bench_spec.h"
 
+#include <cstdint>
 #include <cstdio>
 #include <set>
 
@@ -175,11 +176,39 @@ Spec specFromJson(const Json& resolved, const std::string& base_dir) {
           const double cp = readFiniteNumber(v[0], p + "[0]"),
                        ct = readFiniteNumber(v[1], p + "[1]");
           if (cp < 0 || ct < 0) throwFieldValue(p, "must be [c_p, c_t], both >= 0", v);
+          if (cp > lattice::kMaxUnitCost || ct > lattice::kMaxUnitCost)
+            throwFieldValue(p, "must be [c_p, c_t], both at most 1000000", v);
           return std::make_pair(cp, ct);
         });
   }
   r.finish();
+  if (runCount(s) > kMaxRuns)
+    throwField("(spec)", "the sweep has " + std::to_string(runCount(s)) + " runs, at most " +
+                             std::to_string(kMaxRuns) + " (planners x n x instances x ... x runs)");
   return s;
+}
+
+std::uint64_t runCount(const Spec& s) {
+  // each factor is bounded by its field's limit, so the product of a few stays in 64 bits
+  // until it is checked; saturate rather than wrap
+  std::uint64_t count = 1;
+  const auto times = [&](std::uint64_t f) {
+    count = (f != 0 && count > UINT64_MAX / f) ? UINT64_MAX : count * f;
+  };
+  times(s.planners.size());
+  times(s.n.size());
+  times(static_cast<std::uint64_t>(s.instances.count));
+  times(s.time_limits_s.size());
+  times(static_cast<std::uint64_t>(s.runs));
+  if (s.family == Family::kTabletop) {
+    times(s.robots.size());
+    times(s.densities.size());
+  } else {
+    times(s.dimensions.size());
+    times(s.buffers.size());
+    times(s.costs.size());
+  }
+  return count;
 }
 
 Spec readSpec(const std::string& path, const std::string& size) {

@@ -79,6 +79,10 @@ struct RunDef {
 
 std::vector<RunDef> enumerateRuns(const Spec& spec);
 
+// Runs in the whole sweep, without listing them; a spec may have at most kMaxRuns.
+constexpr std::uint64_t kMaxRuns = 1000000;
+std::uint64_t runCount(const Spec& spec);
+
 // "I/N" with 1 <= I <= N; throws InputError naming --shard.
 struct Shard {
   int index = 1, count = 1;
