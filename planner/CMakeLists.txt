@@ -7,6 +7,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/src/lattice/sources.cmake)
 add_library(rearrange_planner
   ${REARRANGE_TABLETOP_SOURCES}
   ${REARRANGE_LATTICE_SOURCES}
+  src/common/external_command.cpp
   src/common/file_io.cpp
   src/common/json_reader.cpp
   src/common/options.cpp

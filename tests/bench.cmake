@@ -2,6 +2,8 @@
 rearrange_add_test(bench_test bench_test.cpp)
 # Two writers, runs killed from outside, a kill-and-resume soak, edited logs.
 rearrange_add_test(bench_reliability_test bench_reliability_test.cpp)
+# External planners in any language: the command protocol and every way a command can fail.
+rearrange_add_test(bench_external_test bench_external_test.cpp)
 
 find_program(REARRANGE_BASH bash)
 if(REARRANGE_BASH)

@@ -10,6 +10,7 @@ add_executable(rearrange
   render_commands.cpp
   bench_commands.cpp
   bench_spec.cpp
+  bench_external.cpp
   bench_run.cpp
   bench_log.cpp
 )

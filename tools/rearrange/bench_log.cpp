@@ -119,7 +119,8 @@ Log parseLog(const std::string& text, const std::string& what) {
     log.whole_bytes = pos;
   }
   if (log.header.is_null()) throw InputError(what + ": empty log (no header line)");
-  for (const char* field : {"spec", "shard", "runs_total"})
+  // the fields resume and merge compare
+  for (const char* field : {"spec", "size", "shard", "base_seed", "runs_total"})
     if (!log.header.contains(field)) throwField(what + ":1: " + field, "is missing from the header");
   if (!log.header["runs_total"].is_number_unsigned())
     throwFieldValue(what + ":1: runs_total", "must be a non-negative integer", log.header["runs_total"]);

@@ -14,13 +14,18 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 
+#include "bench_external.h"
 #include "rearrange/lattice/generator.h"
+#include "rearrange/lattice/io.h"
 #include "rearrange/lattice/planner.h"
 #include "rearrange/lattice/validator.h"
 #include "rearrange/tabletop/cost.h"
 #include "rearrange/tabletop/generator.h"
+#include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/trlb_import.h"
 #include "rearrange/tabletop/validator.h"
@@ -30,9 +35,6 @@ namespace {
 
 namespace tt = rearrange::tabletop;
 namespace lat = rearrange::lattice;
-
-// A run gets this long past its time limit (twice the limit, plus a grace) before it is killed.
-constexpr double kGraceSeconds = 30;
 
 Json rowHead(const Spec& spec, const RunDef& r) {
   Json row{{"type", "run"},
@@ -57,7 +59,19 @@ Json rowHead(const Spec& spec, const RunDef& r) {
   row["iterations"] = spec.iterations ? Json(*spec.iterations) : Json(nullptr);
   row["run"] = r.run;
   row["seed"] = r.seed;
+  if (!r.planner->command.empty()) row["command"] = r.planner->command;
   return row;
+}
+
+// The fields of a run that ended without a plan of its own (it crashed, was killed, threw, or
+// its external command failed).
+void markFailed(Json& row, const std::string& status, const std::string& message) {
+  row["status"] = status;
+  for (const char* f : {"cost", "actions", "time_to_first_s", "time_to_best_s"}) row[f] = nullptr;
+  row["valid"] = false;
+  row["verdict"] = "no plan";
+  row["message"] = message;
+  row["peak_rss_mib"] = nullptr;
 }
 
 // The outcome fields every family shares.
@@ -123,28 +137,67 @@ tt::Instance tabletopInstance(const Spec& spec, const RunDef& r) {
   return tt::generateInstance(def, rng);
 }
 
-// A fresh planner of the run solves `inst` under the run's limits and seed; the validator
-// (found by argument-dependent lookup in the family's namespace) re-checks the plan.
-template <typename Registry, typename InstanceT, typename Steps>
-auto solveChecked(const Registry& registry, const InstanceT& inst, const Spec& spec,
-                  const RunDef& r, Json& row, Steps steps) {
-  auto planner = registry.create(r.planner->planner, r.planner->options);
-  Rng rng(r.seed);
-  const auto plan = planner->solve(inst, terminationOf(spec, r), rng);
-  const bool solved = plan.status == SolveStatus::kSolved;
-  const auto v = validatePlan(inst, steps(plan));
-  const std::string verdict = verdictOf(solved, v.valid, v.reason, plan.cost.total, v.cost.total);
-  addOutcome(row, plan.status, plan.stats, steps(plan).size(), plan.cost.total,
+// The family's functions the runner needs besides its registry.
+template <typename InstanceT, typename PlanT>
+struct FamilyIo {
+  std::string (*instance_text)(const InstanceT&);
+  PlanT (*plan_from_json)(const Json&);
+};
+
+// The run's external command plans `inst`; its plan is read in the published format. A plan
+// without "cost" is charged what the validator computes; one with a cost must match it.
+template <typename InstanceT, typename PlanT>
+std::optional<PlanT> planExternally(const InstanceT& inst, const Spec& spec, const RunDef& r,
+                                    Json& row, const FamilyIo<InstanceT, PlanT>& io) {
+  const ExternalPlan ext = runExternalPlanner(spec, r, io.instance_text(inst));
+  if (ext.failure.empty()) {
+    try {
+      PlanT plan = io.plan_from_json(ext.plan);
+      plan.stats.planning_time_s = ext.seconds;  // timed from outside, whatever it says
+      if (!ext.plan.contains("cost")) plan.cost.total = std::numeric_limits<double>::quiet_NaN();
+      return plan;
+    } catch (const InputError& e) {
+      markFailed(row, "error", std::string("the command's plan: ") + e.what());
+    }
+  } else {
+    markFailed(row, ext.failure, ext.message);
+  }
+  row["planning_time_s"] = ext.seconds;
+  return std::nullopt;
+}
+
+// A fresh planner of the run (or its external command) solves `inst` under the run's limits
+// and seed; the validator (found by argument-dependent lookup in the family's namespace)
+// re-checks the plan. Empty when an external command gave no plan (the row says why).
+template <typename Registry, typename InstanceT, typename PlanT, typename Steps>
+std::optional<PlanT> solveChecked(const Registry& registry, const InstanceT& inst, const Spec& spec,
+                                  const RunDef& r, Json& row, Steps steps,
+                                  const FamilyIo<InstanceT, PlanT>& io) {
+  std::optional<PlanT> plan;
+  if (r.planner->command.empty()) {
+    auto planner = registry.create(r.planner->planner, r.planner->options);
+    Rng rng(r.seed);
+    plan = planner->solve(inst, terminationOf(spec, r), rng);
+  } else {
+    plan = planExternally(inst, spec, r, row, io);
+    if (!plan) return plan;
+  }
+  const bool solved = plan->status == SolveStatus::kSolved;
+  const auto v = validatePlan(inst, steps(*plan));
+  if (std::isnan(plan->cost.total)) plan->cost = v.cost;
+  const std::string verdict = verdictOf(solved, v.valid, v.reason, plan->cost.total, v.cost.total);
+  addOutcome(row, plan->status, plan->stats, steps(*plan).size(), plan->cost.total,
              solved && verdict == "valid", verdict);
   return plan;
 }
 
 Json runTabletop(const Spec& spec, const RunDef& r, Json row) {
   const tt::Instance inst = tabletopInstance(spec, r);
-  const tt::Plan plan = solveChecked(
-      tt::tabletopPlanners(), inst, spec, r, row,
-      [](const tt::Plan& p) -> const auto& { return p.actions; });
-  row["travel"] = row["cost"].is_null() ? Json(nullptr) : Json(plan.cost.travel);
+  const FamilyIo<tt::Instance, tt::Plan> io{
+      [](const tt::Instance& i) { return tt::toText(tt::instanceToJson(i)); }, tt::planFromJson};
+  const auto plan = solveChecked(tt::tabletopPlanners(), inst, spec, r, row,
+                                 [](const tt::Plan& p) -> const auto& { return p.actions; }, io);
+  row["travel"] = !plan || row["cost"].is_null() ? Json(nullptr) : Json(plan->cost.travel);
   return row;
 }
 
@@ -154,11 +207,12 @@ Json runLattice(const Spec& spec, const RunDef& r, Json row) {
                         r.pick_swap_cost, r.travel_cost};
   Rng instance_rng(r.instance_seed);
   const lat::Instance inst = lat::generateInstance(def, instance_rng);
-  const lat::Plan plan = solveChecked(
-      lat::latticePlanners(), inst, spec, r, row,
-      [](const lat::Plan& p) -> const auto& { return p.operations; });
+  const FamilyIo<lat::Instance, lat::Plan> io{
+      [](const lat::Instance& i) { return lat::toText(lat::instanceToJson(i)); }, lat::planFromJson};
+  const auto plan = solveChecked(lat::latticePlanners(), inst, spec, r, row,
+                                 [](const lat::Plan& p) -> const auto& { return p.operations; }, io);
   row["cells"] = inst.cells();
-  row["distance"] = row["cost"].is_null() ? Json(nullptr) : Json(plan.cost.distance);
+  row["distance"] = !plan || row["cost"].is_null() ? Json(nullptr) : Json(plan->cost.distance);
   return row;
 }
 
@@ -166,12 +220,7 @@ Json runLattice(const Spec& spec, const RunDef& r, Json row) {
 Json failedRow(const Spec& spec, const RunDef& r, const std::string& status,
                const std::string& message) {
   Json row = rowHead(spec, r);
-  row["status"] = status;
-  for (const char* f : {"cost", "actions", "time_to_first_s", "time_to_best_s"}) row[f] = nullptr;
-  row["valid"] = false;
-  row["verdict"] = "no plan";
-  row["message"] = message;
-  row["peak_rss_mib"] = nullptr;
+  markFailed(row, status, message);
   return row;
 }
 
@@ -268,7 +317,7 @@ Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
   ::close(fds[1]);
   // read the child's row, killing it when it overruns
   const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration<double>(2 * r.time_limit_s + kGraceSeconds);
+                        std::chrono::duration<double>(runDeadlineSeconds(spec, r));
   std::string text;
   bool killed = false, stopped = false;
   char buf[65536];
@@ -306,7 +355,7 @@ Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
     row = failedRow(spec, r, "interrupted",
                     std::string(stopped ? "the sweep got " : "the run got ") + strsignal(sig));
   } else if (killed) {
-    row = failedRow(spec, r, "killed", "no result within twice the time limit plus 30 s");
+    row = failedRow(spec, r, "killed", "no result within twice the time limit plus " + Json(spec.kill_grace_s).dump() + " s");
   } else if (WIFSIGNALED(status) || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
              text.empty()) {
     row = failedRow(spec, r, "crashed",

@@ -15,7 +15,7 @@ namespace {
 // size is the same experiment, smaller).
 const std::set<std::string> kSizedFields = {"robots",     "n",     "density",   "dimensions",
                                             "buffers",    "costs", "instances", "time_limit_s",
-                                            "iterations", "runs"};
+                                            "iterations", "runs", "kill_grace_s"};
 
 // FNV-1a: a stable 64-bit stream id for a text key.
 std::uint64_t textHash(const std::string& s) {
@@ -79,6 +79,22 @@ void checkPlanner(const Registry<PlannerT>& registry, const PlannerSpec& p,
 PlannerSpec readPlanner(const Json& v, const std::string& path, Family family) {
   JsonObjectReader r(v, path);
   PlannerSpec p;
+  if (const Json* cmd = r.optional("command")) {
+    const std::string cpath = r.fieldPath("command");
+    requireArray(*cmd, cpath);
+    if (cmd->empty()) throwField(cpath, "must name a program (an array of strings)");
+    for (std::size_t i = 0; i < cmd->size(); ++i)
+      p.command.push_back(readString((*cmd)[i], cpath + "[" + std::to_string(i) + "]"));
+    if (p.command[0].empty()) throwField(cpath + "[0]", "must not be empty");
+    if (r.optional("planner")) throwField(r.fieldPath("planner"), "a planner has a planner or a command, not both");
+    if (r.optional("options")) throwField(r.fieldPath("options"), "an external command takes its options in its arguments");
+    p.planner = "command";
+    p.label = readString(r.required("label"), r.fieldPath("label"));
+    if (p.label.empty() || p.label.find('/') != std::string::npos)
+      throwFieldValue(r.fieldPath("label"), "must be non-empty and without '/'", p.label);
+    r.finish();
+    return p;
+  }
   p.planner = readString(r.required("planner"), r.fieldPath("planner"));
   const Json* label = r.optional("label");
   p.label = label ? readString(*label, r.fieldPath("label")) : p.planner;
@@ -121,6 +137,7 @@ Spec specFromJson(const Json& resolved, const std::string& base_dir) {
   JsonObjectReader r(resolved, "");
   Spec s;
   s.resolved = resolved;
+  s.base_dir = base_dir;
   s.name = readString(r.required("name"), "name");
   r.optional("description");
   const std::string family = readString(r.required("family"), "family");
@@ -151,6 +168,11 @@ Spec specFromJson(const Json& resolved, const std::string& base_dir) {
     s.iterations =
         static_cast<std::uint64_t>(positiveInt(*it, "iterations", std::int64_t{1} << 40));
   if (const Json* runs = r.optional("runs")) s.runs = positiveInt(*runs, "runs", 1000);
+  if (const Json* grace = r.optional("kill_grace_s")) {
+    s.kill_grace_s = readFiniteNumber(*grace, "kill_grace_s");
+    if (s.kill_grace_s < 0 || s.kill_grace_s > 86400)
+      throwFieldValue("kill_grace_s", "must be in [0, 86400] seconds", *grace);
+  }
   if (s.family == Family::kTabletop) {
     s.robots = readList<std::string>(r, "robots", [](const Json& v, const std::string& p) {
       const std::string robot = readString(v, p);

@@ -21,9 +21,12 @@ enum class Family { kTabletop, kLattice };
 
 struct PlannerSpec {
   std::string label;                 // how logs and plots name it (unique in the spec)
-  std::string planner;               // registry name
+  std::string planner;               // registry name ("command" for an external command)
   std::vector<std::string> options;  // "name=value", checked against the registry
   Json options_json = Json::object();
+  // An external planner in any language (docs/results.md, "External planners"): the program
+  // and its arguments, run once per run with the instance on stdin and the plan on stdout.
+  std::vector<std::string> command;
 };
 
 // Instances: `count` seeded ones per cell, or public TRLB suite pairs (a, a+1), a < count,
@@ -43,6 +46,7 @@ struct Spec {
   std::vector<double> time_limits_s;
   std::optional<std::uint64_t> iterations;  // budget per run, besides the time limit
   int runs = 1;
+  double kill_grace_s = 30;  // a run is killed past twice its time limit plus this
   // tabletop
   std::vector<std::string> robots;
   std::vector<double> densities;
@@ -51,6 +55,7 @@ struct Spec {
   std::vector<int> buffers;
   std::vector<std::pair<double, double>> costs;  // (c_p, c_t)
   Json resolved;  // the spec as run: top level with the chosen size applied, sizes removed
+  std::string base_dir;  // the spec file's folder: suite paths and external commands start there
 };
 
 // Reads `path`, applies size `size` (empty: the top level) and checks everything, planner names

@@ -1,0 +1,26 @@
+#pragma once
+// An external planner of a sweep (a spec's planner with "command"): per run, the command gets the
+// instance JSON on standard input and REARRANGE_TIME_LIMIT, REARRANGE_SEED, REARRANGE_ITERATIONS
+// (only with an iteration budget) and REARRANGE_FAMILY in its environment, starts in the spec's
+// folder, and prints one plan in the published format on standard output. It is timed from
+// outside and killed, with whatever it started, past twice its limit plus the spec's
+// kill_grace_s (30 s by default).
+#include <string>
+
+#include "bench_spec.h"
+
+namespace rearrange::cli::bench {
+
+struct ExternalPlan {
+  std::string failure;  // empty: `plan` holds the parsed output; else "error" or "killed"
+  std::string message;  // why, with the end of its stderr
+  Json plan;
+  double seconds = 0;   // wall time of the command
+};
+
+ExternalPlan runExternalPlanner(const Spec& spec, const RunDef& run, const std::string& instance_text);
+
+// How long the sweep waits for a run before it kills the run itself.
+double runDeadlineSeconds(const Spec& spec, const RunDef& run);
+
+}  // namespace rearrange::cli::bench
