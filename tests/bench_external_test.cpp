@@ -5,6 +5,7 @@
 // on.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
@@ -130,6 +131,31 @@ TEST(BenchExternal, SpecFieldsOfACommandAreChecked) {
   bad(R"({"command": ["true"]})", "planners[0].label: is missing");
   bad(R"({"label": "a", "planner": "dp", "command": ["true"]})", "not both");
   bad(R"({"label": "a", "command": ["true"], "options": {"x": 1}})", "takes its options in its arguments");
+}
+
+// `plan --command` and `lattice plan --command`: the same protocol for one instance.
+TEST(BenchExternal, PlanCommandRunsOneInstanceThroughTheValidator) {
+  ScratchDir dir;
+  const std::string scenes = REARRANGE_SCENES;
+  const std::string lat = scenes + "/lattice/fig3-1x8.json", swap4 = scenes + "/swap4.json";
+  CliResult r = runCli("lattice plan " + lat + " --command 'python3 " + kExample +
+                       "/cycle_following.py' -o " + dir.file("lp.json"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(runCli("lattice validate " + lat + " " + dir.file("lp.json")).exit_code, 0);
+  r = runCli("plan " + swap4 + " --command 'cat " + scenes + "/swap4.plan.json' -o " + dir.file("tp.json"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("command: solved, valid, cost"), std::string::npos) << r.err;
+  r = runCli("plan " + swap4 + " --command 'echo garbage' -o " + dir.file("garbage.json"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("not valid JSON"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("garbage.json")));
+  const std::string empty = dir.write("empty-plan.json", R"({"type": "tabletop-plan", "actions": []})");
+  r = runCli("plan " + swap4 + " --command 'cat " + empty + "' -o " + dir.file("empty.json"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("INVALID"), std::string::npos) << r.err;
+  r = runCli("plan " + swap4 + " --planner trlb --command true");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--command: an external planner replaces --planner"), std::string::npos) << r.err;
 }
 
 }  // namespace

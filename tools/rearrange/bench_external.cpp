@@ -27,15 +27,29 @@ double runDeadlineSeconds(const Spec& spec, const RunDef& run) {
 }
 
 ExternalPlan runExternalPlanner(const Spec& spec, const RunDef& r, const std::string& instance_text) {
-  CommandDef def;
+  PlannerCommandDef def;
   def.argv = r.planner->command;
-  def.input = instance_text;
-  def.environment = {{"REARRANGE_TIME_LIMIT", Json(r.time_limit_s).dump()},
-                     {"REARRANGE_SEED", std::to_string(r.seed)},
-                     {"REARRANGE_FAMILY", spec.family == Family::kTabletop ? "tabletop" : "lattice"}};
-  if (spec.iterations) def.environment.push_back({"REARRANGE_ITERATIONS", std::to_string(*spec.iterations)});
+  def.family = spec.family == Family::kTabletop ? "tabletop" : "lattice";
+  def.instance_text = instance_text;
+  def.time_limit_s = r.time_limit_s;
+  def.seed = r.seed;
+  def.iterations = spec.iterations;
   def.working_directory = spec.base_dir;
-  def.kill_after_s = 2 * r.time_limit_s + spec.kill_grace_s;
+  def.kill_grace_s = spec.kill_grace_s;
+  return runPlannerCommand(def);
+}
+
+ExternalPlan runPlannerCommand(const PlannerCommandDef& p) {
+  CommandDef def;
+  def.argv = p.argv;
+  def.input = p.instance_text;
+  def.environment = {{"REARRANGE_TIME_LIMIT", Json(p.time_limit_s).dump()},
+                     {"REARRANGE_SEED", std::to_string(p.seed)},
+                     {"REARRANGE_FAMILY", p.family}};
+  if (p.iterations) def.environment.push_back({"REARRANGE_ITERATIONS", std::to_string(*p.iterations)});
+  def.working_directory = p.working_directory;
+  def.kill_after_s = 2 * p.time_limit_s + p.kill_grace_s;
+  def.stop = p.stop;
   const CommandOutcome o = runCommand(def);
   ExternalPlan result;
   result.seconds = o.seconds;

@@ -5,7 +5,11 @@
 // folder, and prints one plan in the published format on standard output. It is timed from
 // outside and killed, with whatever it started, past twice its limit plus the spec's
 // kill_grace_s (30 s by default).
+#include <atomic>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "bench_spec.h"
 
@@ -18,6 +22,21 @@ struct ExternalPlan {
   double seconds = 0;   // wall time of the command
 };
 
+// What one call of an external planner needs; `rearrange plan --command` fills it directly.
+struct PlannerCommandDef {
+  std::vector<std::string> argv;
+  std::string family;  // "tabletop" or "lattice"
+  std::string instance_text;
+  double time_limit_s = 10;
+  std::uint64_t seed = 1;
+  std::optional<std::uint64_t> iterations;
+  std::string working_directory;  // empty: ours
+  double kill_grace_s = 30;
+  const std::atomic<bool>* stop = nullptr;  // Ctrl-C
+};
+ExternalPlan runPlannerCommand(const PlannerCommandDef& def);
+
+// The run's command on the run's instance, in the spec's folder.
 ExternalPlan runExternalPlanner(const Spec& spec, const RunDef& run, const std::string& instance_text);
 
 // How long the sweep waits for a run before it kills the run itself.

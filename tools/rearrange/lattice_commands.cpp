@@ -4,6 +4,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "command_plan.h"
 #include "plan_request.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/common/json_reader.h"
@@ -100,8 +101,12 @@ int plan(const ArgList& argv) {
       "rearrange lattice plan INSTANCE --planner NAME [--time-limit SEC] [--iterations N] [--seed S]\n"
       "                       [--option NAME=VALUE]... [-o PLAN]\n"
       "rearrange lattice plan --planner list\n"
+      "rearrange lattice plan INSTANCE --command \"PROGRAM ARGS...\" [--time-limit SEC] [--iterations N] [--seed S] [-o PLAN]\n"
       "  Exit 0 solved, 1 no plan within the limit, 2 bad input. Ctrl-C stops the planner and\n"
-      "  keeps the best plan so far (exit 0), or exits 130 when it had none.";
+      "  keeps the best plan so far (exit 0), or exits 130 when it had none. --command runs an\n"
+      "  external planner in any language through /bin/sh: the instance on its stdin,\n"
+      "  REARRANGE_TIME_LIMIT, REARRANGE_SEED, REARRANGE_FAMILY (REARRANGE_ITERATIONS) in its\n"
+      "  environment, one plan on its stdout, re-checked by the validator (exit 1 when invalid).";
   const Args a = parsePlanArgs(argv);
   if (a.help()) {
     std::cout << usage << "\n";
@@ -114,6 +119,17 @@ int plan(const ArgList& argv) {
   }
   const PlanRequest req = readPlanRequest(a, usage);
   const lat::Instance inst = lat::readInstanceFile(req.instance_path);
+  if (!req.command.empty()) {
+    struct Io {
+      std::string instance_text(const lat::Instance& i) const { return lat::toText(lat::instanceToJson(i)); }
+      lat::Plan plan_from_json(const Json& j) const { return lat::planFromJson(j); }
+      std::string plan_text(const lat::Plan& p) const { return lat::toText(lat::planToJson(p)); }
+      lat::ValidationResult validate(const lat::Instance& i, const lat::Plan& p) const {
+        return lat::validatePlan(i, p.operations);
+      }
+    };
+    return planWithCommand<lat::Instance, lat::Plan>(req, "lattice", inst, Io{});
+  }
   auto planner = registry.create(req.planner, a.all("--option"));
   Rng rng(req.seed);
   lat::Plan result;

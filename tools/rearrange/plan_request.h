@@ -2,7 +2,9 @@
 // What both `plan` subcommands (tabletop and lattice) share: the planner list, and the checked
 // limits, seed and output of a planning request, with Ctrl-C wired to the planner's stop flag.
 #include <cstdint>
+#include <atomic>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "args.h"
@@ -27,13 +29,17 @@ void printPlannerList(const Registry<PlannerT>& registry) {
 
 struct PlanRequest {
   std::string planner;
+  std::string command;  // an external planner, run by /bin/sh -c, instead of `planner`
   std::string instance_path;
   std::string out_path;
   std::uint64_t seed = 1;
   Termination termination;  // time limit, optional iteration budget, Ctrl-C
+  double time_limit_s = 10;
+  std::optional<std::uint64_t> iterations;
+  const std::atomic<bool>* stop = nullptr;  // set by Ctrl-C while an InterruptGuard lives
 };
 
-// Checks --planner, --time-limit (default 10 s), --iterations, --seed and one INSTANCE; throws
+// Checks --planner (or --command), --time-limit (default 10 s), --iterations, --seed and one INSTANCE; throws
 // InputError naming the flag.
 PlanRequest readPlanRequest(const Args& args, const std::string& usage);
 

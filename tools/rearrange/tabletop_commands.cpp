@@ -5,6 +5,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "command_plan.h"
 #include "plan_request.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/common/json_reader.h"
@@ -176,8 +177,12 @@ int planCommand(const ArgList& argv) {
       "rearrange plan INSTANCE --planner NAME [--time-limit SEC] [--iterations N] [--seed S]\n"
       "               [--option NAME=VALUE]... [-o PLAN]\n"
       "rearrange plan --planner list\n"
+      "rearrange plan INSTANCE --command \"PROGRAM ARGS...\" [--time-limit SEC] [--iterations N] [--seed S] [-o PLAN]\n"
       "  Exit 0 solved, 1 no plan within the limit, 2 bad input. Ctrl-C stops the planner and\n"
-      "  keeps the best plan so far (exit 0), or exits 130 when it had none.";
+      "  keeps the best plan so far (exit 0), or exits 130 when it had none. --command runs an\n"
+      "  external planner in any language through /bin/sh: the instance on its stdin,\n"
+      "  REARRANGE_TIME_LIMIT, REARRANGE_SEED, REARRANGE_FAMILY (REARRANGE_ITERATIONS) in its\n"
+      "  environment, one plan on its stdout, re-checked by the validator (exit 1 when invalid).";
   const Args a = parsePlanArgs(argv);
   if (a.help()) {
     std::cout << usage << "\n";
@@ -190,6 +195,17 @@ int planCommand(const ArgList& argv) {
   }
   const PlanRequest req = readPlanRequest(a, usage);
   const tt::Instance inst = tt::readInstanceFile(req.instance_path);
+  if (!req.command.empty()) {
+    struct Io {
+      std::string instance_text(const tt::Instance& i) const { return tt::toText(tt::instanceToJson(i)); }
+      tt::Plan plan_from_json(const Json& j) const { return tt::planFromJson(j); }
+      std::string plan_text(const tt::Plan& p) const { return tt::toText(tt::planToJson(p)); }
+      tt::ValidationResult validate(const tt::Instance& i, const tt::Plan& p) const {
+        return tt::validatePlan(i, p.actions);
+      }
+    };
+    return planWithCommand<tt::Instance, tt::Plan>(req, "tabletop", inst, Io{});
+  }
   auto planner = registry.create(req.planner, a.all("--option"));
   Rng rng(req.seed);
   tt::Plan plan;
