@@ -9,6 +9,13 @@
 #include "rearrange/common/file_io.h"
 #include "rearrange/common/input_error.h"
 
+#ifndef REARRANGE_GIT_COMMIT
+#define REARRANGE_GIT_COMMIT "unknown"
+#endif
+#ifndef REARRANGE_VERSION
+#define REARRANGE_VERSION "unknown"
+#endif
+
 namespace rearrange::cli {
 
 void emit(const std::string& text, const std::string& path) {
@@ -30,18 +37,22 @@ Tabletop rearrangement (disks on a table):
   generate     --objects N --density D [--table W,H] [--robot stationary|mobile] [--seed S] [-o FILE]
   import-trlb  START.json GOAL.json [--scale S] [--robot stationary|mobile] [-o FILE]
   validate     INSTANCE PLAN
-  info         INSTANCE [PLAN]
-  render       INSTANCE [PLAN] -o FILE.png [--view top|perspective]
-  simulate     INSTANCE PLAN [-o REPORT] [--tolerance MM]
-  plan         INSTANCE --planner NAME|list [--time-limit SEC] [--seed S] [--option K=V] [-o PLAN]
+  info         INSTANCE [PLAN] [--summary]
+  render       INSTANCE [PLAN] -o FILE.png [--view top|perspective] [--plain]
+  simulate     INSTANCE PLAN [-o REPORT] [--tolerance MM] [--render DIR]
+  plan         INSTANCE --planner NAME|list [--time-limit SEC] [--iterations N] [--seed S]
+               [--option K=V]... [-o PLAN]
+  plan         INSTANCE --command "PROGRAM ARGS" [--time-limit SEC] [--seed S] [-o PLAN]
 
 Lattice rearrangement with pick-n-swaps and k buffers:
-  lattice generate | validate | plan | analyze   (rearrange lattice --help)
+  lattice generate | validate | plan | analyze | simulate   (rearrange lattice --help)
 
 Experiments (scenes/experiments/*.json):
-  bench        SPEC [--size NAME] [-o LOG] [--shard I/N];  bench merge LOG... -o OUT
+  bench        SPEC [--size NAME] [-o LOG] [--shard I/N] [--check];  bench merge LOG... -o OUT
 
-Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input or usage.
+Every command has --help with all of its options.
+Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input or usage,
+130 interrupted (Ctrl-C). rearrange --version prints the version and the commit built from.
 )";
 
 }  // namespace
@@ -59,6 +70,10 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
       std::cout << kUsage;
+      return 0;
+    }
+    if (cmd == "--version") {
+      std::cout << "rearrange " << REARRANGE_VERSION << " (commit " << REARRANGE_GIT_COMMIT << ")\n";
       return 0;
     }
     if (cmd == "generate") return generateCommand(args);
