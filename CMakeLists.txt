@@ -36,6 +36,7 @@ add_subdirectory(sim)
 # The renderer is its own library so that binaries without graphics never link OSMesa.
 add_subdirectory(sim/render)
 add_subdirectory(tools)
+include(${CMAKE_SOURCE_DIR}/cmake/install.cmake)
 
 if(REARRANGE_BUILD_TESTS)
   enable_testing()

@@ -14,7 +14,8 @@ add_library(rearrange_planner
   src/common/solve_result.cpp
 )
 add_library(rearrange::planner ALIAS rearrange_planner)
-target_include_directories(rearrange_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rearrange_planner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:include>)
 target_link_libraries(rearrange_planner PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 # GLPK solves the lattice `dp` planner's cycle-to-buffer assignment ILP (libglpk-dev).
 find_path(GLPK_INCLUDE_DIR glpk.h)

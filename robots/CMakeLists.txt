@@ -10,12 +10,16 @@ add_library(rearrange_robots
   src/mesh.cpp
   src/ik.cpp
   src/presets.cpp
+  src/data_directory.cpp
 )
 add_library(rearrange::robots ALIAS rearrange_robots)
-target_include_directories(rearrange_robots PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rearrange_robots PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:include>)
 target_link_libraries(rearrange_robots
   PUBLIC Eigen3::Eigen
   PRIVATE PkgConfig::urdfdom PkgConfig::assimp)
-target_compile_definitions(rearrange_robots PRIVATE
-  REARRANGE_ROBOT_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/models")
+# The models are found at run time beside the executable (data_directory.h): the build tree's
+# share/rearrange/robots is a link to the sources' models, the installed one a copy.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/rearrange)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/models ${CMAKE_BINARY_DIR}/share/rearrange/robots SYMBOLIC)
 target_compile_features(rearrange_robots PUBLIC cxx_std_17)

@@ -14,7 +14,8 @@ add_library(rearrange_sim
   src/lattice_executor.cpp
 )
 add_library(rearrange::sim ALIAS rearrange_sim)
-target_include_directories(rearrange_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rearrange_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                               $<INSTALL_INTERFACE:include>)
 target_link_libraries(rearrange_sim PUBLIC rearrange::robots rearrange::planner PRIVATE PkgConfig::bullet)
 # our headers do not include Bullet, but anything that does must agree on btScalar
 target_compile_definitions(rearrange_sim PUBLIC BT_USE_DOUBLE_PRECISION)

@@ -2,11 +2,8 @@
 
 #include <cmath>
 
+#include "rearrange/robots/data_directory.h"
 #include "rearrange/robots/urdf.h"
-
-#ifndef REARRANGE_ROBOT_MODELS
-#error "REARRANGE_ROBOT_MODELS must name the robots/models folder"
-#endif
 
 namespace rearrange::robots {
 namespace {
@@ -28,7 +25,7 @@ Link virtualLink(const std::string& name) {
 
 }  // namespace
 
-std::string modelDirectory() { return REARRANGE_ROBOT_MODELS; }
+std::string modelDirectory() { return dataDirectory() + "/robots"; }
 
 RobotModel kr5Arm(const SuctionCup& cup) {
   RobotModel m = loadUrdf(modelDirectory() + "/kr5/kr5_sixx_r650.urdf", "base_link", "palm");

@@ -22,7 +22,8 @@ add_library(rearrange_render
   src/text.cpp
 )
 add_library(rearrange::render ALIAS rearrange_render)
-target_include_directories(rearrange_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rearrange_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:include>)
 target_link_libraries(rearrange_render
   PUBLIC rearrange::planner rearrange::robots Eigen3::Eigen
   PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF Freetype::Freetype)

@@ -24,7 +24,8 @@
 
 namespace rearrange::robots {
 
-// Folder of the vendored models (robots/models), fixed at build time.
+// Folder of the vendored models (robots/models in the sources, share/rearrange/robots when
+// installed), found at run time (data_directory.h).
 std::string modelDirectory();
 
 struct SuctionCup {

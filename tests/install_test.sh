@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Install the build into a temporary prefix, move the prefix, and use it from there: no path of
+# the source or build tree inside it, `rearrange simulate --render` works, and a program of one's
+# own configured from an empty folder finds the package, links and runs (issue 13).
+# Usage: install_test.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build="$1"
+src="$2"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+cmake --install "$build" --prefix "$tmp/first" >/dev/null
+mv "$tmp/first" "$tmp/moved"
+prefix="$tmp/moved"
+
+for p in "$src" "$build" "$tmp/first"; do
+  if grep -rlF "$p" "$prefix" >/dev/null 2>&1; then
+    echo "install_test: the installed tree names $p:" >&2
+    grep -rlF "$p" "$prefix" >&2
+    exit 1
+  fi
+done
+for f in bin/rearrange lib/cmake/rearrange/rearrangeConfig.cmake share/rearrange/robots/kr5/kr5_sixx_r650.urdf \
+         include/rearrange/tabletop/planner.h include/rearrange/sim/executor.h share/doc/rearrange/LICENSE; do
+  [ -e "$prefix/$f" ] || { echo "install_test: $f is not installed" >&2; exit 1; }
+done
+
+# the moved program finds its data beside itself
+"$prefix/bin/rearrange" --version
+"$prefix/bin/rearrange" simulate "$src/scenes/swap4.json" "$src/scenes/swap4.plan.json" \
+  -o "$tmp/report.json" --render "$tmp/evidence" --width 320 --height 240 --fps 2
+[ -s "$tmp/evidence/final.png" ] || { echo "install_test: no final.png" >&2; exit 1; }
+
+# a program of one's own, configured outside the source tree against the moved prefix
+cmake -S "$src/examples/installed_package" -B "$tmp/mine" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$tmp/mine" -j2 >/dev/null
+"$tmp/mine/plan_and_execute"
+# REARRANGE_DATA_DIR overrides the package's folder, and a wrong one is said clearly
+if REARRANGE_DATA_DIR="$tmp/nowhere" "$tmp/mine/plan_and_execute" 2>"$tmp/err"; then
+  echo "install_test: a wrong REARRANGE_DATA_DIR was accepted" >&2
+  exit 1
+fi
+grep -q "REARRANGE_DATA_DIR=$tmp/nowhere holds no robots/ folder" "$tmp/err"
+echo "install_test: passed"
