@@ -14,11 +14,21 @@ struct Edge {
   double w;
 };
 
+// Stopped midway: unwinds the contraction levels.
+struct Stopped {};
+
+void poll(const std::function<bool()>& stop) {
+  if (stop && stop()) throw Stopped{};
+}
+
 // Index into `edges` of the in-edge chosen for each node (-1 for the root).
-std::vector<int> solveLevel(int n, int root, const std::vector<Edge>& edges) {
+std::vector<int> solveLevel(int n, int root, const std::vector<Edge>& edges,
+                            const std::function<bool()>& stop) {
+  poll(stop);
   // cheapest in-edge of every node
   std::vector<int> in(n, -1);
   for (int i = 0; i < static_cast<int>(edges.size()); ++i) {
+    if ((i & 4095) == 4095) poll(stop);
     const Edge& e = edges[i];
     if (e.u == e.v || e.v == root) continue;
     if (in[e.v] < 0 || e.w < edges[in[e.v]].w) in[e.v] = i;
@@ -53,13 +63,14 @@ std::vector<int> solveLevel(int n, int root, const std::vector<Edge>& edges) {
   std::vector<Edge> contracted;
   std::vector<int> origin;
   for (int i = 0; i < static_cast<int>(edges.size()); ++i) {
+    if ((i & 4095) == 4095) poll(stop);
     const Edge& e = edges[i];
     const int cu = comp[e.u], cv = comp[e.v];
     if (cu == cv || e.v == root) continue;
     contracted.push_back(Edge{cu, cv, e.w - edges[in[e.v]].w});
     origin.push_back(i);
   }
-  const std::vector<int> sub = solveLevel(comps, comp[root], contracted);
+  const std::vector<int> sub = solveLevel(comps, comp[root], contracted, stop);
 
   // expand: each component's chosen edge replaces its target's cycle in-edge
   std::vector<int> out = in;
@@ -74,7 +85,8 @@ std::vector<int> solveLevel(int n, int root, const std::vector<Edge>& edges) {
 
 }  // namespace
 
-std::vector<int> minimumArborescence(const std::vector<std::vector<double>>& weight, int root) {
+std::vector<int> minimumArborescence(const std::vector<std::vector<double>>& weight, int root,
+                                     const std::function<bool()>& should_stop) {
   const int n = static_cast<int>(weight.size());
   if (root < 0 || root >= n) throw std::invalid_argument("minimumArborescence: bad root");
   std::vector<Edge> edges;
@@ -84,7 +96,12 @@ std::vector<int> minimumArborescence(const std::vector<std::vector<double>>& wei
     for (int v = 0; v < n; ++v)
       if (u != v && v != root && std::isfinite(weight[u][v])) edges.push_back(Edge{u, v, weight[u][v]});
   }
-  const std::vector<int> in = solveLevel(n, root, edges);
+  std::vector<int> in;
+  try {
+    in = solveLevel(n, root, edges, should_stop);
+  } catch (const Stopped&) {
+    return {};
+  }
   std::vector<int> parent(n, -1);
   for (int v = 0; v < n; ++v)
     if (v != root) parent[v] = edges[in[v]].u;

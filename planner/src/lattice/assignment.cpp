@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <queue>
+#include <utility>
 #include <numeric>
 #include <stdexcept>
 
@@ -44,14 +47,20 @@ void check(const std::vector<std::int64_t>& w, int bins) {
     if (x < 1) throw std::invalid_argument("assignBottleneck: weights must be >= 1");
 }
 
-struct HeuristicData {
+struct CallbackData {
   const std::vector<double>* start = nullptr;  // incumbent, GLPK column order
   bool offered = false;
+  const std::function<bool()>* should_stop = nullptr;
 };
 
-// Hands GLPK the greedy assignment once, so it prunes with it from the root on.
-void offerIncumbent(glp_tree* tree, void* info) {
-  auto* data = static_cast<HeuristicData*>(info);
+// Hands GLPK the greedy assignment once, so it prunes with it from the root on, and ends the
+// branch and bound when the caller must stop (GLPK calls back at every node).
+void callback(glp_tree* tree, void* info) {
+  auto* data = static_cast<CallbackData*>(info);
+  if (*data->should_stop && (*data->should_stop)()) {
+    glp_ios_terminate(tree);
+    return;
+  }
   if (glp_ios_reason(tree) != GLP_IHEUR || data->offered) return;
   data->offered = true;
   glp_ios_heur_sol(tree, data->start->data() - 1);  // GLPK arrays are 1-based
@@ -64,18 +73,24 @@ BottleneckAssignment assignGreedy(const std::vector<std::int64_t>& w, int bins) 
   std::vector<int> order(w.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return w[a] > w[b]; });
-  std::vector<std::int64_t> load(bins, 0);
+  // lightest bin first, lowest index among equals: O(n log bins) for up to 1024 bins and
+  // hundreds of thousands of cycles
+  using Bin = std::pair<std::int64_t, int>;
+  std::priority_queue<Bin, std::vector<Bin>, std::greater<Bin>> lightest;
+  for (int b = 0; b < bins; ++b) lightest.push({0, b});
   std::vector<int> bin(w.size(), 0);
   for (int i : order) {
-    const int b = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
+    const auto [load, b] = lightest.top();
+    lightest.pop();
     bin[i] = b;
-    load[b] += w[i];
+    lightest.push({load + w[i], b});
   }
   return finish(w, bins, bin, static_cast<int>(w.size()) <= bins, "greedy");
 }
 
 BottleneckAssignment assignBottleneck(const std::vector<std::int64_t>& w, int bins,
-                                      double ilp_time_limit_s) {
+                                      double ilp_time_limit_s,
+                                      const std::function<bool()>& should_stop) {
   check(w, bins);
   const int n = static_cast<int>(w.size());
   if (n <= bins) {
@@ -93,6 +108,10 @@ BottleneckAssignment assignBottleneck(const std::vector<std::int64_t>& w, int bi
     g.method = "greedy_at_bound";
     return g;
   }
+  // GLPK's simplex cannot be interrupted and slows down badly on huge models: past this size
+  // (only many-cycle instances reach it) the greedy assignment stands unproven
+  if (static_cast<std::int64_t>(n) * bins > kMaxIlpColumns || (should_stop && should_stop()))
+    return greedy;
 
   glp_prob* lp = glp_create_prob();
   glp_set_obj_dir(lp, GLP_MAX);
@@ -140,7 +159,7 @@ BottleneckAssignment assignBottleneck(const std::vector<std::int64_t>& w, int bi
   std::vector<double> start(nx + 1, 0.0);
   for (int i = 0; i < n; ++i) start[x(i, greedy.bin[i]) - 1] = 1.0;
   start[z - 1] = static_cast<double>(greedy.min_load);
-  HeuristicData data{&start, false};
+  CallbackData data{&start, false, &should_stop};
 
   glp_smcp smcp;
   glp_init_smcp(&smcp);
@@ -149,7 +168,7 @@ BottleneckAssignment assignBottleneck(const std::vector<std::int64_t>& w, int bi
   glp_init_iocp(&iocp);
   iocp.msg_lev = GLP_MSG_OFF;
   iocp.presolve = GLP_OFF;  // the callback's incumbent is in the original columns
-  iocp.cb_func = offerIncumbent;
+  iocp.cb_func = callback;
   iocp.cb_info = &data;
   iocp.tm_lim = static_cast<int>(std::clamp(ilp_time_limit_s, 0.001, 3600.0) * 1000.0);
 
@@ -157,7 +176,7 @@ BottleneckAssignment assignBottleneck(const std::vector<std::int64_t>& w, int bi
   if (glp_simplex(lp, &smcp) == 0 && glp_get_status(lp) == GLP_OPT) {
     const int rc = glp_intopt(lp, &iocp);
     const int status = glp_mip_status(lp);
-    if ((rc == 0 || rc == GLP_ETMLIM) && (status == GLP_OPT || status == GLP_FEAS)) {
+    if ((rc == 0 || rc == GLP_ETMLIM || rc == GLP_ESTOP) && (status == GLP_OPT || status == GLP_FEAS)) {
       std::vector<int> bin(n, 0);
       for (int i = 0; i < n; ++i)
         for (int b = 0; b < bins; ++b)

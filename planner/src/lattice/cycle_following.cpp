@@ -1,6 +1,7 @@
 #include "rearrange/lattice/cycle_following.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -32,16 +33,34 @@ struct Splice {
   int entry = 0;  // cell index of v
 };
 
-// `stop` is polled every 256 carries, so one pair of huge cycles cannot outlast a time limit;
-// when it fires, *stopped is set and the result is meaningless.
-Splice bestSplice(const Instance& inst, const Cycle& u, const Cycle& v,
-                  const std::function<bool()>& stop, bool* stopped) {
+// Polls a stop condition once per kPollWork units of work (distance evaluations), so that the
+// clock is read about once a millisecond however the work is split: one pair of huge cycles
+// (|u| * |v| up to 2.5e11 on a 1000 x 1000 lattice) or millions of tiny ones.
+class WorkPoll {
+ public:
+  explicit WorkPoll(const std::function<bool()>& stop) : stop_(stop) {}
+  // True once the condition fired (and from then on).
+  bool add(std::int64_t work) {
+    work_ += work;
+    if (work_ < kPollWork || stopped_) return stopped_;
+    work_ = 0;
+    stopped_ = stop_ && stop_();
+    return stopped_;
+  }
+  bool stopped() const { return stopped_; }
+
+ private:
+  static constexpr std::int64_t kPollWork = std::int64_t{1} << 18;
+  const std::function<bool()>& stop_;
+  std::int64_t work_ = 0;
+  bool stopped_ = false;
+};
+
+// When the poll fires the result is meaningless.
+Splice bestSplice(const Instance& inst, const Cycle& u, const Cycle& v, WorkPoll& poll) {
   Splice best;
   for (int e = 0; e < u.size(); ++e) {
-    if ((e & 255) == 255 && stop()) {
-      *stopped = true;
-      return best;
-    }
+    if (poll.add(v.size())) return best;
     const int a = u.cells[e], b = u.cells[nextIndex(u, e)];
     const double ab = cellDistance(inst, a, b);
     for (int i = 0; i < v.size(); ++i) {
@@ -64,11 +83,14 @@ Splice rootSplice(const Instance& inst, const Cycle& v) {
 }
 
 // Root cycles in nearest-neighbour order from rest (the arm ends each back at its entry).
+// Empty when the poll fires.
 std::vector<int> nearestNeighbourOrder(const Instance& inst, const std::vector<Cycle>& cycles,
-                                       const SpliceTree& tree, std::vector<int> roots) {
+                                       const SpliceTree& tree, std::vector<int> roots,
+                                       WorkPoll& poll) {
   std::vector<int> order;
   int at = kRestCell;
   while (!roots.empty()) {
+    if (poll.add(static_cast<std::int64_t>(roots.size()))) return {};
     std::size_t best = 0;
     double best_d = kInf;
     for (std::size_t i = 0; i < roots.size(); ++i) {
@@ -214,29 +236,30 @@ SpliceTree optimalTree1D(const Instance& inst, const std::vector<Cycle>& cycles)
 std::optional<SpliceTree> arborescenceTree(const Instance& inst, const std::vector<Cycle>& cycles,
                                            const std::function<bool()>& should_stop) {
   const int n = static_cast<int>(cycles.size());
-  const std::function<bool()> stop = [&] { return should_stop && should_stop(); };
-  bool stopped = false;
+  WorkPoll poll(should_stop);
   SpliceTree t;
   t.nodes.resize(n);
   std::vector<Splice> from_root(n);
-  for (int v = 0; v < n; ++v) from_root[v] = rootSplice(inst, cycles[v]);
+  for (int v = 0; v < n; ++v) {
+    if (poll.add(cycles[v].size())) return std::nullopt;
+    from_root[v] = rootSplice(inst, cycles[v]);
+  }
   std::vector<int> roots;
 
   if (n <= kMaxArborescenceCycles) {
     // dense graph: node n is the root
     std::vector<std::vector<double>> w(n + 1, std::vector<double>(n + 1, kInf));
     std::vector<std::vector<Splice>> how(n, std::vector<Splice>(n));
-    for (int u = 0; u < n; ++u) {
-      if (stop()) return std::nullopt;
+    for (int u = 0; u < n; ++u)
       for (int v = 0; v < n; ++v)
         if (u != v) {
-          how[u][v] = bestSplice(inst, cycles[u], cycles[v], stop, &stopped);
-          if (stopped) return std::nullopt;
+          how[u][v] = bestSplice(inst, cycles[u], cycles[v], poll);
+          if (poll.add(1)) return std::nullopt;
           w[u][v] = how[u][v].cost;
         }
-    }
     for (int v = 0; v < n; ++v) w[n][v] = from_root[v].cost;
-    const std::vector<int> parent = minimumArborescence(w, n);
+    const std::vector<int> parent = minimumArborescence(w, n, should_stop);
+    if (parent.empty()) return std::nullopt;
     for (int v = 0; v < n; ++v) {
       if (parent[v] == n) {
         t.nodes[v].entry = from_root[v].entry;
@@ -252,7 +275,7 @@ std::optional<SpliceTree> arborescenceTree(const Instance& inst, const std::vect
     std::vector<int> best_parent(n, SpliceTree::kRoot);
     std::vector<char> in_tree(n, 0);
     for (int added = 0; added < n; ++added) {
-      if (stop()) return std::nullopt;
+      if (poll.add(n)) return std::nullopt;
       int v = -1;
       for (int x = 0; x < n; ++x)
         if (!in_tree[x] && (v < 0 || best[x].cost < best[v].cost)) v = x;
@@ -261,13 +284,14 @@ std::optional<SpliceTree> arborescenceTree(const Instance& inst, const std::vect
       if (best_parent[v] == SpliceTree::kRoot) roots.push_back(v);
       for (int x = 0; x < n; ++x) {
         if (in_tree[x]) continue;
-        const Splice s = bestSplice(inst, cycles[v], cycles[x], stop, &stopped);
-        if (stopped) return std::nullopt;
+        const Splice s = bestSplice(inst, cycles[v], cycles[x], poll);
+        if (poll.add(1)) return std::nullopt;
         if (s.cost < best[x].cost) best[x] = s, best_parent[x] = v;
       }
     }
   }
-  t.root_order = nearestNeighbourOrder(inst, cycles, t, roots);
+  t.root_order = nearestNeighbourOrder(inst, cycles, t, roots, poll);
+  if (poll.stopped()) return std::nullopt;
   return t;
 }
 

@@ -1,6 +1,7 @@
 // The single-buffer cycle-following planners `single` and `sweep`. Both reach N = N*; they
 // differ in how cycles are chained (see cycle_following.h). They use one buffer whatever k is.
 #include "rearrange/lattice/cycle_following.h"
+#include "rearrange/lattice/dp.h"
 #include "rearrange/lattice/planners.h"
 #include "rearrange/lattice/structure.h"
 
@@ -13,9 +14,10 @@ class SweepPlanner final : public Planner {
 
  protected:
   SolveStatus doSolve(SolveContext& ctx) override {
-    const std::vector<Cycle> cycles = nonTrivialCycles(ctx.instance());
     ctx.countIteration();
-    ctx.offer(emitSpliceTree(ctx.instance(), cycles, sweepTree(cycles)));
+    const auto plan = sweepPlan(ctx.instance(), [&] { return ctx.shouldStopNow(); });
+    if (!plan) return SolveStatus::kTimedOut;
+    ctx.offer(*plan);
     return SolveStatus::kSolved;
   }
 };
@@ -27,19 +29,27 @@ class SinglePlanner final : public Planner {
  protected:
   SolveStatus doSolve(SolveContext& ctx) override {
     const Instance& inst = ctx.instance();
-    const std::vector<Cycle> cycles = nonTrivialCycles(inst);
+    const auto stop = [&] { return ctx.shouldStopNow(); };
+    // every stage is linear in the cells or polls the stop inside, and the stop is checked
+    // between stages, so a 1000 x 1000 lattice stops within a few milliseconds of the limit
+    const auto polled = nonTrivialCycles(inst, stop);
+    if (!polled) return SolveStatus::kTimedOut;
+    const std::vector<Cycle>& cycles = *polled;
     ctx.setCounter("cycles", static_cast<double>(cycles.size()));
     // a plan in hand before the slower splicing, so an early stop still returns one
     ctx.countIteration();
+    if (ctx.shouldStopNow()) return SolveStatus::kTimedOut;
     ctx.offer(emitSpliceTree(inst, cycles, sweepTree(cycles)));
     if (ctx.shouldStop()) return SolveStatus::kTimedOut;
     ctx.countIteration();
     if (inst.isOneDimensional()) {
-      ctx.offer(emitSpliceTree(inst, cycles, optimalTree1D(inst, cycles)));
+      const SpliceTree tree = optimalTree1D(inst, cycles);
+      if (ctx.shouldStopNow()) return SolveStatus::kTimedOut;
+      ctx.offer(emitSpliceTree(inst, cycles, tree));
       return SolveStatus::kSolved;
     }
-    const auto tree = arborescenceTree(inst, cycles, [&] { return ctx.shouldStopNow(); });
-    if (!tree) return SolveStatus::kTimedOut;
+    const auto tree = arborescenceTree(inst, cycles, stop);
+    if (!tree || ctx.shouldStopNow()) return SolveStatus::kTimedOut;
     ctx.offer(emitSpliceTree(inst, cycles, *tree));
     return SolveStatus::kSolved;
   }

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 
 #include "rearrange/lattice/cost.h"
 
@@ -68,8 +69,10 @@ std::optional<std::vector<Operation>> mergeTaskSequences(
   }
   const int cols = inst.cols();
   const auto cellOf = [&](int j, std::size_t t) { return (*seqs[j])[t - 1].cell; };
-  std::vector<double> cost(rows * k, kInf);
-  std::vector<std::uint16_t> prev(rows * k, kFromRest);
+  // left uninitialised: filling up to the memory budget (512 MiB) up front would take longer
+  // than the stop promise allows; the polled loop below writes every entry before it is read
+  const std::unique_ptr<double[]> cost(new double[rows * k]);
+  const std::unique_ptr<std::uint16_t[]> prev(new std::uint16_t[rows * k]);
 
   std::vector<std::size_t> t(k, 0);  // T of the current row
   for (std::size_t row = 1; row < rows; ++row) {
@@ -80,7 +83,11 @@ std::optional<std::vector<Operation>> mergeTaskSequences(
     }
     if ((row & 4095) == 0 && should_stop && should_stop()) return std::nullopt;
     for (int f = 0; f < k; ++f) {
-      if (t[f] == 0) continue;
+      if (t[f] == 0) {
+        cost[row * k + f] = kInf;
+        prev[row * k + f] = kFromRest;
+        continue;
+      }
       const int here = cellOf(f, t[f]);
       const std::size_t from = row - stride[f];
       double best = kInf;

@@ -61,7 +61,16 @@ std::vector<std::vector<int>> groupsOf(const Instance& inst, const std::vector<C
 
 std::vector<Operation> singleBufferPlan(const Instance& inst,
                                         const std::function<bool()>& should_stop) {
-  return followCycles(inst, nonTrivialCycles(inst), should_stop);
+  const auto cycles = nonTrivialCycles(inst, should_stop);
+  if (!cycles || (should_stop && should_stop())) return {};
+  return followCycles(inst, *cycles, should_stop);
+}
+
+std::optional<std::vector<Operation>> sweepPlan(const Instance& inst,
+                                                const std::function<bool()>& should_stop) {
+  const auto cycles = nonTrivialCycles(inst, should_stop);
+  if (!cycles || (should_stop && should_stop())) return std::nullopt;
+  return emitSpliceTree(inst, *cycles, sweepTree(*cycles));
 }
 
 namespace {
@@ -71,13 +80,16 @@ std::vector<BufferCycles> assignAndChain(const Instance& inst, int buffers, doub
                                          bool* assignment_optimal,
                                          const std::function<bool()>& should_stop) {
   if (buffers < 1) throw std::invalid_argument("dp: buffers must be >= 1");
-  const std::vector<Cycle> cycles = nonTrivialCycles(inst);
+  const auto polled = nonTrivialCycles(inst, should_stop);
+  if (!polled) return {};
+  const std::vector<Cycle>& cycles = *polled;
   std::vector<BufferCycles> out(buffers);
   bool optimal = true;
   for (const std::vector<int>& group : groupsOf(inst, cycles)) {
+    if (should_stop && should_stop()) return {};
     std::vector<std::int64_t> work;
     for (int c : group) work.push_back(cycles[c].size() + 1);
-    const BottleneckAssignment a = assignBottleneck(work, buffers, ilp_time_limit_s);
+    const BottleneckAssignment a = assignBottleneck(work, buffers, ilp_time_limit_s, should_stop);
     optimal = optimal && a.proved_optimal;
     // group indices ascend by smallest cell, so every buffer's subset stays sorted
     for (std::size_t i = 0; i < group.size(); ++i) out[a.bin[i]].cycles.push_back(cycles[group[i]]);
@@ -150,7 +162,13 @@ DpResult planDp(const Instance& inst, const DpOptions& options,
   if (options.buffers < 0) throw std::invalid_argument("planDp: buffers must be >= 0");
   DpResult r;
   r.buffers_requested = options.buffers == 0 ? inst.buffers() : options.buffers;
-  const std::vector<Cycle> cycles = nonTrivialCycles(inst);
+  const auto polled = nonTrivialCycles(inst, should_stop);
+  if (!polled) {
+    r.stopped = true;
+    return r;
+  }
+  const std::vector<Cycle>& cycles = *polled;
+  r.cycles = static_cast<int>(cycles.size());
   r.groups = static_cast<int>(groupsOf(inst, cycles).size());
   // more buffers than cycles cannot help: each cycle is served by one buffer
   const int k_useful = std::min<int>(r.buffers_requested, std::max<int>(1, static_cast<int>(cycles.size())));
@@ -207,11 +225,15 @@ class DpPlanner final : public Planner {
   SolveStatus doSolve(SolveContext& ctx) override {
     const Instance& inst = ctx.instance();
     const auto stop = [&] { return ctx.shouldStopNow(); };
-    ctx.setCounter("cycles", static_cast<double>(nonTrivialCycles(inst).size()));
-    // the single-buffer plan first: a plan in hand, and never worse than `single`
+    // the sweep plan first (linear time: a plan in hand), then the single-buffer plan, so dp
+    // is never worse than `single`
     ctx.countIteration();
+    const auto sweep = sweepPlan(inst, stop);
+    if (!sweep) return SolveStatus::kTimedOut;
+    ctx.offer(*sweep);
+    if (sweep->empty()) return SolveStatus::kSolved;
     const std::vector<Operation> single = singleBufferPlan(inst, stop);
-    if (single.empty() && minOperations(inst) > 0) return SolveStatus::kTimedOut;
+    if (single.empty()) return SolveStatus::kTimedOut;
     ctx.offer(single);
     ctx.setCounter("single_distance", planDistance(inst, single));
     if (inst.buffers() < 2) {
@@ -222,6 +244,7 @@ class DpPlanner final : public Planner {
     const DpResult r = planDp(inst, options_, stop);
     ctx.setCounter("groups", r.groups);
     if (r.stopped) return SolveStatus::kTimedOut;
+    ctx.setCounter("cycles", r.cycles);
     ctx.setCounter("buffers_merged", r.buffers_merged);
     ctx.setCounter("memory_fallback", r.memory_fallback ? 1 : 0);
     ctx.setCounter("merge_table_bytes", static_cast<double>(r.table_bytes));

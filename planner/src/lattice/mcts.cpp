@@ -44,10 +44,14 @@ class MctsPlanner final : public Planner {
     const Instance& inst = ctx.instance();
     const double cp = inst.pickSwapCost(), ct = inst.travelCost();
     if (warm_start_) {
-      const DpResult dp = planDp(inst, DpOptions{}, [&] { return ctx.shouldStopNow(); });
+      // cheapest first, each stage polls the stop: sweep, then dp's merge, then single
+      const auto stop = [&] { return ctx.shouldStopNow(); };
+      const auto sweep = sweepPlan(inst, stop);
+      if (sweep) ctx.offer(*sweep);
+      const DpResult dp = planDp(inst, DpOptions{}, stop);
       if (!dp.stopped) ctx.offer(dp.operations);
-      const std::vector<Operation> single = singleBufferPlan(inst, [&] { return ctx.shouldStopNow(); });
-      if (!single.empty() || minOperations(inst) == 0) ctx.offer(single);
+      const std::vector<Operation> single = singleBufferPlan(inst, stop);
+      if (!single.empty()) ctx.offer(single);
     }
     std::vector<Node> tree(1);
     std::vector<int> path;
@@ -65,8 +69,14 @@ class MctsPlanner final : public Planner {
         dist += s.apply(op);
         ops.push_back(op);
       };
-      // selection and expansion
+      // selection and expansion; a rollout on a large lattice takes up to 2m steps of O(m)
+      // each, so the stop is polled at every step and an interrupted rollout is dropped
+      bool stopped = false;
       for (int node = 0; !s.solved();) {
+        if (ctx.shouldStopNow()) {
+          stopped = true;
+          break;
+        }
         if (!tree[node].initialised) {
           s.actions(tree[node].untried);
           tree[node].initialised = true;
@@ -91,7 +101,11 @@ class MctsPlanner final : public Planner {
         path.push_back(node);
       }
       // rollout with productive actions to the goal
-      while (!s.solved()) {
+      while (!stopped && !s.solved()) {
+        if (ctx.shouldStopNow()) {
+          stopped = true;
+          break;
+        }
         s.productiveActions(choices);
         std::size_t pick = 0;
         if (uniform01(ctx.rng()) < rollout_greedy_) {
@@ -105,6 +119,7 @@ class MctsPlanner final : public Planner {
         }
         step(choices[pick]);
       }
+      if (stopped) break;
       dist += cellDistance(inst, s.arm(), kRestCell);
       const double cost = cp * static_cast<double>(ops.size()) + ct * dist;
       for (int id : path) tree[id].w += cost, tree[id].n += 1;

@@ -25,11 +25,17 @@ class OptPlanner final : public Planner {
     const auto stop = [&] { return ctx.shouldStopNow(); };
     ctx.setCounter("proved_optimal", 0);
     ctx.countIteration();
+    // the sweep plan first: linear time, a plan in hand when the limit is short
+    const auto sweep = sweepPlan(inst, stop);
+    if (!sweep) return SolveStatus::kTimedOut;
+    ctx.offer(*sweep);
     const DpResult dp = planDp(inst, DpOptions{}, stop);
     if (dp.stopped) return SolveStatus::kTimedOut;
     ctx.offer(dp.operations);
     // dp's merge can lose to the one-buffer plan; the bound is the better of the two
-    ctx.offer(singleBufferPlan(inst, stop));
+    const std::vector<Operation> single = singleBufferPlan(inst, stop);
+    if (!single.empty()) ctx.offer(single);
+    if (ctx.shouldStopNow()) return SolveStatus::kTimedOut;
     if (inst.cells() > max_cells_) {
       ctx.setCounter("search_skipped", 1);
       return SolveStatus::kSolved;

@@ -9,15 +9,21 @@ namespace rearrange::lattice {
 
 int Cycle::maxCell() const { return *std::max_element(cells.begin(), cells.end()); }
 
-std::vector<Cycle> nonTrivialCycles(const Instance& inst) {
+std::optional<std::vector<Cycle>> nonTrivialCycles(const Instance& inst,
+                                                   const std::function<bool()>& should_stop) {
   const int m = inst.cells();
   std::vector<char> seen(m + 1, 0);
   std::vector<Cycle> out;
+  int since_poll = 0;
   // scanning cells in order makes cells[0] the smallest and sorts cycles by it
   for (int c = 1; c <= m; ++c) {
     if (seen[c] || inst.target(c) == c) continue;
     Cycle cyc;
     for (int x = c; !seen[x]; x = inst.target(x)) {
+      if (++since_poll == 65536) {
+        since_poll = 0;
+        if (should_stop && should_stop()) return std::nullopt;
+      }
       seen[x] = 1;
       cyc.cells.push_back(x);
     }
@@ -25,6 +31,8 @@ std::vector<Cycle> nonTrivialCycles(const Instance& inst) {
   }
   return out;
 }
+
+std::vector<Cycle> nonTrivialCycles(const Instance& inst) { return *nonTrivialCycles(inst, {}); }
 
 int fixedPoints(const Instance& inst) {
   int f = 0;

@@ -30,24 +30,25 @@ ValidationResult replay(const Instance& inst, const std::vector<Operation>& ops)
   for (std::size_t i = 0; i < ops.size(); ++i) {
     const Operation& op = ops[i];
     const int oi = static_cast<int>(i);
-    const std::string head = "operation " + std::to_string(i) + ": ";
+    // built only for a message: a string per operation was most of the replay's time
+    const auto head = [i] { return "operation " + std::to_string(i) + ": "; };
     if (op.cell < 1 || op.cell > m)
       return fail(Violation::kInvalidCell, oi, op.cell, -1,
-                  head + "cell " + str(op.cell) + " is not in 1.." + str(m));
+                  head() + "cell " + str(op.cell) + " is not in 1.." + str(m));
     if (op.pick == kNoObject && op.place == kNoObject)
-      return fail(Violation::kEmptyOperation, oi, op.cell, -1, head + "neither picks nor places");
+      return fail(Violation::kEmptyOperation, oi, op.cell, -1, head() + "neither picks nor places");
     const int here = content[op.cell];
     if (op.pick != kNoObject && op.pick != here)
       return fail(Violation::kPickNotInCell, oi, op.cell, op.pick,
-                  head + "picks object " + str(op.pick) + " but cell " + str(op.cell) +
+                  head() + "picks object " + str(op.pick) + " but cell " + str(op.cell) +
                       (here == kNoObject ? " is empty" : " holds object " + str(here)));
     // the placed object must be on the arm before the operation, not the one just lifted
     if (op.place != kNoObject && !isHeld(op.place))
       return fail(Violation::kPlaceNotHeld, oi, op.cell, op.place,
-                  head + "places object " + str(op.place) + ", which the arm does not hold");
+                  head() + "places object " + str(op.place) + ", which the arm does not hold");
     if (op.place != kNoObject && op.pick == kNoObject && here != kNoObject)
       return fail(Violation::kCellOccupied, oi, op.cell, here,
-                  head + "places object " + str(op.place) + " into cell " + str(op.cell) +
+                  head() + "places object " + str(op.place) + " into cell " + str(op.cell) +
                       ", which still holds object " + str(here));
     if (op.pick != kNoObject) {
       held[op.pick] = 1;
@@ -61,7 +62,7 @@ ValidationResult replay(const Instance& inst, const std::vector<Operation>& ops)
     }
     if (held_count > k)
       return fail(Violation::kBufferOverflow, oi, op.cell, op.pick,
-                  head + "the arm holds " + str(held_count) + " objects, more than its " + str(k) +
+                  head() + "the arm holds " + str(held_count) + " objects, more than its " + str(k) +
                       " buffer" + (k == 1 ? "" : "s"));
   }
   if (held_count > 0) {

@@ -4,6 +4,7 @@
 // sum problem, B-MSSP). Work of a cycle C is its |C| + 1 pick-n-swaps. Solved as an integer
 // program with GLPK; with no more items than bins, one item per bin.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,9 +23,14 @@ struct BottleneckAssignment {
 // weights >= 1, bins >= 1. The ILP (x_ib binary, z integer; max z; sum_b x_ib = 1;
 // load_b >= load_{b+1} to break symmetry; z <= load_{bins-1}) starts from the greedy
 // longest-processing-time assignment as its incumbent and stops after ilp_time_limit_s; when
-// GLPK returns nothing better the greedy one is kept. Deterministic.
+// GLPK returns nothing better the greedy one is kept. Deterministic under an unreached stop.
+// should_stop() ends the branch and bound early (GLPK's callback polls it at every node) with
+// the best assignment so far; models of more than kMaxIlpColumns x_ib columns are not handed to
+// GLPK at all (its simplex cannot be stopped), the greedy assignment stands.
+constexpr std::int64_t kMaxIlpColumns = 50000;
 BottleneckAssignment assignBottleneck(const std::vector<std::int64_t>& weights, int bins,
-                                      double ilp_time_limit_s = 1.0);
+                                      double ilp_time_limit_s = 1.0,
+                                      const std::function<bool()>& should_stop = {});
 
 // The greedy longest-processing-time assignment alone (heaviest item to the lightest bin).
 BottleneckAssignment assignGreedy(const std::vector<std::int64_t>& weights, int bins);

@@ -57,7 +57,7 @@ SpliceTree optimalTree1D(const Instance& inst, const std::vector<Cycle>& cycles)
 // more than kMaxArborescenceCycles cycles (rare: random permutations have about ln m) the
 // O(n^2)-memory, O(n^3)-time arborescence is replaced by Prim-style greedy attachment (always
 // splice in the cheapest cycle next), which needs O(n) memory. std::nullopt when should_stop()
-// turns true midway.
+// turns true midway (polled about once per 2^18 distance evaluations, in every phase).
 constexpr int kMaxArborescenceCycles = 600;
 std::optional<SpliceTree> arborescenceTree(const Instance& inst, const std::vector<Cycle>& cycles,
                                            const std::function<bool()>& should_stop = {});
@@ -65,6 +65,8 @@ std::optional<SpliceTree> arborescenceTree(const Instance& inst, const std::vect
 // Minimum spanning arborescence (Chu-Liu/Edmonds) of a dense directed graph on n nodes rooted
 // at `root`; weight[u][v] is the edge u -> v (infinity: no edge). Returns parent[v] (parent of
 // root: -1). Throws std::invalid_argument when some node is unreachable. O(n^3); small n.
-std::vector<int> minimumArborescence(const std::vector<std::vector<double>>& weight, int root);
+// Empty when should_stop() turned true (polled once per contraction level and every 4096 edges).
+std::vector<int> minimumArborescence(const std::vector<std::vector<double>>& weight, int root,
+                                     const std::function<bool()>& should_stop = {});
 
 }  // namespace rearrange::lattice

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,7 @@ struct DpResult {
   bool memory_fallback = false;       // the k-buffer table exceeded the budget
   std::size_t table_bytes = 0;        // merge table of the buffers merged
   int groups = 0;
+  int cycles = 0;                     // non-trivial cycles of the instance
   bool assignment_optimal = true;     // every group's assignment proved optimal
   double merged_distance = 0;         // of the first merge, before entry refinement
   std::uint64_t refine_rows_used = 0;
@@ -64,8 +66,8 @@ std::vector<std::vector<Operation>> dpBufferSequences(const Instance& inst, int 
 
 // `dp` planner. Options: memory_budget_mb (int, 512), ilp_time_limit (double, s, 1),
 // refine_rows (int, 2e6).
-// Offers the single-buffer plan first (so a plan exists when stopped early and dp never does
-// worse than `single`), then the merged plan. Counters: buffers_merged, memory_fallback,
+// Offers the sweep plan first (so a plan exists when stopped early), then the single-buffer
+// plan (dp never does worse than `single`), then the merged plan. Counters: buffers_merged, memory_fallback,
 // merge_table_bytes, merge_distance, refined_distance, refine_rows_used, single_distance,
 // assignment_optimal, groups, cycles.
 std::vector<OptionSpec> dpOptionSpecs();
@@ -75,5 +77,10 @@ std::unique_ptr<Planner> makeDpPlanner(const PlannerOptions& options);
 // empty when stopped midway.
 std::vector<Operation> singleBufferPlan(const Instance& inst,
                                         const std::function<bool()>& should_stop = {});
+
+// The `sweep` plan (cycles run from rest in order of their smallest cell): linear time, so the
+// planners offer it first and hold a plan early; std::nullopt when stopped midway.
+std::optional<std::vector<Operation>> sweepPlan(const Instance& inst,
+                                                const std::function<bool()>& should_stop = {});
 
 }  // namespace rearrange::lattice

@@ -3,6 +3,8 @@
 // cycles, the minimum number of pick-n-swaps N*, lower bounds on distance and cost, and in 1D
 // the cycle groups and the single-buffer optimum D*_1 = sum |pi(l) - l| + 2 G.
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "rearrange/lattice/instance.h"
@@ -21,6 +23,10 @@ struct Cycle {
 
 // Non-trivial cycles (length >= 2), sorted by their smallest cell.
 std::vector<Cycle> nonTrivialCycles(const Instance& inst);
+// The same, polling should_stop() every 65536 cells (a pass over a 1000 x 1000 lattice jumps
+// through memory at random and takes a good part of a second); std::nullopt when it fired.
+std::optional<std::vector<Cycle>> nonTrivialCycles(const Instance& inst,
+                                                   const std::function<bool()>& should_stop);
 int fixedPoints(const Instance& inst);
 
 // N* = sum over cycles C with |C| >= 2 of (|C| + 1): the fewest operations of any plan, any k.
