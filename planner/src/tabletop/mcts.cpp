@@ -58,7 +58,9 @@ class MctsPlanner : public Planner {
   SolveStatus doSolve(SolveContext& ctx) override;
 
  private:
-  void reset(State& s) const;
+  // false when stopped midway (the state is then unusable)
+  bool reset(State& s) const;
+  bool stopNow() const { return ctx_ && ctx_->shouldStopNow(); }
   void apply(State& s, int k, const Vec2& to) const;
   bool goalFree(const State& s, int k) const { return s.goal_blockers[k] == 0; }
   // a free pose for j clear of every other object and of `avoid` (k's goal; k < 0: none)
@@ -70,13 +72,14 @@ class MctsPlanner : public Planner {
 
   MctsOptions opt_;
   const Instance* inst_ = nullptr;
+  const SolveContext* ctx_ = nullptr;
   std::unique_ptr<TravelModel> tc_;
   double scale_ = 1;
   int max_depth_ = 0;
   mutable std::vector<int> scratch_;
 };
 
-void MctsPlanner::reset(State& s) const {
+bool MctsPlanner::reset(State& s) const {
   const Instance& in = *inst_;
   const std::size_t n = in.size();
   s.pose = in.startArrangement();
@@ -84,6 +87,8 @@ void MctsPlanner::reset(State& s) const {
   s.goal_blockers.assign(n, 0);
   s.away = 0;
   for (std::size_t k = 0; k < n; ++k) {
+    // O(n) per object: on thousands of objects the reset alone outlasts a short limit
+    if ((k & 63) == 63 && stopNow()) return false;
     s.at_goal[k] = samePose(s.pose[k], in.disk(k).goal);
     if (!s.at_goal[k]) ++s.away;
     for (std::size_t j = 0; j < n; ++j)
@@ -93,6 +98,7 @@ void MctsPlanner::reset(State& s) const {
   s.g = 0;
   s.depth = 0;
   s.last = -1;
+  return true;
 }
 
 void MctsPlanner::apply(State& s, int k, const Vec2& to) const {
@@ -151,6 +157,8 @@ void MctsPlanner::actions(const State& s, Rng& rng, std::vector<std::pair<int, V
   const Instance& in = *inst_;
   out.clear();
   for (std::size_t kk = 0; kk < in.size(); ++kk) {
+    // each object may sample poses against all others; the caller checks the stop after
+    if ((kk & 15) == 15 && stopNow()) return;
     const int k = static_cast<int>(kk);
     if (s.at_goal[k] || k == s.last) continue;
     if (goalFree(s, k)) {
@@ -174,6 +182,7 @@ double MctsPlanner::reward(const State& s) const {
 SolveStatus MctsPlanner::doSolve(SolveContext& ctx) {
   const Instance& in = ctx.instance();
   inst_ = &in;
+  ctx_ = &ctx;
   tc_ = std::make_unique<TravelModel>(in);
   scale_ = std::max(in.table().width, in.table().height);
   const int n = static_cast<int>(in.size());
@@ -181,7 +190,7 @@ SolveStatus MctsPlanner::doSolve(SolveContext& ctx) {
   Rng& rng = ctx.rng();
 
   State s;
-  reset(s);
+  if (!reset(s)) return SolveStatus::kTimedOut;
   if (s.away == 0) {
     ctx.offer({});
     return SolveStatus::kSolved;
@@ -199,12 +208,17 @@ SolveStatus MctsPlanner::doSolve(SolveContext& ctx) {
 
   while (!ctx.shouldStop()) {
     ctx.countIteration();
-    reset(s);
+    if (!reset(s)) break;
     plan.clear();
     path.assign(1, 0);
     // selection by UCB, replaying the moves on the working state
     std::int32_t v = 0;
+    bool stopped = false;
     while (tree[v].expanded && !tree[v].terminal && tree[v].num_children > 0) {
+      if (ctx.shouldStopNow()) {
+        stopped = true;
+        break;
+      }
       const TreeNode& nd = tree[v];
       std::int32_t best = -1;
       double best_score = -std::numeric_limits<double>::infinity();
@@ -223,6 +237,7 @@ SolveStatus MctsPlanner::doSolve(SolveContext& ctx) {
       apply(s, tree[v].object, tree[v].to);
       path.push_back(v);
     }
+    if (stopped) break;
     // expansion: all actions of the leaf become children
     if (!tree[v].terminal && !tree[v].expanded && (tree[v].visits > 0 || v == 0)) {
       tree[v].expanded = true;
@@ -230,6 +245,10 @@ SolveStatus MctsPlanner::doSolve(SolveContext& ctx) {
         tree[v].terminal = true;
       } else {
         actions(s, rng, acts);
+        if (ctx.shouldStopNow()) {
+          tree[v].expanded = false;  // the action list may be cut short
+          break;
+        }
         if (acts.empty()) tree[v].terminal = true;
         else if (tree.size() + acts.size() > opt_.max_nodes) {
           tree[v].expanded = false;  // the tree is full: roll out from here instead
@@ -257,7 +276,8 @@ SolveStatus MctsPlanner::doSolve(SolveContext& ctx) {
     if (s.away == 0) tree[v].terminal = true;
     // rollout
     while (s.away > 0 && s.depth < max_depth_) {
-      if ((s.depth & 15) == 0 && ctx.shouldStopNow()) break;
+      // each step costs O(n) and more: poll at every one
+      if (ctx.shouldStopNow()) break;
       scratch_.clear();
       for (int k = 0; k < n; ++k)
         if (!s.at_goal[k] && k != s.last && goalFree(s, k)) scratch_.push_back(k);

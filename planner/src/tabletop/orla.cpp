@@ -251,10 +251,13 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   index_.clear();
   status_.assign(n, kStart);
   start_blockers_.assign(n, {});
-  for (std::size_t k = 0; k < n; ++k)
+  // O(n^2): on tens of thousands of objects this alone takes seconds, so it polls the stop
+  for (std::size_t k = 0; k < n; ++k) {
+    if ((k & 63) == 63 && ctx.shouldStopNow()) return SolveStatus::kTimedOut;
     for (std::size_t j = 0; j < n; ++j)
       if (j != k && disksCollide(in.disk(k).goal, in.radius(k), in.disk(j).start, in.radius(j)))
         start_blockers_[k].push_back(static_cast<int>(j));
+  }
 
   // root: objects already at their goal count as G
   const std::uint32_t root = newNode();

@@ -8,16 +8,9 @@ namespace rearrange::tabletop {
 
 BufferAllocator::Outcome TrlbSolver::Impl::planLocal(const Arrangement& a, const Arrangement& b,
                                                      Rng& rng, const Termination& stop) {
-  // dependency graph toward b: g -> s when b[g] overlaps a[s] (the foundation's builder only
-  // targets the instance's goal; the predicate is the same)
-  graph.objects.clear();
-  graph.successors.resize(n);
-  for (auto& s : graph.successors) s.clear();
-  for (std::size_t i = 0; i < n; ++i)
-    if (!samePose(a[i], b[i])) graph.objects.push_back(static_cast<int>(i));
-  for (int g : graph.objects)
-    for (int s : graph.objects)
-      if (s != g && disksCollide(b[g], radii[g], a[s], radii[s])) graph.successors[g].push_back(s);
+  // dependency graph toward b: g -> s when b[g] overlaps a[s] (the predicate of the
+  // foundation's builder, toward any arrangement)
+  buildDependencyGraph(radii, a, b, graph);
 
   local_moves.clear();
   if (!rbm.plan(graph, rng, stop, steps)) {

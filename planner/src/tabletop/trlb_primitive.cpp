@@ -139,7 +139,11 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
   buffer_size_.clear();
   // the pools of a bounded search: reserved once, so no search copies them while growing
   if (max_states > 0) {
-    const std::size_t cap = max_states + static_cast<std::size_t>(k) + 1;
+    // at most 64 MiB of sets up front: a component of 20000 objects has a budget of 2 k^2 =
+    // 8e8 states, whose reservation threw bad_alloc before the search could even look at the
+    // clock; past the cap the pools grow as needed
+    const std::size_t cap = std::min(max_states + static_cast<std::size_t>(k) + 1,
+                                     (std::size_t{64} << 20) / (sizeof(Word) * words));
     sets_.reserve(cap * words);
     buffers_.reserve(cap * words);
     parent_.reserve(cap);
@@ -171,10 +175,13 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
   findState<W>(zero, slot);
   stack_.push_back(newState<W>(zero, zero, 0, -1, -1, slot));
   std::uint64_t expansions = 0;
+  // an expansion costs O(k * words): every 64th polls the clock on small components, every
+  // one on large ones (20000 objects: milliseconds each)
+  const std::uint64_t poll_mask = static_cast<std::uint64_t>(k) * words > 4096 ? 0 : 63;
   std::size_t dead_ends = 0;  // met, each time: they count toward the budget like states
   int found = -1;
   while (!stack_.empty() && found < 0) {
-    if ((++expansions & 63) == 0 && stop.shouldStopNow()) return -1;
+    if ((++expansions & poll_mask) == 0 && stop.shouldStopNow()) return -1;
     const int old = stack_.back();
     stack_.pop_back();
     // copy: the pools below may reallocate
@@ -245,7 +252,7 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
 }
 
 template <int W>
-int RunningBufferPlanner::dive(int k, Rng& rng) {
+int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
   const int words = W > 0 ? W : words_;
   rank_.resize(k);
   for (int i = 0; i < k; ++i) rank_[i] = i;
@@ -258,6 +265,8 @@ int RunningBufferPlanner::dive(int k, Rng& rng) {
   int size = 0;
   order_.clear();
   for (int step = 0; step < k; ++step) {
+    // each step is O(k * words): k steps on a 20000-object component take minutes
+    if (stop.shouldStopNow()) return -1;
     // the child the search would pop first: a free object, else the smallest key, the last
     // in the search's order among equal keys
     int best = -1, best_key = 0, best_size = 0;
@@ -387,7 +396,7 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
       for (int r = 0; r < retries && best > 1; ++r) {
         // a greedy dive is the search's first path at a tenth of its cost (no states); the
         // search itself only where the dive runs into a dead end
-        int again = words_ == 1 ? dive<1>(k, rng) : words_ == 2 ? dive<2>(k, rng) : dive<0>(k, rng);
+        int again = words_ == 1 ? dive<1>(k, rng, stop) : words_ == 2 ? dive<2>(k, rng, stop) : dive<0>(k, rng, stop);
         if (again == 0) again = search(k, limit_ >= k - 1 ? 0 : max_states, rng, stop);
         if (again < 0) {
           result = -1;

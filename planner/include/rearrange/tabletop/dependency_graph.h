@@ -20,6 +20,11 @@ struct DependencyGraph {
 
 // From an arbitrary current arrangement (object index -> centre) toward the goal.
 DependencyGraph buildDependencyGraph(const Instance& instance, const Arrangement& current);
+// From arrangement `from` toward `to` (radii by object index), into `out` (its memory reused).
+// Past a few hundred objects the disks are binned in a grid: O(n) for the scenes we generate,
+// where the all-pairs test took seconds on 20000 objects. Same edges, same order either way.
+void buildDependencyGraph(const std::vector<double>& radii, const Arrangement& from,
+                          const Arrangement& to, DependencyGraph& out);
 inline DependencyGraph buildDependencyGraph(const Instance& instance) {
   return buildDependencyGraph(instance, instance.startArrangement());
 }

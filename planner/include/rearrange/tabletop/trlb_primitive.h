@@ -94,7 +94,7 @@ class RunningBufferPlanner {
   // One greedy path at the current limit, the search's first: 1 with order_ filled, 0 at a
   // dead end.
   template <int W>
-  int dive(int k, Rng& rng);
+  int dive(int k, Rng& rng, const Termination& stop);  // -1: stopped
   int bufferedCount(int k);  // of order_
   std::size_t state_budget_ = 0;
   int retries_ = 0;
