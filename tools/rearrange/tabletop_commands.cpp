@@ -1,6 +1,7 @@
 // Tabletop subcommands: generate, import-trlb, validate, plan.
 #include <algorithm>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "args.h"
@@ -31,12 +32,14 @@ Json costJson(const tt::PlanCost& c) {
 int generateCommand(const ArgList& argv) {
   const char* usage =
       "rearrange generate --objects N --density D [--table W,H] [--robot stationary|mobile]\n"
-      "                   [--manipulation-cost MC] [--separation K] [--seed S] [-o FILE]\n"
+      "                   [--manipulation-cost MC] [--separation K] [--seed S] [--time-limit SEC]\n"
+      "                   [-o FILE]\n"
       "  n equal disks of radius sqrt(D*W*H/(pi*n)); start and goal each a random valid\n"
       "  arrangement. Defaults: --table 1,1 --robot stationary --manipulation-cost 0.001\n"
-      "  (the papers' 1 unit on a 1000-unit table) --separation 1.04 --seed 1.";
+      "  (the papers' 1 unit on a 1000-unit table) --separation 1.04 --seed 1 --time-limit 60.\n"
+      "  Exit 0 written, 1 no instance within --time-limit (nothing written), 2 bad input.";
   Args a(argv, {"--objects", "--density", "--table", "--robot", "--manipulation-cost", "--separation",
-                "--seed", "-o", "--name"});
+                "--seed", "-o", "--name", "--time-limit"});
   if (a.help()) {
     std::cout << usage << "\n";
     return 0;
@@ -55,9 +58,18 @@ int generateCommand(const ArgList& argv) {
   const std::uint64_t seed = a.seed("--seed", 1);
   def.name = a.text("--name", "generated n=" + std::to_string(def.objects) + " D=" +
                                   a.text("--density", "") + " seed=" + std::to_string(seed));
+  const double limit = a.number("--time-limit", 60.0);
+  if (!(limit > 0)) throw InputError("--time-limit: must be positive, got " + a.text("--time-limit", ""));
+  def.termination = Termination::timeLimit(limit);
   Rng rng(seed);
-  const tt::Instance inst = tt::generateInstance(def, rng);
-  emit(tt::toText(tt::instanceToJson(inst)), a.text("-o", ""));
+  const std::optional<tt::Instance> inst = tt::generateInstanceWithin(def, rng);
+  if (!inst) {
+    // a runtime outcome, not bad input: the same request may succeed with a longer limit
+    std::cerr << "generate: no instance within the time limit of " << limit
+              << " s (--time-limit); nothing written\n";
+    return 1;
+  }
+  emit(tt::toText(tt::instanceToJson(*inst)), a.text("-o", ""));
   return 0;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "rearrange/common/input_error.h"
 #include "rearrange/tabletop/sampling.h"
@@ -58,12 +59,17 @@ Vec2 clampInto(const Bounds& b, const Vec2& p) {
   return Vec2(std::clamp(p.x(), b.lo_x, b.hi_x), std::clamp(p.y(), b.lo_y, b.hi_y));
 }
 
+// Why a placement ended without an arrangement.
+enum class Placement { kDone, kFailed, kStopped };
+
 // Random sequential placement: each disk in turn at the first free uniform sample.
-bool sequentialPlacement(const Table& t, const std::vector<double>& e, Rng& rng, Arrangement& out) {
+Placement sequentialPlacement(const Table& t, const std::vector<double>& e, Rng& rng,
+                              const Termination& stop, Arrangement& out) {
   const std::size_t n = e.size();
   Grid grid(t, 2 * *std::max_element(e.begin(), e.end()));
   out.assign(n, Vec2::Zero());
   for (std::size_t i = 0; i < n; ++i) {
+    if ((i & 1023) == 1023 && stop.shouldStopNow()) return Placement::kStopped;
     const Bounds b = boundsFor(t, e[i]);
     bool placed = false;
     for (int k = 0; k < kPlacementAttempts && !placed; ++k) {
@@ -78,15 +84,16 @@ bool sequentialPlacement(const Table& t, const std::vector<double>& e, Rng& rng,
         placed = true;
       }
     }
-    if (!placed) return false;
+    if (!placed) return Placement::kFailed;
   }
-  return true;
+  return Placement::kDone;
 }
 
 // Relaxation: start from uniform random centres and repeatedly push every overlapping pair
 // apart along the line between the centres (a little beyond contact), clamping to the table,
 // until no pair overlaps. Converges quickly below random close packing (D ~ 0.8).
-bool relaxation(const Table& t, const std::vector<double>& e, Rng& rng, Arrangement& out) {
+Placement relaxation(const Table& t, const std::vector<double>& e, Rng& rng, const Termination& stop,
+                     Arrangement& out) {
   const std::size_t n = e.size();
   Grid grid(t, 2 * *std::max_element(e.begin(), e.end()));
   out.assign(n, Vec2::Zero());
@@ -99,6 +106,8 @@ bool relaxation(const Table& t, const std::vector<double>& e, Rng& rng, Arrangem
     for (std::size_t i = 0; i < n; ++i) grid.insert(static_cast<int>(i), out[i]);
     bool any = false;
     for (std::size_t i = 0; i < n; ++i) {
+      // a sweep over 100000 disks takes tens of milliseconds: poll inside it too
+      if ((i & 1023) == 1023 && stop.shouldStopNow()) return Placement::kStopped;
       grid.forNeighbours(out[i], [&](int j) {
         if (static_cast<std::size_t>(j) <= i) return;
         Vec2 d = out[j] - out[i];
@@ -118,16 +127,15 @@ bool relaxation(const Table& t, const std::vector<double>& e, Rng& rng, Arrangem
         out[j] = clampInto(boundsFor(t, e[j]), out[j] + push * d);
       });
     }
-    if (!any) return true;
+    if (!any) return Placement::kDone;
   }
-  return false;
+  return Placement::kFailed;
 }
 
-}  // namespace
-
-Arrangement randomArrangement(const Table& table, const std::vector<double>& radii, double separation,
-                              Rng& rng) {
-  if (radii.empty()) return {};
+// randomArrangement within `stop`: std::nullopt when it fired.
+std::optional<Arrangement> arrangementWithin(const Table& table, const std::vector<double>& radii,
+                                             double separation, Rng& rng, const Termination& stop) {
+  if (radii.empty()) return Arrangement{};
   std::vector<double> e(radii.size());
   for (std::size_t i = 0; i < radii.size(); ++i) {
     e[i] = radii[i] * separation;
@@ -139,16 +147,30 @@ Arrangement randomArrangement(const Table& table, const std::vector<double>& rad
   for (double r : e) covered += kPi * r * r;
   // sequential placement is unbiased and fast while the table is sparse; past D ~ 0.35 it
   // stalls, and relaxation takes over
-  if (covered / table.area() < 0.35 && sequentialPlacement(table, e, rng, out)) return out;
-  for (int restart = 0; restart < kRelaxationRestarts; ++restart)
-    if (relaxation(table, e, rng, out)) return out;
+  if (covered / table.area() < 0.35) {
+    const Placement p = sequentialPlacement(table, e, rng, stop, out);
+    if (p == Placement::kDone) return out;
+    if (p == Placement::kStopped) return std::nullopt;
+  }
+  for (int restart = 0; restart < kRelaxationRestarts; ++restart) {
+    const Placement p = relaxation(table, e, rng, stop, out);
+    if (p == Placement::kDone) return out;
+    if (p == Placement::kStopped) return std::nullopt;
+  }
   std::ostringstream ss;
   ss << "could not place " << radii.size() << " disks at effective density " << covered / table.area()
      << " (lower the density or the separation)";
   throw InputError(ss.str());
 }
 
-Instance generateInstance(const GeneratorDef& def, Rng& rng) {
+}  // namespace
+
+Arrangement randomArrangement(const Table& table, const std::vector<double>& radii, double separation,
+                              Rng& rng) {
+  return *arrangementWithin(table, radii, separation, rng, Termination());
+}
+
+std::optional<Instance> generateInstanceWithin(const GeneratorDef& def, Rng& rng) {
   if (def.objects < 1 || def.objects > 100000)
     throw InputError("--objects: must be between 1 and 100000, got " + std::to_string(def.objects));
   if (!(def.density > 0 && def.density <= 0.7))
@@ -166,8 +188,10 @@ Instance generateInstance(const GeneratorDef& def, Rng& rng) {
   if (2 * r > std::min(def.table.width, def.table.height))
     throw InputError("--objects: too few disks for this density (a disk would not fit on the table)");
   const std::vector<double> radii(n, r);
-  const Arrangement start = randomArrangement(def.table, radii, def.separation, rng);
-  const Arrangement goal = randomArrangement(def.table, radii, def.separation, rng);
+  const auto start = arrangementWithin(def.table, radii, def.separation, rng, def.termination);
+  if (!start) return std::nullopt;
+  const auto goal = arrangementWithin(def.table, radii, def.separation, rng, def.termination);
+  if (!goal) return std::nullopt;
 
   InstanceDef inst;
   inst.name = def.name;
@@ -175,8 +199,14 @@ Instance generateInstance(const GeneratorDef& def, Rng& rng) {
   inst.robot.type = def.robot;
   inst.robot.start = def.robot_start.value_or(Vec2(def.table.width / 2, 0.0));
   inst.manipulation_cost = def.manipulation_cost;
-  for (int i = 0; i < n; ++i) inst.disks.push_back(Disk{i, r, start[i], goal[i]});
+  for (int i = 0; i < n; ++i) inst.disks.push_back(Disk{i, r, (*start)[i], (*goal)[i]});
   return Instance::create(std::move(inst));
+}
+
+Instance generateInstance(const GeneratorDef& def, Rng& rng) {
+  std::optional<Instance> inst = generateInstanceWithin(def, rng);
+  if (!inst) throw std::logic_error("generateInstance: stopped by def.termination (use generateInstanceWithin)");
+  return std::move(*inst);
 }
 
 }  // namespace rearrange::tabletop

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rearrange/common/rng.h"
+#include "rearrange/common/termination.h"
 #include "rearrange/tabletop/instance.h"
 
 namespace rearrange::tabletop {
@@ -23,10 +24,17 @@ struct GeneratorDef {
   // edges, like the public TRLB suite (1.04); 1.0 allows touching.
   double separation = 1.04;
   std::string name;
+  // When placement must give up (wall clock, stop flag): 100000 disks at D = 0.6 take minutes
+  // of relaxation. Default: no limit.
+  Termination termination;
 };
 
 // Throws InputError for out-of-range definitions, and when no arrangement could be found
-// (density too high for the separation).
+// (density too high for the separation). std::nullopt when def.termination fired first (a
+// runtime outcome, like a planner's timed_out); polled at least every 1024 disk placements or
+// relaxation pushes, so it returns within milliseconds of the limit.
+std::optional<Instance> generateInstanceWithin(const GeneratorDef& def, Rng& rng);
+// The same without a way to stop: throws std::logic_error when def.termination fires.
 Instance generateInstance(const GeneratorDef& def, Rng& rng);
 
 // One random valid arrangement of disks with the given radii.
