@@ -52,8 +52,14 @@ class LatticeEpisode {
   }
 
   LatticeSimReport run() {
-    const auto wall_start = std::chrono::steady_clock::now();
+    wall_start_ = std::chrono::steady_clock::now();
     build();
+    // a 1000 x 1000 tray builds a million bodies: the limit may already be gone
+    if (overTime()) {
+      report_.timed_out = true;
+      report_.failures.push_back({-1, "time_limit", timeLimitMessage()});
+      fatal_ = diverged_ = true;
+    }
     observe(SimEvent::kStart);
     for (std::size_t i = 0; i < plan_.operations.size() && !fatal_; ++i) {
       op_ = static_cast<int>(i);
@@ -85,8 +91,9 @@ class LatticeEpisode {
     } catch (const Abort&) {
     }
     finish();
-    observe(SimEvent::kEnd);
-    report_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    // out of time: no final evidence either (the caller writes nothing)
+    if (!report_.timed_out) observe(SimEvent::kEnd);
+    report_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
     return report_;
   }
 
@@ -106,6 +113,7 @@ class LatticeEpisode {
   double work_z_ = 0;   // [m] retracted cup tips while the arm moves
   LatticeSimReport report_;
 
+  std::chrono::steady_clock::time_point wall_start_;
   int op_ = -1;
   long observe_every_ = static_cast<long>(std::lround(cfg_.observer_period_s / cfg_.world.time_step));
   bool fatal_ = false, diverged_ = false;
@@ -250,7 +258,29 @@ class LatticeEpisode {
     world_->setJointTargets(q_cmd_, VectorXd::Zero(q_cmd_.size()));
   }
 
+  bool overTime() const {
+    return cfg_.time_limit_s > 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count() >
+               cfg_.time_limit_s;
+  }
+  std::string timeLimitMessage() const {
+    std::ostringstream ss;
+    ss << "the wall-clock time limit of " << cfg_.time_limit_s << " s ran out";
+    return ss.str();
+  }
+
   void stepOnce() {
+    // one clock read per step is nothing beside a Bullet step; settling and the final watch
+    // step too, so they end at once after the limit
+    if (report_.timed_out) {
+      diverged_ = true;  // skip settling
+      throw Abort{};
+    }
+    if (overTime()) {
+      report_.timed_out = true;
+      diverged_ = true;
+      fail("time_limit", timeLimitMessage(), true);
+    }
     world_->step();
     monitor();
     if (cfg_.observer && observe_every_ > 0 && world_->steps() % observe_every_ == 0) observe(SimEvent::kStep);

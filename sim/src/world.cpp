@@ -284,8 +284,21 @@ World::World(const WorldDef& def, const std::vector<DiskDef>& disk_defs, const r
   }
 }
 
+namespace {
+
+// Drops every overlapping pair; see ~World.
+struct DropEveryPair : btOverlapCallback {
+  bool processOverlap(btBroadphasePair&) override { return true; }
+};
+
+}  // namespace
+
 World::~World() {
   Impl& w = *impl_;
+  // Removing a body scans the whole pair cache for its pairs: with 10000 disks on a tray that
+  // made the teardown take seconds (O(bodies x pairs)). Empty the cache once, in O(pairs).
+  DropEveryPair drop;
+  w.broadphase.getOverlappingPairCache()->processAllOverlappingPairs(&drop, &w.dispatcher);
   for (auto& g : w.grasps) w.world->removeMultiBodyConstraint(g.get());
   for (auto& m : w.motors) w.world->removeMultiBodyConstraint(m.get());
   for (auto& c : w.colliders) w.world->removeCollisionObject(c.get());

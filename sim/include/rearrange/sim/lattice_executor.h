@@ -41,6 +41,9 @@ struct LatticeSimConfig {
   double rest_speed = 1e-3;           // [m/s] settling ends when every object is slower
   double rest_motion = 1e-4;          // [m] at rest: moved less during the final 0.25 s
   double contact_depth = 1e-4;        // [m] penetration that counts as a collision
+  // [s] wall clock for the whole run, world building included; 0: none. When it runs out the
+  // run stops at the next physics step: report.timed_out, a fatal "time_limit" failure.
+  double time_limit_s = 0;
   WorldDef world;                     // time step, friction, motors (tray sizes set here)
   robots::StationaryMount mount;
   // Called at the start, every observer_period_s, after each operation (kPlaced, with the
@@ -89,6 +92,7 @@ struct LatticeSimReport {
   long steps = 0;
   double time_step_s = 0;
   std::vector<LatticeFailure> failures;
+  bool timed_out = false;  // config.time_limit_s ran out; the report is incomplete
 };
 
 // Throws InputError for plans the tool cannot attempt at all (more than 8 buffers).
