@@ -9,3 +9,5 @@ if(REARRANGE_SANITIZE)
   # wider wall-clock safety nets under the sanitizers (see the test's header)
   target_compile_definitions(fault_test PRIVATE REARRANGE_SANITIZE_BUILD)
 endif()
+# Bounded time (issue 19, part 4): generator and lattice simulate limits, the grid dependency graph.
+rearrange_add_test(bounded_time_test bounded_time_test.cpp)

@@ -93,6 +93,11 @@ Instance exactRoomSwap() {
   return Instance::create(def);
 }
 
+const Instance& randomInstance40() {
+  static const Instance inst = randomInstance(40, 0.4, RobotType::kMobile, 5);
+  return inst;
+}
+
 // Plan JSON without the fields that measure time.
 std::string timelessJson(const Plan& plan) {
   Json j = planToJson(plan);
@@ -208,14 +213,22 @@ TEST_P(PlannerConformance, HonoursTheTimeLimitWithin50ms) {
     EXPECT_LE(wall, limit + kTerminationSlack);
     EXPECT_LE(plan.stats.planning_time_s, limit + kTerminationSlack);
   }
-  // and an anytime planner on a solvable 40-object instance stops at the limit too
-  const Instance inst = randomInstance(40, 0.4, RobotType::kMobile, 5);
-  const auto t0 = std::chrono::steady_clock::now();
-  const Plan plan = solve(inst, Termination::timeLimit(0.2), 1);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LE(wall, 0.2 + kTerminationSlack);
-  if (plan.status == SolveStatus::kSolved) {
-    EXPECT_TRUE(validatePlan(inst, plan.actions).valid);
+  // and an anytime planner on a solvable 40-object instance stops at the limit too, as does
+  // every planner on the largest instance that keeps the suite short: 5000 objects (O(n^2)
+  // set-up and components of thousands of objects; 20000 was measured from the command line)
+  static const Instance large = randomInstance(5000, 0.4, RobotType::kStationary, 3);
+  for (const Instance* inst : {&randomInstance40(), &large}) {
+    SCOPED_TRACE(std::to_string(inst->size()) + " objects");
+    const auto t0 = std::chrono::steady_clock::now();
+    const Plan plan = solve(*inst, Termination::timeLimit(0.2), 1);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LE(wall, 0.2 + kTerminationSlack);
+    EXPECT_LE(plan.stats.planning_time_s, 0.2 + kTerminationSlack);
+    if (plan.status == SolveStatus::kSolved) {
+      EXPECT_TRUE(validatePlan(*inst, plan.actions).valid);
+    } else {
+      EXPECT_EQ(plan.status, SolveStatus::kTimedOut);
+    }
   }
 }
 

@@ -1,0 +1,73 @@
+// What every lattice planner promises about time, checked over each registered planner on the
+// largest instances that keep the suite short: 1D lattices of 1000 and 100000 cells and a
+// 300 x 300 lattice, with 1 and 3 buffers. Each run stops within 50 ms of its limit (the
+// planner's reported time and the wall time around solve()), ends solved or timed_out, and a
+// plan it returns is valid. The lattice equivalent of the tabletop conformance suite's
+// HonoursTheTimeLimitWithin50ms (issue #19).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "rearrange/lattice/generator.h"
+#include "rearrange/lattice/planner.h"
+#include "rearrange/lattice/validator.h"
+
+namespace rearrange::lattice {
+namespace {
+
+constexpr double kLimit = 0.2;               // small: 5 planners x 6 instances stay near 6 s
+constexpr double kTerminationSlack = 0.050;  // the promise: stop within 50 ms of the limit
+
+struct Shape {
+  int rows, cols;
+};
+
+Instance randomInstance(Shape shape, int buffers, std::uint64_t seed) {
+  GeneratorDef def;
+  def.rows = shape.rows;
+  def.cols = shape.cols;
+  def.buffers = buffers;
+  Rng rng(seed);
+  return generateInstance(def, rng);
+}
+
+class LatticeTimeLimit : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(LatticeTimeLimit, StopsWithin50msOfTheLimitOnLargeLattices) {
+  for (const Shape shape : {Shape{1, 1000}, Shape{1, 100000}, Shape{300, 300}})
+    for (int buffers : {1, 3}) {
+      const Instance inst = randomInstance(shape, buffers, 7);
+      SCOPED_TRACE(std::to_string(shape.rows) + "x" + std::to_string(shape.cols) +
+                   " k=" + std::to_string(buffers));
+      // mcts runs until the limit, not its default rollout budget; the others may finish early
+      const std::vector<std::string> options =
+          GetParam() == "mcts" ? std::vector<std::string>{"max_iterations=0"} : std::vector<std::string>{};
+      auto planner = latticePlanners().create(GetParam(), options);
+      Rng rng(1);
+      // the planner's own stop, not instance generation or process start-up
+      const auto t0 = std::chrono::steady_clock::now();
+      const Plan plan = planner->solve(inst, Termination::timeLimit(kLimit), rng);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      EXPECT_LE(plan.stats.planning_time_s, kLimit + kTerminationSlack);
+      EXPECT_LE(wall, kLimit + kTerminationSlack);
+      ASSERT_TRUE(plan.status == SolveStatus::kSolved || plan.status == SolveStatus::kTimedOut)
+          << solveStatusName(plan.status) << ": " << plan.stats.message;
+      if (plan.status == SolveStatus::kSolved) {
+        const ValidationResult v = validatePlan(inst, plan.operations);
+        EXPECT_TRUE(v.valid) << v.reason;
+      } else {
+        EXPECT_TRUE(plan.operations.empty());
+      }
+    }
+}
+
+std::vector<std::string> plannerNames() { return latticePlanners().names(); }
+
+INSTANTIATE_TEST_SUITE_P(Registered, LatticeTimeLimit, ::testing::ValuesIn(plannerNames()),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
+}  // namespace
+}  // namespace rearrange::lattice
