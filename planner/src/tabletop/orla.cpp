@@ -290,15 +290,22 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   };
   double pruned_cost = 0, pruned_budget = 0, alloc_failures = 0, duplicates = 0;
   std::size_t closed = 0;
-  auto pruneToBest = [&] {
-    pruned_cost += static_cast<double>(
-        open.pruneAbove(ctx.bestCost(), live, [&](std::uint32_t v) { dropNode(v); }));
+  // Dropping a node erases it from the hash index, and an open-list shrink drops a quarter
+  // million: once the limit is reached the rest stay where they are (unreachable garbage, the
+  // search ends at the next check).
+  std::size_t drops = 0;
+  bool dropping = true;
+  auto drop = [&](std::uint32_t v) {
+    if (dropping && (++drops & 4095) == 0 && ctx.shouldStopNow()) dropping = false;
+    if (dropping) dropNode(v);
   };
+  auto pruneToBest = [&] { pruned_cost += static_cast<double>(open.pruneAbove(ctx.bestCost(), live, drop)); };
   Arrangement arrangement(n);
   SolveStatus result = SolveStatus::kSolved;
 
+  bool growth_stop = false;
   while (!open.empty()) {
-    if (ctx.shouldStop()) {
+    if (ctx.shouldStop() || growth_stop) {
       result = SolveStatus::kTimedOut;
       break;
     }
@@ -402,6 +409,17 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
         id = it->second;
         ++duplicates;
       } else {
+        // growing the node vector or rehashing the duplicate index moves every entry (up to
+        // 120 ms in one child on 1000 objects): when one is due and would outlast the limit,
+        // stop now instead (a deque of nodes avoids the move but takes longer to free)
+        const bool rehash_due =
+            static_cast<double>(index_.size() + 1) > index_.bucket_count() * index_.max_load_factor();
+        const bool growth_due = free_.empty() && nodes_.size() == nodes_.capacity();
+        if ((rehash_due || growth_due) &&
+            ctx.termination().remainingSeconds() < 2e-7 * static_cast<double>(nodes_.size())) {
+          growth_stop = true;
+          break;
+        }
         id = newNode();
         index_[child.key] = id;
       }
@@ -418,7 +436,7 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
     }
     if (open.size() > opt_.max_open) {
       pruned_budget += static_cast<double>(
-          open.shrinkTo(opt_.max_open / 2, live, [&](std::uint32_t v) { dropNode(v); }));
+          open.shrinkTo(opt_.max_open / 2, live, drop));
       ctx.addCounter("open_budget_prunes");
     }
   }

@@ -24,7 +24,7 @@ void postProcessActions(std::vector<Action>& actions) {
 }
 
 bool mergeRepeatedMoves(const Instance& instance, const Arrangement& start, const Vec2& robot,
-                        std::vector<Action>& actions) {
+                        std::vector<Action>& actions, const Termination& stop) {
   bool changed_any = false;
   std::vector<int> index(actions.size());
   Arrangement at;
@@ -34,6 +34,7 @@ bool mergeRepeatedMoves(const Instance& instance, const Arrangement& start, cons
     for (std::size_t k = 0; k < actions.size(); ++k) index[k] = instance.indexOf(actions[k].object);
     const double before = actionsCost(instance, robot, actions).total;
     for (std::size_t k1 = 0; k1 < actions.size() && !changed; ++k1) {
+      if (stop.shouldStopNow()) return changed_any;
       const int o = index[k1];
       std::size_t k2 = k1 + 1;
       while (k2 < actions.size() && index[k2] != o) ++k2;

@@ -212,7 +212,8 @@ TrlbStatus TrlbSolver::solve(const Arrangement& current, const Vec2& robot,
     out.actions.push_back(Action{s.instance.disk(m.object).id, m.from, m.to});
   if (s.options.post_process) {
     postProcessActions(out.actions);
-    if (mergeRepeatedMoves(s.instance, current, robot, out.actions)) postProcessActions(out.actions);
+    // the merge may be stopped midway: each step keeps the plan valid, so it is kept as is
+    if (mergeRepeatedMoves(s.instance, current, robot, out.actions, budget)) postProcessActions(out.actions);
   }
   out.cost = actionsCost(s.instance, robot, out.actions);
   return finish(TrlbStatus::kSolved);

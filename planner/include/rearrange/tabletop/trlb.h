@@ -97,9 +97,11 @@ void postProcessActions(std::vector<Action>& actions);
 // Beyond TRLB: two moves of one object with other moves in between become one, where that
 // stays valid (the object waits at its first pick until the second move, or goes to its final
 // place at once) and the plan's cost does not rise; repeated until nothing changes. `actions`
-// must be valid from `start` with the robot at `robot`. True when anything changed.
+// must be valid from `start` with the robot at `robot`. True when anything changed. Each pass
+// may cost O(m^2 + m n); `stop` (time and stop flag) is polled per candidate pair, and what is
+// merged by then stays merged (every step keeps the plan valid).
 bool mergeRepeatedMoves(const Instance& instance, const Arrangement& start, const Vec2& robot,
-                        std::vector<Action>& actions);
+                        std::vector<Action>& actions, const Termination& stop = Termination());
 
 // MC * m + TC(robot, pick_1) + TC(pick_1, place_1) + ... under the instance's robot model.
 PlanCost actionsCost(const Instance& instance, const Vec2& robot,
