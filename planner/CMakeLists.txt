@@ -16,6 +16,9 @@ add_library(rearrange_planner
 add_library(rearrange::planner ALIAS rearrange_planner)
 target_include_directories(rearrange_planner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                    $<INSTALL_INTERFACE:include>)
+# The planners' internal headers (TRLB's running-buffer search, STRAP's open list, the lattice
+# DP merge, ...) live beside their sources: not installed, not part of the API.
+target_include_directories(rearrange_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(rearrange_planner PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 # GLPK solves the lattice `dp` planner's cycle-to-buffer assignment ILP (libglpk-dev).
 find_path(GLPK_INCLUDE_DIR glpk.h)

@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <numeric>
 
-#include "rearrange/lattice/assignment.h"
+#include "lattice/assignment.h"
 #include "rearrange/lattice/cost.h"
 #include "rearrange/lattice/dp.h"
-#include "rearrange/lattice/dp_merge.h"
+#include "lattice/dp_merge.h"
 #include "rearrange/lattice/generator.h"
 #include "rearrange/lattice/io.h"
 #include "rearrange/lattice/planner.h"

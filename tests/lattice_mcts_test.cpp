@@ -5,7 +5,7 @@
 #include <numeric>
 
 #include "rearrange/lattice/generator.h"
-#include "rearrange/lattice/mcts_state.h"
+#include "lattice/mcts_state.h"
 #include "rearrange/lattice/planner.h"
 #include "rearrange/lattice/structure.h"
 #include "rearrange/lattice/validator.h"

@@ -15,8 +15,8 @@
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/trlb.h"
 #include "rearrange/tabletop/trlb_import.h"
-#include "rearrange/tabletop/trlb_infeasible.h"
-#include "rearrange/tabletop/trlb_primitive.h"
+#include "tabletop/trlb_infeasible.h"
+#include "tabletop/trlb_primitive.h"
 #include "rearrange/tabletop/validator.h"
 
 namespace rearrange::tabletop {

@@ -1,4 +1,4 @@
-#include "rearrange/lattice/assignment.h"
+#include "lattice/assignment.h"
 
 #include <glpk.h>
 

@@ -1,4 +1,4 @@
-#include "rearrange/lattice/dp_merge.h"
+#include "lattice/dp_merge.h"
 
 #include <cstdint>
 #include <limits>

@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "rearrange/lattice/assignment.h"
+#include "lattice/assignment.h"
 #include "rearrange/lattice/cost.h"
 #include "rearrange/lattice/cycle_following.h"
 #include "rearrange/lattice/dp.h"
-#include "rearrange/lattice/dp_merge.h"
+#include "lattice/dp_merge.h"
 #include "rearrange/lattice/structure.h"
 
 namespace rearrange::lattice {

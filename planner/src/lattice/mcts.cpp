@@ -6,7 +6,7 @@
 
 #include "rearrange/lattice/cost.h"
 #include "rearrange/lattice/dp.h"
-#include "rearrange/lattice/mcts_state.h"
+#include "lattice/mcts_state.h"
 #include "rearrange/lattice/structure.h"
 
 namespace rearrange::lattice {

@@ -1,4 +1,4 @@
-#include "rearrange/lattice/mcts_state.h"
+#include "lattice/mcts_state.h"
 
 #include <algorithm>
 

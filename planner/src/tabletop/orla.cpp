@@ -9,8 +9,8 @@
 
 #include "rearrange/common/input_error.h"
 #include "rearrange/tabletop/cost.h"
-#include "rearrange/tabletop/strap_open_list.h"
-#include "rearrange/tabletop/strap_refine.h"
+#include "tabletop/strap_open_list.h"
+#include "tabletop/strap_refine.h"
 #include "rearrange/tabletop/trlb.h"
 
 namespace rearrange::tabletop {

@@ -1,5 +1,5 @@
 // Buffer-pose minimiser and STRAP's plan refinement (Algorithm 1); see strap_refine.h.
-#include "rearrange/tabletop/strap_refine.h"
+#include "tabletop/strap_refine.h"
 
 #include <algorithm>
 #include <cmath>

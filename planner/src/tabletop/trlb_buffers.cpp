@@ -1,5 +1,5 @@
 // Lazy buffer allocation of TRLB: sample buffer poses segment by segment, step by step.
-#include "rearrange/tabletop/trlb_buffers.h"
+#include "tabletop/trlb_buffers.h"
 
 #include <algorithm>
 

@@ -1,5 +1,5 @@
 // The frozen-group proof of infeasibility (see trlb_infeasible.h).
-#include "rearrange/tabletop/trlb_infeasible.h"
+#include "tabletop/trlb_infeasible.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // TRLB's local planner: from one arrangement toward another through the dependency graph, the
 // primitive plan and lazy buffer allocation.
-#include "rearrange/tabletop/trlb_detail.h"
+#include "tabletop/trlb_detail.h"
 
 #include <algorithm>
 

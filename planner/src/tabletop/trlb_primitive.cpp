@@ -1,6 +1,6 @@
 // Running-buffer-minimising primitive plan (RBM) of TRLB: DFS over goal sets, one component at
 // a time.
-#include "rearrange/tabletop/trlb_primitive.h"
+#include "tabletop/trlb_primitive.h"
 
 #include <algorithm>
 #include <cstring>

@@ -5,8 +5,8 @@
 #include <string>
 #include <utility>
 
-#include "rearrange/tabletop/trlb_detail.h"
-#include "rearrange/tabletop/trlb_infeasible.h"
+#include "tabletop/trlb_detail.h"
+#include "tabletop/trlb_infeasible.h"
 
 namespace rearrange::tabletop {
 

@@ -6,8 +6,8 @@
 #include "rearrange/tabletop/cost.h"
 #include "rearrange/tabletop/dependency_graph.h"
 #include "rearrange/tabletop/trlb.h"
-#include "rearrange/tabletop/trlb_buffers.h"
-#include "rearrange/tabletop/trlb_primitive.h"
+#include "tabletop/trlb_buffers.h"
+#include "tabletop/trlb_primitive.h"
 
 namespace rearrange::tabletop {
 

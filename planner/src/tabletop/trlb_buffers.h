@@ -13,7 +13,7 @@
 #include "rearrange/common/termination.h"
 #include "rearrange/tabletop/instance.h"
 #include "rearrange/tabletop/sampling.h"
-#include "rearrange/tabletop/trlb_primitive.h"
+#include "tabletop/trlb_primitive.h"
 
 namespace rearrange::tabletop {
 
