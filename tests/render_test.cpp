@@ -7,6 +7,7 @@
 #include <set>
 
 #include "rearrange/common/input_error.h"
+#include "rearrange/render/animation.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/tabletop/generator.h"
 #include "support/cli_runner.h"
@@ -149,11 +150,13 @@ TEST(ImageFilesTest, PngAndGifRoundTrip) {
   EXPECT_EQ(back.width, 40);
   EXPECT_EQ(back.height, 30);
   EXPECT_EQ(back.rgb, img.rgb);
-  GifAnimation gif(10);
-  gif.add(img);
-  img.set(5, 5, Rgb{0, 255, 0});
-  gif.add(img);
-  gif.write(dir.file("a.gif"));
+  {
+    GifStreamWriter gif(dir.file("a.gif"), 10);
+    gif.add(img);
+    img.set(5, 5, Rgb{0, 255, 0});
+    gif.add(img);
+    EXPECT_TRUE(gif.finish());
+  }
   const GifInfo info = readGifInfo(dir.file("a.gif"));
   EXPECT_EQ(info.width, 40);
   EXPECT_EQ(info.frames, 2);

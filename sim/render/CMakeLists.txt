@@ -7,6 +7,7 @@ find_package(GIF REQUIRED)
 find_package(Freetype REQUIRED)
 
 add_library(rearrange_render
+  src/animation.cpp
   src/annotate.cpp
   src/camera.cpp
   src/evidence.cpp

@@ -6,8 +6,20 @@
 #include "rearrange/render/evidence.h"
 
 namespace rearrange::render {
+namespace {
 
-EvidenceFiles::EvidenceFiles(const EvidenceDef& def) : directory_(def.directory), animation_(def.fps) {
+std::string inDirectory(const std::string& directory, const char* name) {
+  return (std::filesystem::path(directory) / name).string();
+}
+
+}  // namespace
+
+EvidenceFiles::EvidenceFiles(const EvidenceDef& def)
+    : directory_(def.directory),
+      fps_(def.fps),
+      // a bad rate is refused below, naming --fps
+      gif_(inDirectory(def.directory, "animation.gif"), def.fps > 0 ? def.fps : 1),
+      mp4_(inDirectory(def.directory, "animation.mp4"), def.fps > 0 ? def.fps : 1) {
   if (!(def.id_px_per_mm >= 1.0)) throw InputError("--id-resolution: must be at least 1 pixel per mm");
   if (def.width < 16 || def.height < 16 || def.top_width < 16)
     throw InputError("--width/--height: must be at least 16 pixels");
@@ -19,24 +31,26 @@ EvidenceFiles::EvidenceFiles(const EvidenceDef& def) : directory_(def.directory)
 }
 
 void EvidenceFiles::png(const std::string& name, const Image& image) {
-  const std::string path = (std::filesystem::path(directory_) / name).string();
+  const std::string path = inDirectory(directory_, name.c_str());
   writePng(path, image);
   written_.push_back(path);
 }
 
 bool EvidenceFiles::frameDue(double time) {
   if (time + 1e-9 < next_frame_time_) return false;
-  next_frame_time_ = time + 1.0 / animation_.framesPerSecond();
+  next_frame_time_ = time + 1.0 / fps_;
   return true;
 }
 
+void EvidenceFiles::addFrame(const Image& image) {
+  gif_.add(image);
+  mp4_.add(image);
+}
+
 void EvidenceFiles::writeAnimation() {
-  if (animation_.frames() == 0) return;
-  const std::string gif = (std::filesystem::path(directory_) / "animation.gif").string();
-  animation_.write(gif);
-  written_.push_back(gif);
-  const std::string mp4 = (std::filesystem::path(directory_) / "animation.mp4").string();
-  if (writeMp4IfFfmpeg(mp4, animation_.images(), animation_.framesPerSecond())) written_.push_back(mp4);
+  if (gif_.finish()) written_.push_back(gif_.path());
+  const std::string mp4 = inDirectory(directory_, "animation.mp4");
+  if (mp4_.finish()) written_.push_back(mp4);
 }
 
 }  // namespace rearrange::render

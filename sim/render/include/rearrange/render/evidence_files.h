@@ -1,10 +1,12 @@
 #pragma once
 // The directory of one episode's evidence, shared by the tabletop and lattice recorders: it
-// checks the definition, creates the directory, writes the still images, paces the animation
-// (fps frames per simulated second) and writes it at the end, and lists every file written.
+// checks the definition, creates the directory, writes the still images,
+// paces the animation (fps frames per simulated second) and encodes each frame as it comes
+// (animation.gif, and animation.mp4 when ffmpeg is installed), and lists every file written.
 #include <string>
 #include <vector>
 
+#include "rearrange/render/animation.h"
 #include "rearrange/render/image.h"
 
 namespace rearrange::render {
@@ -20,15 +22,17 @@ class EvidenceFiles {
   void png(const std::string& name, const Image& image);
   // True (and the next frame scheduled) when an animation frame is due at this simulated time.
   bool frameDue(double time);
-  void addFrame(const Image& image) { animation_.add(image); }
-  // animation.gif, and animation.mp4 when ffmpeg is installed; nothing without frames.
+  void addFrame(const Image& image);
+  // Renames the finished animation files into place; nothing without frames.
   void writeAnimation();
 
   const std::vector<std::string>& written() const { return written_; }
 
  private:
   std::string directory_;
-  GifAnimation animation_;
+  double fps_;
+  GifStreamWriter gif_;
+  Mp4StreamWriter mp4_;
   double next_frame_time_ = 0;
   std::vector<std::string> written_;
 };

@@ -1,6 +1,6 @@
 #pragma once
-// RGB images in memory, top row first, and their PNG and GIF encodings (libpng, giflib). Files
-// are written atomically (temporary file + rename).
+// RGB images in memory, top row first, and their PNG encoding (libpng); files are written
+// atomically (temporary file + rename). Animations are encoded as they come (animation.h).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,27 +38,7 @@ void writePng(const std::string& path, const Image& image);
 // Throws InputError for files that are not 8-bit RGB/RGBA PNGs.
 Image readPng(const std::string& path);
 
-// An animated GIF built frame by frame; each frame gets its own quantised palette.
-class GifAnimation {
- public:
-  explicit GifAnimation(double frames_per_second) : fps_(frames_per_second) {}
-  void add(const Image& frame);
-  std::size_t frames() const { return frames_.size(); }
-  // Encodes every frame (median-cut quantised to 256 colours) and writes the file atomically.
-  void write(const std::string& path) const;
-  std::vector<std::uint8_t> encode() const;
-  const std::vector<Image>& images() const { return frames_; }
-  double framesPerSecond() const { return fps_; }
-
- private:
-  double fps_;
-  std::vector<Image> frames_;
-};
-
-// Encodes frames as H.264 MP4 with the ffmpeg program when it is installed (Debian's ffmpeg),
-// piping raw RGB frames to it; written to a temporary file and renamed. Returns false, writing
-// nothing, when ffmpeg is not on the PATH; throws std::runtime_error when it fails.
-bool writeMp4IfFfmpeg(const std::string& path, const std::vector<Image>& frames, double frames_per_second);
+// Whether the ffmpeg program is on the PATH (animation.h encodes MP4 through it).
 bool ffmpegAvailable();
 
 // Frames and their size as decoded by giflib (for tests and checks of written files).
