@@ -13,6 +13,7 @@ add_library(rearrange_render
   src/evidence.cpp
   src/evidence_files.cpp
   src/image.cpp
+  src/image_limits.cpp
   src/lattice_evidence.cpp
   src/image_check.cpp
   src/mesh.cpp

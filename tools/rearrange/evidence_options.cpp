@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "rearrange/common/input_error.h"
+#include "rearrange/render/image_limits.h"
 
 namespace rearrange::cli {
 
@@ -14,7 +15,8 @@ const char* const kCameraUsage =
     "  --distance D (table sizes from the target) --fov DEG (vertical); the defaults look from\n"
     "  above the far side at the robot.\n";
 const char* const kEvidenceUsage =
-    "  Evidence: --width PX --height PX (default 640 x 480) --fps F (animation frames per simulated\n"
+    "  Evidence: --width PX --height PX (default 640 x 480; at most 8192 per side and 4096 x 4096\n"
+    "  pixels in all, image_limits.h) --fps F (animation frames per simulated\n"
     "  second, default 10) --id-resolution PX_PER_MM (ID render, 1-8) --view perspective|top (the\n"
     "  start, per-step and animation frames; top: from above, --width wide).\n";
 
@@ -43,9 +45,14 @@ std::optional<render::EvidenceDef> evidenceDef(const Args& a, const render::Evid
   if (!a.has("--render")) return std::nullopt;
   render::EvidenceDef def = defaults;
   def.directory = a.text("--render", "");
+  const std::string view = a.text("--view", "perspective");
+  if (view != "top" && view != "perspective") throw InputError("--view: must be perspective or top, got '" + view + "'");
+  def.top_frames = view == "top";
   const std::int64_t width = a.integer("--width", def.width), height = a.integer("--height", def.height);
-  if (width < 16 || width > 8192 || height < 16 || height > 8192)
-    throw InputError("--width/--height: must be between 16 and 8192");
+  if (width < 16 || width > render::kMaxImageSide || height < 16 || height > render::kMaxImageSide)
+    throw InputError("--width/--height: must be between 16 and " + std::to_string(render::kMaxImageSide) + " pixels");
+  // top frames take their height from the table: EvidenceFiles checks them once it is known
+  if (!def.top_frames) render::requireImageSize(width, height, "--width/--height");
   def.width = static_cast<int>(width);
   def.height = static_cast<int>(height);
   def.fps = a.number("--fps", def.fps);
@@ -53,9 +60,6 @@ std::optional<render::EvidenceDef> evidenceDef(const Args& a, const render::Evid
   def.id_px_per_mm = a.number("--id-resolution", def.id_px_per_mm);
   if (!(def.id_px_per_mm >= 1 && def.id_px_per_mm <= 8))
     throw InputError("--id-resolution: must be in [1, 8] pixels per mm, got " + a.text("--id-resolution", ""));
-  const std::string view = a.text("--view", "perspective");
-  if (view != "top" && view != "perspective") throw InputError("--view: must be perspective or top, got '" + view + "'");
-  def.top_frames = view == "top";
   def.camera = orbitView(a, def.camera);
   return def;
 }

@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/render/annotate.h"
+#include "rearrange/render/image_limits.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/validator.h"
@@ -22,7 +23,7 @@ int renderCommand(const ArgList& argv) {
       "  diagram: pick -> place arrows (moves to a buffer pale and thin, buffer poses dashed).\n"
       "  A title, a legend and object labels are added unless --plain (then the image has exactly\n"
       "  the size asked for). Defaults: --view top --width 800 (top: height from the table's\n"
-      "  aspect; perspective: 600).\n" +
+      "  aspect; perspective: 600); at most 8192 per side and 4096 x 4096 pixels in all.\n" +
       std::string(kCameraUsage);
   std::vector<std::string> valued = {"-o", "--view", "--width", "--height"};
   valued.insert(valued.end(), kCameraFlags.begin(), kCameraFlags.end());
@@ -39,10 +40,18 @@ int renderCommand(const ArgList& argv) {
   const std::int64_t width = a.integer("--width", 800);
   const std::int64_t height = a.integer("--height", 600);
   const render::OrbitView camera = orbitView(a);
-  if (width < 16 || width > 8192) throw InputError("--width: must be between 16 and 8192");
-  if (height < 16 || height > 8192) throw InputError("--height: must be between 16 and 8192");
+  if (width < 16 || width > render::kMaxImageSide)
+    throw InputError("--width: must be between 16 and " + std::to_string(render::kMaxImageSide));
+  if (height < 16 || height > render::kMaxImageSide)
+    throw InputError("--height: must be between 16 and " + std::to_string(render::kMaxImageSide));
 
   const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
+  // the top view's height follows the table's aspect
+  if (view == "top")
+    render::requireImageSize(width, render::TabletopRenderer::topDownCamera(inst.table(), static_cast<int>(width), 0.04).height,
+                             "--width (the height follows the table)");
+  else
+    render::requireImageSize(width, height, "--width/--height");
   render::TabletopFrame frame;
   frame.table = inst.table();
   frame.disks = render::restingDisks(inst, inst.startArrangement());

@@ -31,7 +31,8 @@ EvidenceRecorder::EvidenceRecorder(const tabletop::Instance& instance, double wo
       def_(std::move(def)),
       robot_(renderer_.renderer(), robot),
       pedestal_(renderer_.renderer().upload(boxMesh(Eigen::Vector3f(1, 1, 1)))),
-      files_(def_) {}
+      files_(def_, tabletop::Table{instance.table().width * world_scale, instance.table().height * world_scale},
+             def_.id_px_per_mm / world_scale) {}
 
 TabletopFrame EvidenceRecorder::frameOf(const EvidenceSnapshot& s, bool with_goals, bool with_robot) const {
   TabletopFrame f;

@@ -4,6 +4,7 @@
 
 #include "rearrange/common/input_error.h"
 #include "rearrange/render/evidence.h"
+#include "rearrange/render/image_limits.h"
 
 namespace rearrange::render {
 namespace {
@@ -12,9 +13,23 @@ std::string inDirectory(const std::string& directory, const char* name) {
   return (std::filesystem::path(directory) / name).string();
 }
 
+// Every image the recorders draw, from the definition and the table alone.
+void checkSizes(const EvidenceDef& def, const tabletop::Table& table, double id_px_per_mm) {
+  if (def.top_frames) {
+    const Camera cam = TabletopRenderer::topDownCamera(table, def.width, 0.04);
+    requireImageSize(cam.width, cam.height, "--width (with --view top; the height follows the table)");
+  } else {
+    requireImageSize(def.width, def.height, "--width/--height");
+  }
+  const Camera top = TabletopRenderer::topDownCamera(table, def.top_width, 0.04);
+  requireImageSize(top.width, top.height, "table size (top-down images " + std::to_string(def.top_width) + " px wide)");
+  const auto [w, h] = TabletopRenderer::idImageSize(table, id_px_per_mm);
+  requireIdImageSize(w, h, "--id-resolution");
+}
+
 }  // namespace
 
-EvidenceFiles::EvidenceFiles(const EvidenceDef& def)
+EvidenceFiles::EvidenceFiles(const EvidenceDef& def, const tabletop::Table& world_table, double id_px_per_mm)
     : directory_(def.directory),
       fps_(def.fps),
       // a bad rate is refused below, naming --fps
@@ -24,6 +39,7 @@ EvidenceFiles::EvidenceFiles(const EvidenceDef& def)
   if (def.width < 16 || def.height < 16 || def.top_width < 16)
     throw InputError("--width/--height: must be at least 16 pixels");
   if (!(def.fps > 0 && def.fps <= 60)) throw InputError("--fps: must be in (0, 60]");
+  checkSizes(def, world_table, id_px_per_mm);
   std::error_code ec;
   std::filesystem::create_directories(directory_, ec);
   if (ec || !std::filesystem::is_directory(directory_))

@@ -86,7 +86,7 @@ LatticeEvidenceRecorder::LatticeEvidenceRecorder(LatticeScene scene, const robot
       def_(std::move(def)),
       robot_(renderer_.renderer(), robot),
       box_(renderer_.renderer().upload(boxMesh(Eigen::Vector3f(1, 1, 1)))),
-      files_(def_) {}
+      files_(def_, tabletop::Table{scene_.cols * scene_.cell, scene_.rows * scene_.cell}, def_.id_px_per_mm) {}
 
 TabletopFrame LatticeEvidenceRecorder::frameOf(const EvidenceSnapshot& s, bool with_robot) const {
   TabletopFrame f;

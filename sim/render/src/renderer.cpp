@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rearrange/render/image_limits.h"
+
 namespace rearrange::render {
 namespace {
 
@@ -142,7 +144,15 @@ MeshId Renderer::upload(const Mesh& mesh) {
 Image Renderer::render(const std::vector<DrawItem>& items, const Camera& camera, const RenderOptions& options) {
   const bool id = options.shading == Shading::kFlatId;
   const int k = id ? 1 : std::max(1, options.supersample);
-  const int w = camera.width * k, h = camera.height * k;
+  const std::int64_t w64 = std::int64_t{camera.width} * k, h64 = std::int64_t{camera.height} * k;
+  // callers check sizes against image_limits.h up front; this keeps a missed check from
+  // becoming a bad_alloc or an OSMesa failure
+  const std::int64_t side = id ? kMaxIdImageSide : 2 * kMaxImageSide;
+  const std::int64_t pixels = id ? kMaxIdImagePixels : 4 * kMaxImagePixels;
+  if (camera.width < 1 || camera.height < 1 || w64 > side || h64 > side || w64 * h64 > pixels)
+    throw std::invalid_argument("Renderer::render: " + std::to_string(w64) + " x " + std::to_string(h64) +
+                                " pixels is beyond the limits of image_limits.h");
+  const int w = static_cast<int>(w64), h = static_cast<int>(h64);
   context_->makeCurrent(w, h);
   Gpu& g = *gpu_;
   glViewport(0, 0, w, h);

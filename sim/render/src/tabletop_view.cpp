@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#include "rearrange/render/image_limits.h"
 
 namespace rearrange::render {
 namespace {
@@ -179,11 +182,21 @@ Image TabletopRenderer::perspective(const TabletopFrame& frame, int width, int h
   return renderer_.render(items(frame, true, 0.0005), perspectiveCamera(frame.table, width, height, view), o);
 }
 
+std::pair<std::int64_t, std::int64_t> TabletopRenderer::idImageSize(const tabletop::Table& t, double px_per_mm) {
+  // clamped before the cast: sizes far beyond the limits must not overflow
+  const auto side = [&](double metres) {
+    return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::min(1e12, std::ceil(metres * 1000.0 * px_per_mm))));
+  };
+  return {side(t.width), side(t.height)};
+}
+
 std::vector<LocatedObject> TabletopRenderer::locate(const TabletopFrame& frame, std::size_t objects, double px_per_mm,
                                                     Image* id_image) {
   const tabletop::Table& t = frame.table;
-  const int w = std::max(1, static_cast<int>(std::ceil(t.width * 1000.0 * px_per_mm)));
-  const int h = std::max(1, static_cast<int>(std::ceil(t.height * 1000.0 * px_per_mm)));
+  const auto [w64, h64] = idImageSize(t, px_per_mm);
+  if (w64 > kMaxIdImageSide || h64 > kMaxIdImageSide)
+    throw std::invalid_argument("TabletopRenderer::locate: the ID render is beyond image_limits.h");
+  const int w = static_cast<int>(w64), h = static_cast<int>(h64);
   // exactly over the table; the view grows by the rounding so pixels stay square
   const double pixel = t.width / (t.width * 1000.0 * px_per_mm);
   const Camera cam = Camera::topDown(0, 0, w * pixel, h * pixel, w, h);

@@ -1,6 +1,6 @@
 #pragma once
 // The directory of one episode's evidence, shared by the tabletop and lattice recorders: it
-// checks the definition, creates the directory, writes the still images,
+// checks the definition and every image size, creates the directory, writes the still images,
 // paces the animation (fps frames per simulated second) and encodes each frame as it comes
 // (animation.gif, and animation.mp4 when ffmpeg is installed), and lists every file written.
 #include <string>
@@ -8,6 +8,7 @@
 
 #include "rearrange/render/animation.h"
 #include "rearrange/render/image.h"
+#include "rearrange/tabletop/instance.h"
 
 namespace rearrange::render {
 
@@ -15,9 +16,11 @@ struct EvidenceDef;
 
 class EvidenceFiles {
  public:
-  // Throws InputError naming the flag when a size or rate is out of range or the directory
-  // cannot be created.
-  explicit EvidenceFiles(const EvidenceDef& def);
+  // world_table: the table or tray as rendered (world metres); id_px_per_mm: the ID render's
+  // pixels per world millimetre. Throws InputError naming the flag when a size or rate is out of
+  // range, an image would be beyond image_limits.h, or the directory cannot be created; nothing
+  // is created then.
+  EvidenceFiles(const EvidenceDef& def, const tabletop::Table& world_table, double id_px_per_mm);
 
   void png(const std::string& name, const Image& image);
   // True (and the next frame scheduled) when an animation frame is due at this simulated time.

@@ -3,7 +3,9 @@
 // image), goal outlines, pick -> place arrows, and any robot meshes the caller adds. Three uses:
 // evidence frames (Phong, top-down or three-quarter perspective), plan diagrams, and the ID
 // render that locates every disk from pixels alone.
+#include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -89,6 +91,8 @@ class TabletopRenderer {
   // px_per_mm pixels per millimetre, and every disk's pixel centroid in table coordinates.
   std::vector<LocatedObject> locate(const TabletopFrame& frame, std::size_t objects, double px_per_mm = 1.0,
                                     Image* id_image = nullptr);
+  // The ID render's size in pixels for this table (checked against image_limits.h up front).
+  static std::pair<std::int64_t, std::int64_t> idImageSize(const tabletop::Table& table, double px_per_mm);
 
  private:
   // overlays (outlines, arrows) at height overlay_z; none without it
