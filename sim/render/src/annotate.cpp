@@ -13,14 +13,23 @@ void fillRect(Image& img, int x0, int y0, int x1, int y1, Rgb c) {
 }  // namespace
 
 Image withLegend(TextPainter& text, const Image& view, const std::string& title,
-                 const std::vector<LegendEntry>& entries) {
+                 const std::vector<LegendEntry>& all_entries) {
   const int size = std::clamp(view.height / 40, 11, 22);
   const int line = size * 3 / 2, swatch = size;
+  const int per_column = std::max(1, (view.height - line) / line);
+  // at most kMaxLegendColumns columns, the last line counting the rest: the image's width must
+  // not grow with the number of objects
+  const std::size_t cap = static_cast<std::size_t>(kMaxLegendColumns) * per_column;
+  std::vector<LegendEntry> capped;
+  if (all_entries.size() > cap) {
+    capped.assign(all_entries.begin(), all_entries.begin() + static_cast<std::ptrdiff_t>(cap - 1));
+    capped.push_back({Rgb{255, 255, 255}, "... and " + std::to_string(all_entries.size() - (cap - 1)) + " more"});
+  }
+  const std::vector<LegendEntry>& entries = capped.empty() ? all_entries : capped;
   const int title_h = title.empty() ? 0 : line + size / 2;
   int text_w = 0;
   for (const auto& e : entries) text_w = std::max(text_w, text.measure(e.text, size).first);
   const int columns_needed = entries.empty() ? 0 : 1 + static_cast<int>(entries.size() * line) / std::max(1, view.height - line);
-  const int per_column = std::max(1, (view.height - line) / line);
   const int col_w = swatch + size / 2 + text_w + size;
   const int legend_w = entries.empty() ? 0 : columns_needed * col_w + size / 2;
   Image out(view.width + legend_w, view.height + title_h, Rgb{255, 255, 255});

@@ -13,6 +13,8 @@
 namespace rearrange::render {
 namespace {
 
+constexpr std::size_t kDrawsPerFlush = 256;
+
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -170,6 +172,7 @@ Image Renderer::render(const std::vector<DrawItem>& items, const Camera& camera,
   // light from high above the far right corner, where the three-quarter camera stands
   const Eigen::Vector3f light = Eigen::Vector3f(-0.35f, -0.5f, -1.0f).normalized();
   glUniform3fv(g.u_light, 1, light.data());
+  std::size_t drawn = 0;
   for (const DrawItem& item : items) {
     if (item.mesh < 0 || item.mesh >= static_cast<MeshId>(g.meshes.size()))
       throw std::invalid_argument("Renderer::render: unknown mesh id");
@@ -181,6 +184,9 @@ Image Renderer::render(const std::vector<DrawItem>& items, const Camera& camera,
     glUniform1i(g.u_unlit, (id || item.unlit) ? 1 : 0);
     glBindVertexArray(g.meshes[item.mesh].vao);
     glDrawElements(GL_TRIANGLES, g.meshes[item.mesh].count, GL_UNSIGNED_INT, nullptr);
+    // llvmpipe queues every draw of a frame until it is flushed: flush in batches so that a
+    // frame of many items (plan diagrams of long plans) stays within a bounded queue
+    if (++drawn % kDrawsPerFlush == 0) glFlush();
   }
   glBindVertexArray(0);
   glFinish();

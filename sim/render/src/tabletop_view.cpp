@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <stdexcept>
+#include <tuple>
 
 #include "rearrange/render/image_limits.h"
 
@@ -102,13 +104,24 @@ std::vector<Outline> goalOutlines(const tabletop::Instance& inst) {
 }
 
 void addPlanDiagram(const tabletop::Instance& inst, const std::vector<tabletop::Action>& actions, TabletopFrame& frame) {
-  for (const tabletop::Action& a : actions) {
-    const int i = inst.indexOf(a.object);
+  // Overlays are unlit and drawn at one height, so where they overlap the last one drawn wins:
+  // drawing only the last of identical arrows and outlines gives the same pixels, and a plan
+  // that repeats moves costs as many draws as it has distinct moves. Walked backwards for that.
+  std::set<std::tuple<double, double, double, double, int>> arrows_seen;
+  std::set<std::tuple<double, double, int>> outlines_seen;
+  std::vector<Arrow> arrows;
+  std::vector<Outline> outlines;
+  for (auto a = actions.rbegin(); a != actions.rend(); ++a) {
+    const int i = inst.indexOf(a->object);
     if (i < 0) continue;
-    const bool to_goal = tabletop::samePose(a.place, inst.disk(i).goal);
-    frame.arrows.push_back({a.pick, a.place, objectColour(i), !to_goal});
-    if (!to_goal) frame.outlines.push_back({a.place, inst.radius(i), objectColour(i), true});
+    const bool to_goal = tabletop::samePose(a->place, inst.disk(i).goal);
+    if (arrows_seen.emplace(a->pick.x(), a->pick.y(), a->place.x(), a->place.y(), i).second)
+      arrows.push_back({a->pick, a->place, objectColour(i), !to_goal});
+    if (!to_goal && outlines_seen.emplace(a->place.x(), a->place.y(), i).second)
+      outlines.push_back({a->place, inst.radius(i), objectColour(i), true});
   }
+  frame.arrows.insert(frame.arrows.end(), arrows.rbegin(), arrows.rend());
+  frame.outlines.insert(frame.outlines.end(), outlines.rbegin(), outlines.rend());
 }
 
 TabletopRenderer::TabletopRenderer(std::unique_ptr<GlContext> context) : renderer_(std::move(context)) {

@@ -17,7 +17,10 @@ struct LegendEntry {
   std::string text;
 };
 
-// A new image: `view` with a title bar above and a legend column on the right.
+// At most this many legend columns; beyond them the last entry says how many more there are.
+constexpr int kMaxLegendColumns = 8;
+
+// A new image: `view` with a title bar above and legend columns on the right.
 Image withLegend(TextPainter& text, const Image& view, const std::string& title,
                  const std::vector<LegendEntry>& entries);
 

@@ -52,7 +52,8 @@ std::vector<DiskPose> restingDisks(const tabletop::Instance& instance, const tab
                                    double height = 0.04);
 // Goal outlines of every object, in its colour.
 std::vector<Outline> goalOutlines(const tabletop::Instance& instance);
-// The plan as arrows (buffer moves marked) and dashed outlines at buffer poses.
+// The plan as arrows (buffer moves marked) and dashed outlines at buffer poses; a repeated move
+// is drawn once (the same pixels), so a long plan costs its distinct moves.
 void addPlanDiagram(const tabletop::Instance& instance, const std::vector<tabletop::Action>& actions,
                     TabletopFrame& frame);
 
