@@ -50,7 +50,7 @@ std::optional<render::EvidenceDef> evidenceDef(const Args& a, const render::Evid
   def.top_frames = view == "top";
   const std::int64_t width = a.integer("--width", def.width), height = a.integer("--height", def.height);
   if (width < 16 || width > render::kMaxImageSide || height < 16 || height > render::kMaxImageSide)
-    throw InputError("--width/--height: must be between 16 and " + std::to_string(render::kMaxImageSide) + " pixels");
+    throw InputError("--width/--height: must be between 16 and " + std::to_string(render::kMaxImageSide) + " pixels (the limit per side)");
   // top frames take their height from the table: EvidenceFiles checks them once it is known
   if (!def.top_frames) render::requireImageSize(width, height, "--width/--height");
   def.width = static_cast<int>(width);

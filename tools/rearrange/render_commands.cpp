@@ -41,9 +41,11 @@ int renderCommand(const ArgList& argv) {
   const std::int64_t height = a.integer("--height", 600);
   const render::OrbitView camera = orbitView(a);
   if (width < 16 || width > render::kMaxImageSide)
-    throw InputError("--width: must be between 16 and " + std::to_string(render::kMaxImageSide));
+    throw InputError("--width: must be between 16 and " + std::to_string(render::kMaxImageSide) +
+                     " pixels (the limit per side)");
   if (height < 16 || height > render::kMaxImageSide)
-    throw InputError("--height: must be between 16 and " + std::to_string(render::kMaxImageSide));
+    throw InputError("--height: must be between 16 and " + std::to_string(render::kMaxImageSide) +
+                     " pixels (the limit per side)");
 
   const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
   // the top view's height follows the table's aspect
