@@ -26,6 +26,14 @@ namespace {
 
 const std::string kScenes = REARRANGE_SCENES;
 
+// AddressSanitizer keeps freed memory in quarantine (256 MB) and shadows all of it: peak memory
+// says nothing there, so sanitizer builds run the commands and check everything else.
+#ifdef REARRANGE_SANITIZE_BUILD
+constexpr bool kMeasuresMemory = false;
+#else
+constexpr bool kMeasuresMemory = true;
+#endif
+
 struct Measured {
   int exit_code = -1;
   long max_rss_kb = 0;
@@ -104,9 +112,11 @@ TEST(BoundedMemory, SimulateRenderPeakMemoryDoesNotGrowWithThePlan) {
   EXPECT_EQ(long_gif.width, 640);
   EXPECT_EQ(long_gif.height, 480);
   ASSERT_GT(long_gif.frames, short_gif.frames + 40) << "the long plan must make many more frames";
-  EXPECT_LT(long_run.max_rss_kb, short_run.max_rss_kb + 30 * 1024)
-      << "short " << short_run.max_rss_kb << " kB (" << short_gif.frames << " frames), long " << long_run.max_rss_kb
-      << " kB (" << long_gif.frames << " frames)";
+  if (kMeasuresMemory) {
+    EXPECT_LT(long_run.max_rss_kb, short_run.max_rss_kb + 30 * 1024)
+        << "short " << short_run.max_rss_kb << " kB (" << short_gif.frames << " frames), long " << long_run.max_rss_kb
+        << " kB (" << long_gif.frames << " frames)";
+  }
   std::cout << "simulate --render: " << short_run.max_rss_kb << " kB for " << short_gif.frames << " frames, "
             << long_run.max_rss_kb << " kB for " << long_gif.frames << " frames\n";
   // no temporary file is left beside the animation
@@ -128,8 +138,10 @@ TEST(BoundedMemory, PlanDiagramOfManyDistinctMovesStaysSmall) {
   std::cout << "render: " << short_run.max_rss_kb << " kB for 205 actions, " << long_run.max_rss_kb
             << " kB for 10005\n";
   // each of 10,000 arrows took 15 kB in llvmpipe's queue before it was flushed in batches
-  EXPECT_LT(long_run.max_rss_kb, short_run.max_rss_kb + 40 * 1024)
-      << "short " << short_run.max_rss_kb << " kB, long " << long_run.max_rss_kb << " kB";
+  if (kMeasuresMemory) {
+    EXPECT_LT(long_run.max_rss_kb, short_run.max_rss_kb + 40 * 1024)
+        << "short " << short_run.max_rss_kb << " kB, long " << long_run.max_rss_kb << " kB";
+  }
   EXPECT_GT(render::readPng(dir.file("d.png")).width, 800);  // the view and its legend
 }
 
