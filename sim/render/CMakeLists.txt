@@ -7,11 +7,13 @@ find_package(GIF REQUIRED)
 find_package(Freetype REQUIRED)
 
 add_library(rearrange_render
+  src/animation.cpp
   src/annotate.cpp
   src/camera.cpp
   src/evidence.cpp
   src/evidence_files.cpp
   src/image.cpp
+  src/image_limits.cpp
   src/lattice_evidence.cpp
   src/image_check.cpp
   src/mesh.cpp

@@ -8,8 +8,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "rearrange/render/image_limits.h"
+
 namespace rearrange::render {
 namespace {
+
+constexpr std::size_t kDrawsPerFlush = 256;
 
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
@@ -142,7 +146,15 @@ MeshId Renderer::upload(const Mesh& mesh) {
 Image Renderer::render(const std::vector<DrawItem>& items, const Camera& camera, const RenderOptions& options) {
   const bool id = options.shading == Shading::kFlatId;
   const int k = id ? 1 : std::max(1, options.supersample);
-  const int w = camera.width * k, h = camera.height * k;
+  const std::int64_t w64 = std::int64_t{camera.width} * k, h64 = std::int64_t{camera.height} * k;
+  // callers check sizes against image_limits.h up front; this keeps a missed check from
+  // becoming a bad_alloc or an OSMesa failure
+  const std::int64_t side = id ? kMaxIdImageSide : 2 * kMaxImageSide;
+  const std::int64_t pixels = id ? kMaxIdImagePixels : 4 * kMaxImagePixels;
+  if (camera.width < 1 || camera.height < 1 || w64 > side || h64 > side || w64 * h64 > pixels)
+    throw std::invalid_argument("Renderer::render: " + std::to_string(w64) + " x " + std::to_string(h64) +
+                                " pixels is beyond the limits of image_limits.h");
+  const int w = static_cast<int>(w64), h = static_cast<int>(h64);
   context_->makeCurrent(w, h);
   Gpu& g = *gpu_;
   glViewport(0, 0, w, h);
@@ -160,6 +172,7 @@ Image Renderer::render(const std::vector<DrawItem>& items, const Camera& camera,
   // light from high above the far right corner, where the three-quarter camera stands
   const Eigen::Vector3f light = Eigen::Vector3f(-0.35f, -0.5f, -1.0f).normalized();
   glUniform3fv(g.u_light, 1, light.data());
+  std::size_t drawn = 0;
   for (const DrawItem& item : items) {
     if (item.mesh < 0 || item.mesh >= static_cast<MeshId>(g.meshes.size()))
       throw std::invalid_argument("Renderer::render: unknown mesh id");
@@ -171,6 +184,9 @@ Image Renderer::render(const std::vector<DrawItem>& items, const Camera& camera,
     glUniform1i(g.u_unlit, (id || item.unlit) ? 1 : 0);
     glBindVertexArray(g.meshes[item.mesh].vao);
     glDrawElements(GL_TRIANGLES, g.meshes[item.mesh].count, GL_UNSIGNED_INT, nullptr);
+    // llvmpipe queues every draw of a frame until it is flushed: flush in batches so that a
+    // frame of many items (plan diagrams of long plans) stays within a bounded queue
+    if (++drawn % kDrawsPerFlush == 0) glFlush();
   }
   glBindVertexArray(0);
   glFinish();

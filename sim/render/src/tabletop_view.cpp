@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+
+#include "rearrange/render/image_limits.h"
 
 namespace rearrange::render {
 namespace {
@@ -99,13 +104,24 @@ std::vector<Outline> goalOutlines(const tabletop::Instance& inst) {
 }
 
 void addPlanDiagram(const tabletop::Instance& inst, const std::vector<tabletop::Action>& actions, TabletopFrame& frame) {
-  for (const tabletop::Action& a : actions) {
-    const int i = inst.indexOf(a.object);
+  // Overlays are unlit and drawn at one height, so where they overlap the last one drawn wins:
+  // drawing only the last of identical arrows and outlines gives the same pixels, and a plan
+  // that repeats moves costs as many draws as it has distinct moves. Walked backwards for that.
+  std::set<std::tuple<double, double, double, double, int>> arrows_seen;
+  std::set<std::tuple<double, double, int>> outlines_seen;
+  std::vector<Arrow> arrows;
+  std::vector<Outline> outlines;
+  for (auto a = actions.rbegin(); a != actions.rend(); ++a) {
+    const int i = inst.indexOf(a->object);
     if (i < 0) continue;
-    const bool to_goal = tabletop::samePose(a.place, inst.disk(i).goal);
-    frame.arrows.push_back({a.pick, a.place, objectColour(i), !to_goal});
-    if (!to_goal) frame.outlines.push_back({a.place, inst.radius(i), objectColour(i), true});
+    const bool to_goal = tabletop::samePose(a->place, inst.disk(i).goal);
+    if (arrows_seen.emplace(a->pick.x(), a->pick.y(), a->place.x(), a->place.y(), i).second)
+      arrows.push_back({a->pick, a->place, objectColour(i), !to_goal});
+    if (!to_goal && outlines_seen.emplace(a->place.x(), a->place.y(), i).second)
+      outlines.push_back({a->place, inst.radius(i), objectColour(i), true});
   }
+  frame.arrows.insert(frame.arrows.end(), arrows.rbegin(), arrows.rend());
+  frame.outlines.insert(frame.outlines.end(), outlines.rbegin(), outlines.rend());
 }
 
 TabletopRenderer::TabletopRenderer(std::unique_ptr<GlContext> context) : renderer_(std::move(context)) {
@@ -179,11 +195,21 @@ Image TabletopRenderer::perspective(const TabletopFrame& frame, int width, int h
   return renderer_.render(items(frame, true, 0.0005), perspectiveCamera(frame.table, width, height, view), o);
 }
 
+std::pair<std::int64_t, std::int64_t> TabletopRenderer::idImageSize(const tabletop::Table& t, double px_per_mm) {
+  // clamped before the cast: sizes far beyond the limits must not overflow
+  const auto side = [&](double metres) {
+    return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::min(1e12, std::ceil(metres * 1000.0 * px_per_mm))));
+  };
+  return {side(t.width), side(t.height)};
+}
+
 std::vector<LocatedObject> TabletopRenderer::locate(const TabletopFrame& frame, std::size_t objects, double px_per_mm,
                                                     Image* id_image) {
   const tabletop::Table& t = frame.table;
-  const int w = std::max(1, static_cast<int>(std::ceil(t.width * 1000.0 * px_per_mm)));
-  const int h = std::max(1, static_cast<int>(std::ceil(t.height * 1000.0 * px_per_mm)));
+  const auto [w64, h64] = idImageSize(t, px_per_mm);
+  if (w64 > kMaxIdImageSide || h64 > kMaxIdImageSide)
+    throw std::invalid_argument("TabletopRenderer::locate: the ID render is beyond image_limits.h");
+  const int w = static_cast<int>(w64), h = static_cast<int>(h64);
   // exactly over the table; the view grows by the rounding so pixels stay square
   const double pixel = t.width / (t.width * 1000.0 * px_per_mm);
   const Camera cam = Camera::topDown(0, 0, w * pixel, h * pixel, w, h);
