@@ -6,6 +6,8 @@ rearrange_add_test(tabletop_generator_test tabletop_generator_test.cpp)
 rearrange_add_test(cli_test cli_test.cpp)
 rearrange_add_test(tabletop_search_test tabletop_search_test.cpp)
 rearrange_add_test(tabletop_conformance_test tabletop_conformance_test.cpp)
+# Planners of one's own through the public registration calls (issue 13).
+rearrange_add_test(custom_planner_test custom_planner_test.cpp)
 rearrange_add_test(tabletop_trlb_test tabletop_trlb_test.cpp)
 # white-box tests of TRLB's internal parts (planner/src/tabletop/*.h)
 target_include_directories(tabletop_trlb_test PRIVATE ${CMAKE_SOURCE_DIR}/planner/src)

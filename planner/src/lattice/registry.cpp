@@ -7,8 +7,10 @@
 namespace rearrange::lattice {
 
 // Adding a planner: one add() line here, with its declared options.
-const PlannerRegistry& latticePlanners() {
-  static const PlannerRegistry registry = [] {
+namespace {
+
+PlannerRegistry& registryOfLattice() {
+  static PlannerRegistry registry = [] {
     PlannerRegistry r;
     r.add({"single",
            "one buffer, N = N*: 1D cycle following with cycle switching (optimal distance D*_1); "
@@ -24,5 +26,11 @@ const PlannerRegistry& latticePlanners() {
   }();
   return registry;
 }
+
+}  // namespace
+
+const PlannerRegistry& latticePlanners() { return registryOfLattice(); }
+
+void registerPlanner(PlannerRegistry::Entry entry) { registryOfLattice().add(std::move(entry)); }
 
 }  // namespace rearrange::lattice

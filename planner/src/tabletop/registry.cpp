@@ -7,8 +7,10 @@
 namespace rearrange::tabletop {
 
 // Adding a planner: one add() line here, with its declared options.
-const PlannerRegistry& tabletopPlanners() {
-  static const PlannerRegistry registry = [] {
+namespace {
+
+PlannerRegistry& registryOfTabletop() {
+  static PlannerRegistry registry = [] {
     PlannerRegistry r;
     r.add({"trlb", "TRLB (Gao et al. 2022): fast feasible plan, lazy buffers, first plan", trlbOptionSpecs(), makeTrlbPlanner});
     r.add({"itrlb", "Iterative TRLB: TRLB rerun until the limit, cheapest plan kept", iterativeTrlbOptionSpecs(), makeIterativeTrlbPlanner});
@@ -19,5 +21,11 @@ const PlannerRegistry& tabletopPlanners() {
   }();
   return registry;
 }
+
+}  // namespace
+
+const PlannerRegistry& tabletopPlanners() { return registryOfTabletop(); }
+
+void registerPlanner(PlannerRegistry::Entry entry) { registryOfTabletop().add(std::move(entry)); }
 
 }  // namespace rearrange::tabletop

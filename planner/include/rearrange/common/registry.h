@@ -1,8 +1,12 @@
 #pragma once
 // A registry maps planner names to factories with typed options. One registry per problem
-// family (tabletop, lattice); each family builds its registry in one function, so adding a
-// planner is one line there.
+// family (tabletop, lattice); each family builds its registry of built-in planners in one
+// function, and a program adds its own planners with the family's registerPlanner(), after
+// which they are listed, created, benchmarked and re-checked like the built-in ones.
+// Registration is meant for start-up: it is not synchronised with lookups on other threads.
 #include <algorithm>
+#include <deque>
+#include <stdexcept>
 #include <functional>
 #include <memory>
 #include <string>
@@ -24,8 +28,17 @@ class Registry {
     Factory factory;
   };
 
-  void add(Entry entry) { entries_.push_back(std::move(entry)); }
-  const std::vector<Entry>& entries() const { return entries_; }
+  // Throws std::invalid_argument for an empty or taken name, a name with spaces, '=' or '/'
+  // (it appears in option flags and log keys), or no factory.
+  void add(Entry entry) {
+    if (entry.name.empty() || entry.name.find_first_of(" \t=/") != std::string::npos)
+      throw std::invalid_argument("planner name '" + entry.name + "': must be non-empty, without spaces, '=' or '/'");
+    if (find(entry.name)) throw std::invalid_argument("planner name '" + entry.name + "': is already registered");
+    if (!entry.factory) throw std::invalid_argument("planner '" + entry.name + "': needs a factory");
+    entries_.push_back(std::move(entry));
+  }
+  // Entries never move once added (a deque), so references stay valid as planners are added.
+  const std::deque<Entry>& entries() const { return entries_; }
 
   const Entry* find(const std::string& name) const {
     auto it = std::find_if(entries_.begin(), entries_.end(),
@@ -55,7 +68,7 @@ class Registry {
   }
 
  private:
-  std::vector<Entry> entries_;
+  std::deque<Entry> entries_;
 };
 
 }  // namespace rearrange

@@ -32,6 +32,12 @@ using PlannerRegistry = Registry<Planner>;
 // Every lattice planner, by name (planner/src/lattice/registry.cpp).
 const PlannerRegistry& latticePlanners();
 
+// Adds a planner of one's own to latticePlanners(): a name, a one-line summary, its typed options
+// (rearrange/common/options.h) and a factory. From then on it is listed, created by name,
+// re-checked by the validator on every improvement and can be run by `bench` specs. Throws
+// std::invalid_argument for a bad or taken name.
+void registerPlanner(PlannerRegistry::Entry entry);
+
 }  // namespace rearrange::lattice
 
 extern template class rearrange::AnytimePlanner<rearrange::lattice::LatticeFamily>;

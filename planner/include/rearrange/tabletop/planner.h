@@ -32,6 +32,12 @@ using PlannerRegistry = Registry<Planner>;
 // Every tabletop planner, by name (planner/src/tabletop/registry.cpp).
 const PlannerRegistry& tabletopPlanners();
 
+// Adds a planner of one's own to tabletopPlanners(): a name, a one-line summary, its typed options
+// (rearrange/common/options.h) and a factory. From then on it is listed, created by name,
+// re-checked by the validator on every improvement and can be run by `bench` specs. Throws
+// std::invalid_argument for a bad or taken name.
+void registerPlanner(PlannerRegistry::Entry entry);
+
 }  // namespace rearrange::tabletop
 
 extern template class rearrange::AnytimePlanner<rearrange::tabletop::TabletopFamily>;
