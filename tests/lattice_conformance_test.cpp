@@ -34,40 +34,43 @@ Instance randomInstance(Shape shape, int buffers, std::uint64_t seed) {
   return generateInstance(def, rng);
 }
 
+// The planner's own stop, not instance generation or process start-up; the machine is shared,
+// so a run over the slack is repeated once (alone each overshoots < 10 ms; a planner that really
+// overshoots does so twice).
+void expectStopInTime(const std::string& name, const Instance& inst) {
+  // mcts runs until the limit, not its default rollout budget; the others may finish early
+  const std::vector<std::string> options =
+      name == "mcts" ? std::vector<std::string>{"max_iterations=0"} : std::vector<std::string>{};
+  Plan plan;
+  double wall = 0;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    auto planner = latticePlanners().create(name, options);
+    Rng rng(1);
+    const auto t0 = std::chrono::steady_clock::now();
+    plan = planner->solve(inst, Termination::timeLimit(kLimit), rng);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (wall <= kLimit + kTerminationSlack) break;
+  }
+  EXPECT_LE(plan.stats.planning_time_s, kLimit + kTerminationSlack);
+  EXPECT_LE(wall, kLimit + kTerminationSlack);
+  ASSERT_TRUE(plan.status == SolveStatus::kSolved || plan.status == SolveStatus::kTimedOut)
+      << solveStatusName(plan.status) << ": " << plan.stats.message;
+  if (plan.status == SolveStatus::kSolved) {
+    const ValidationResult v = validatePlan(inst, plan.operations);
+    EXPECT_TRUE(v.valid) << v.reason;
+  } else {
+    EXPECT_TRUE(plan.operations.empty());
+  }
+}
+
 class LatticeTimeLimit : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(LatticeTimeLimit, StopsWithin50msOfTheLimitOnLargeLattices) {
   for (const Shape shape : {Shape{1, 1000}, Shape{1, 100000}, Shape{300, 300}})
     for (int buffers : {1, 3}) {
-      const Instance inst = randomInstance(shape, buffers, 7);
       SCOPED_TRACE(std::to_string(shape.rows) + "x" + std::to_string(shape.cols) +
                    " k=" + std::to_string(buffers));
-      // mcts runs until the limit, not its default rollout budget; the others may finish early
-      const std::vector<std::string> options =
-          GetParam() == "mcts" ? std::vector<std::string>{"max_iterations=0"} : std::vector<std::string>{};
-      // the planner's own stop, not instance generation or process start-up; the machine is
-      // shared, so a run over the slack is repeated once (alone each overshoots < 10 ms; a
-      // planner that really overshoots does so twice)
-      Plan plan;
-      double wall = 0;
-      for (int attempt = 0; attempt < 2; ++attempt) {
-        auto planner = latticePlanners().create(GetParam(), options);
-        Rng rng(1);
-        const auto t0 = std::chrono::steady_clock::now();
-        plan = planner->solve(inst, Termination::timeLimit(kLimit), rng);
-        wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (wall <= kLimit + kTerminationSlack) break;
-      }
-      EXPECT_LE(plan.stats.planning_time_s, kLimit + kTerminationSlack);
-      EXPECT_LE(wall, kLimit + kTerminationSlack);
-      ASSERT_TRUE(plan.status == SolveStatus::kSolved || plan.status == SolveStatus::kTimedOut)
-          << solveStatusName(plan.status) << ": " << plan.stats.message;
-      if (plan.status == SolveStatus::kSolved) {
-        const ValidationResult v = validatePlan(inst, plan.operations);
-        EXPECT_TRUE(v.valid) << v.reason;
-      } else {
-        EXPECT_TRUE(plan.operations.empty());
-      }
+      expectStopInTime(GetParam(), randomInstance(shape, buffers, 7));
     }
 }
 

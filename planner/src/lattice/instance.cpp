@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "rearrange/common/input_error.h"
+#include "rearrange/lattice/structure.h"
 
 namespace rearrange::lattice {
 namespace {
@@ -61,6 +62,9 @@ Instance Instance::create(InstanceDef def) {
   Instance inst(std::move(def));
   inst.start_cell_ = std::move(start_cell);
   inst.goal_cell_ = std::move(goal_cell);
+  inst.target_.assign(static_cast<std::size_t>(m) + 1, 0);
+  for (int c = 1; c <= m; ++c) inst.target_[c] = inst.goal_cell_[inst.def_.start[c - 1]];
+  inst.lower_bound_cost_ = lowerBounds(inst).cost;
   return inst;
 }
 

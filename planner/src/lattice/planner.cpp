@@ -14,7 +14,7 @@ bool LatticeFamily::isValid(const Instance& instance, const std::vector<Operatio
   return validatePlan(instance, ops).valid;
 }
 
-double LatticeFamily::lowerBound(const Instance& instance) { return lowerBounds(instance).cost; }
+double LatticeFamily::lowerBound(const Instance& instance) { return instance.lowerBoundCost(); }
 
 }  // namespace rearrange::lattice
 

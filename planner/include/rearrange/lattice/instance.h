@@ -52,8 +52,12 @@ class Instance {
   // The cell where `object` belongs / starts (objects 1..cells()).
   int goalCell(int object) const { return goal_cell_[object]; }
   int startCell(int object) const { return start_cell_[object]; }
-  // pi(c): the goal cell of the object that starts in cell c.
-  int target(int cell) const { return goal_cell_[def_.start[cell - 1]]; }
+  // pi(c): the goal cell of the object that starts in cell c (one table: cycle walks over a
+  // million cells are bound by their random reads).
+  int target(int cell) const { return target_[cell]; }
+  // lowerBounds(*this).cost, computed once by create(): reading an instance pays for it, not
+  // every planner's clock (an O(m) cycle walk is a good part of a short limit at m = 10^6).
+  double lowerBoundCost() const { return lower_bound_cost_; }
 
   const InstanceDef& definition() const { return def_; }
 
@@ -62,6 +66,8 @@ class Instance {
   InstanceDef def_;
   std::vector<int> goal_cell_;   // indexed by object, [0] unused
   std::vector<int> start_cell_;  // indexed by object, [0] unused
+  std::vector<int> target_;      // indexed by cell, [0] unused
+  double lower_bound_cost_ = 0;
 };
 
 }  // namespace rearrange::lattice
