@@ -126,6 +126,22 @@ TEST(BenchReliability, SweepKilledAtRandomMomentsThenResumedEqualsAnUninterrupte
   EXPECT_EQ(linesOf(log).size(), 109u);  // header + one row per run, nothing twice
 }
 
+// -o naming someone's file (one line without a newline, or several lines) never overwrites it;
+// a header cut short by a kill is the only partial content a sweep starts over.
+TEST(BenchReliability, AFileThatIsNotALogIsNeverOverwritten) {
+  ScratchDir dir;
+  const std::string spec = soakSpec(dir);
+  for (const std::string& content : {std::string(R"({"my": "precious data"})"), std::string("notes\nmore notes\n")}) {
+    const std::string file = dir.write("precious.json", content);
+    const CliResult r = runCli("bench " + spec + " -o " + file);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(readText(file), content);
+  }
+  const std::string torn = dir.write("torn.jsonl", R"({"type":"header","form)");
+  ASSERT_EQ(runCli("bench " + spec + " -o " + torn).exit_code, 0);
+  EXPECT_EQ(linesOf(torn).size(), 109u);
+}
+
 class BadLog : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -120,7 +120,9 @@ int benchCommand(const ArgList& argv) {
     log.emplace(out);
     const std::string text = log->readAll();
     if (text.find('\n') == std::string::npos) {
-      // new, or a sweep killed before its header was whole
+      // new, or a sweep killed before its header was whole; anything else is someone's file
+      if (!bench::isTornHeader(text))
+        throw InputError(out + ": is not a bench log (nor empty); remove it or choose another -o");
       log->reset(header);
     } else {
       const bench::Log old = bench::parseLog(text, out);

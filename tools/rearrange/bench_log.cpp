@@ -129,6 +129,13 @@ Log parseLog(const std::string& text, const std::string& what) {
 
 Log readLog(const std::string& path) { return parseLog(readFile(path), path); }
 
+bool isTornHeader(const std::string& text) {
+  // makeHeader() writes these fields first, so every header line starts with this
+  const std::string start = std::string(R"({"type":"header","format":")") + kLogFormat + "\"";
+  return text.size() <= start.size() ? start.compare(0, text.size(), text) == 0
+                                     : text.compare(0, start.size(), start) == 0;
+}
+
 Shard headerShard(const Json& header, const std::string& what) {
   const Json& s = header["shard"];
   if (!s.is_string()) throwFieldValue(what + ":1: shard", "must be \"I/N\"", s);

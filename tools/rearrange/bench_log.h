@@ -38,6 +38,10 @@ Log readLog(const std::string& path);
 void checkRows(const Log& log, const std::vector<RunDef>& runs, const Shard& shard,
                const std::string& what);
 
+// True for an empty text or the start of a header line cut short (a sweep killed while writing
+// it), which a new sweep may overwrite; any other text without a newline is not ours.
+bool isTornHeader(const std::string& text);
+
 // The shard a header says it is ("I/N"), checked.
 Shard headerShard(const Json& header, const std::string& what);
 
