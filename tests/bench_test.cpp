@@ -72,6 +72,8 @@ TEST(BenchSpec, StrictFieldsNameTheProblem) {
       {"familly", "lattice", "familly: unknown field"},
       {"family", "lattices", "family: must be tabletop or lattice"},
       {"n", Json::array(), "n: must not be empty"},
+      {"n", Json::array({6, 6}), "n[1]: appears twice (also n[0]), got 6"},
+      {"costs", Json::array({Json::array({1, 1}), Json::array({1.0, 1.0})}), "costs[1]: appears twice (also costs[0])"},
       {"buffers", Json::array({0}), "buffers[0]: must be an integer in [1, 64]"},
       {"costs", Json::array({Json::array({1})}), "costs[0]: must have 2 elements"},
       {"time_limit_s", Json::array({-1}), "time_limit_s[0]: must be positive"},

@@ -2,7 +2,9 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <set>
+#include <type_traits>
 
 #include "rearrange/common/rng.h"
 #include "rearrange/lattice/planner.h"
@@ -39,6 +41,13 @@ std::vector<T> readList(JsonObjectReader& r, const char* key, Read read) {
   if (arr.empty()) throwField(r.fieldPath(key), "must not be empty");
   std::vector<T> out;
   for (std::size_t i = 0; i < arr.size(); ++i) out.push_back(read(arr[i], r.elementPath(key, i)));
+  // a value twice would make two runs of one key (planners are checked by label instead)
+  if constexpr (!std::is_same_v<T, PlannerSpec>) {
+    std::map<T, std::size_t> first;
+    for (std::size_t i = 0; i < out.size(); ++i)
+      if (const auto [it, fresh] = first.emplace(out[i], i); !fresh)
+        throwFieldValue(r.elementPath(key, i), "appears twice (also " + r.elementPath(key, it->second) + ")", arr[i]);
+  }
   return out;
 }
 
