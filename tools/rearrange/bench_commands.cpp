@@ -59,7 +59,7 @@ class Progress {
 bool isFailure(const Json& row) {
   const std::string status = row.value("status", "");
   return status == "crashed" || status == "killed" || status == "error" ||
-         (status == "solved" && !row.value("valid", false));
+         (status == "solved" && !(row.contains("valid") && row["valid"] == true));
 }
 
 int mergeCommand(const ArgList& argv) {

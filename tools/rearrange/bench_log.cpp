@@ -99,7 +99,7 @@ Log parseLog(const std::string& text, const std::string& what) {
     if (!j.is_object() || !j.contains("type"))
       throw InputError(where + ": not a log line (a JSON object with \"type\")");
     if (line_no == 1) {
-      if (j["type"] != "header" || j.value("format", "") != kLogFormat)
+      if (j["type"] != "header" || !j.contains("format") || j["format"] != kLogFormat)
         throw InputError(where + ": not a " + std::string(kLogFormat) + " header");
       log.header = j;
     } else if (j["type"] == "run") {
