@@ -31,6 +31,7 @@ set(REARRANGE_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Publi
 set(REARRANGE_SCENES "${CMAKE_SOURCE_DIR}/scenes")
 
 add_subdirectory(planner)
+add_subdirectory(experiment)
 add_subdirectory(robots)
 add_subdirectory(sim)
 # The renderer is its own library so that binaries without graphics never link OSMesa.

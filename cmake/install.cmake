@@ -1,7 +1,7 @@
 # `cmake --install BUILD --prefix P`: headers, static libraries, the rearrange program, the
 # robot models (share/rearrange/robots) and a CMake package, so that
 #   find_package(rearrange CONFIG REQUIRED)
-# gives rearrange::planner, rearrange::robots, rearrange::sim and rearrange::render with their
+# gives rearrange::planner, rearrange::bench, rearrange::robots, rearrange::sim and rearrange::render with their
 # dependencies found again on the consumer's machine. Nothing in P names the source or build
 # tree: data is found at run time (robots/data_directory.h), so P may be moved.
 include(GNUInstallDirs)
@@ -12,13 +12,14 @@ set_target_properties(rearrange_planner PROPERTIES EXPORT_NAME planner)
 set_target_properties(rearrange_robots PROPERTIES EXPORT_NAME robots)
 set_target_properties(rearrange_sim PROPERTIES EXPORT_NAME sim)
 set_target_properties(rearrange_render PROPERTIES EXPORT_NAME render)
+set_target_properties(rearrange_bench PROPERTIES EXPORT_NAME bench)
 
-install(TARGETS rearrange_planner rearrange_robots rearrange_sim rearrange_render
+install(TARGETS rearrange_planner rearrange_bench rearrange_robots rearrange_sim rearrange_render
         EXPORT rearrangeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS rearrange RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(dir planner/include robots/include sim/include sim/render/include)
+foreach(dir planner/include experiment/include robots/include sim/include sim/render/include)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/robots/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rearrange/robots)

@@ -30,12 +30,9 @@ add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../planner planner)
 
 set(REARRANGE_FUZZ_TARGETS tabletop_instance tabletop_plan lattice_instance lattice_plan
     tabletop_validator lattice_validator trlb_import bench_spec bench_log)
-# the experiment specs and logs of `rearrange bench` are read by code of the tools/ tree
-set(REARRANGE_BENCH_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../tools/rearrange)
-add_library(rearrange_fuzz_targets STATIC targets.cpp ${REARRANGE_BENCH_DIR}/bench_spec.cpp
-            ${REARRANGE_BENCH_DIR}/bench_log.cpp)
-target_include_directories(rearrange_fuzz_targets PUBLIC ${REARRANGE_BENCH_DIR})
-target_link_libraries(rearrange_fuzz_targets PUBLIC rearrange::planner)
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../experiment experiment)
+add_library(rearrange_fuzz_targets STATIC targets.cpp)
+target_link_libraries(rearrange_fuzz_targets PUBLIC rearrange::bench)
 foreach(t ${REARRANGE_FUZZ_TARGETS})
   add_executable(fuzz_${t} entry.cpp)
   target_compile_definitions(fuzz_${t} PRIVATE REARRANGE_FUZZ_TARGET="${t}")

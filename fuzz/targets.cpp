@@ -11,8 +11,8 @@
 #include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/trlb_import.h"
 #include "rearrange/tabletop/validator.h"
-#include "bench_log.h"
-#include "bench_spec.h"
+#include "rearrange/bench/log.h"
+#include "rearrange/bench/spec.h"
 
 namespace rearrange::fuzz {
 namespace {
@@ -73,7 +73,7 @@ void trlbImport(const std::string& input) {
   roundTrip(tt::instanceToJson(inst), tt::instanceFromJson, tt::instanceToJson, tt::toText);
 }
 
-namespace bench = rearrange::cli::bench;
+namespace bench = rearrange::bench;
 
 // Sweeps small enough to list in a fuzz iteration; larger ones are only counted.
 constexpr std::uint64_t kListedRuns = 5000;

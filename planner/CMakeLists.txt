@@ -7,6 +7,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/src/lattice/sources.cmake)
 add_library(rearrange_planner
   ${REARRANGE_TABLETOP_SOURCES}
   ${REARRANGE_LATTICE_SOURCES}
+  src/common/build_info.cpp
   src/common/external_command.cpp
   src/common/file_io.cpp
   src/common/json_reader.cpp
@@ -29,3 +30,21 @@ endif()
 target_include_directories(rearrange_planner PRIVATE ${GLPK_INCLUDE_DIR})
 target_link_libraries(rearrange_planner PRIVATE ${GLPK_LIBRARY})
 target_compile_features(rearrange_planner PUBLIC cxx_std_17)
+
+# The build says which commit it was configured from (at configure time; "-dirty" when the tree
+# had changes then): `rearrange --version` and experiment log headers.
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE REARRANGE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git diff --quiet HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                RESULT_VARIABLE REARRANGE_GIT_DIRTY ERROR_QUIET)
+if(NOT REARRANGE_GIT_COMMIT)
+  set(REARRANGE_GIT_COMMIT unknown)
+elseif(REARRANGE_GIT_DIRTY)
+  string(APPEND REARRANGE_GIT_COMMIT "-dirty")
+endif()
+set_property(SOURCE src/common/build_info.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             REARRANGE_GIT_COMMIT="${REARRANGE_GIT_COMMIT}")
+if(rearrange_VERSION)  # unset when a side project (fuzz/) builds this folder
+  set_property(SOURCE src/common/build_info.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+               REARRANGE_VERSION="${rearrange_VERSION}")
+endif()

@@ -1,9 +1,7 @@
 # Hardening (issue 9): fuzz corpus replay, the bad-input catalogue, determinism and faults.
-rearrange_add_test(fuzz_corpus_test fuzz_corpus_test.cpp ${CMAKE_SOURCE_DIR}/fuzz/targets.cpp
-                   ${CMAKE_SOURCE_DIR}/tools/rearrange/bench_spec.cpp
-                   ${CMAKE_SOURCE_DIR}/tools/rearrange/bench_log.cpp)
-target_include_directories(fuzz_corpus_test PRIVATE ${CMAKE_SOURCE_DIR}/fuzz
-                           ${CMAKE_SOURCE_DIR}/tools/rearrange)
+rearrange_add_test(fuzz_corpus_test fuzz_corpus_test.cpp ${CMAKE_SOURCE_DIR}/fuzz/targets.cpp)
+target_link_libraries(fuzz_corpus_test PRIVATE rearrange::bench)
+target_include_directories(fuzz_corpus_test PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)
 target_compile_definitions(fuzz_corpus_test PRIVATE REARRANGE_FUZZ_CORPUS="${CMAKE_SOURCE_DIR}/fuzz/corpus")
 rearrange_add_test(bad_input_catalogue_test bad_input_catalogue_test.cpp)
 rearrange_add_test(determinism_test determinism_test.cpp)

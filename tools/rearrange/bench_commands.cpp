@@ -1,6 +1,5 @@
 // `rearrange bench`: run an experiment spec into a resumable JSON Lines log, one shard of it, or
 // merge the shards' logs.
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -8,12 +7,11 @@
 #include <cstring>
 #include <iostream>
 #include <optional>
-#include <set>
 
 #include "args.h"
-#include "bench_log.h"
-#include "bench_run.h"
-#include "bench_spec.h"
+#include "rearrange/bench/log.h"
+#include "rearrange/bench/sweep.h"
+#include "rearrange/bench/spec.h"
 #include "commands.h"
 #include "rearrange/common/file_io.h"
 
@@ -34,32 +32,15 @@ constexpr const char* kUsage =
     "  --check: only check the spec and print {runs_total, runs_in_shard}.";
 
 // done/total, rate and ETA, rewritten in place; only when stderr is a terminal.
-class Progress {
- public:
-  Progress(std::size_t total, std::size_t already)
-      : total_(total), done_(already), start_done_(already) {}
-  void step() {
-    ++done_;
-    if (!enabled_) return;
-    const double secs =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double rate = secs > 0 ? static_cast<double>(done_ - start_done_) / secs : 0;
-    const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : 0;
-    std::fprintf(stderr, "\rbench: %zu/%zu runs, %.2f runs/s, ETA %.0f s   ", done_, total_, rate,
-                 eta);
-    if (done_ == total_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  bool enabled_ = ::isatty(STDERR_FILENO) != 0;
-  std::size_t total_, done_, start_done_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
-
-bool isFailure(const Json& row) {
-  const std::string status = row.value("status", "");
-  return status == "crashed" || status == "killed" || status == "error" ||
-         (status == "solved" && !(row.contains("valid") && row["valid"] == true));
+void showProgress(const bench::SweepResult& so_far, std::chrono::steady_clock::time_point start) {
+  if (::isatty(STDERR_FILENO) == 0) return;
+  const std::size_t this_call = so_far.ran + so_far.interrupted;
+  const std::size_t done = so_far.resumed + this_call, total = so_far.runs_in_shard;
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double rate = secs > 0 ? static_cast<double>(this_call) / secs : 0;
+  const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0;
+  std::fprintf(stderr, "\rbench: %zu/%zu runs, %.2f runs/s, ETA %.0f s   ", done, total, rate, eta);
+  if (done == total) std::fprintf(stderr, "\n");
 }
 
 int mergeCommand(const ArgList& argv) {
@@ -112,65 +93,23 @@ int benchCommand(const ArgList& argv) {
     return 0;
   }
 
-  // One writer per log: the lock is held from here to the end of the sweep.
-  std::optional<bench::LogFile> log;
-  std::set<std::string> done;
-  bool failed = false;
-  if (!out.empty()) {
-    log.emplace(out);
-    const std::string text = log->readAll();
-    if (text.find('\n') == std::string::npos) {
-      // new, or a sweep killed before its header was whole; anything else is someone's file
-      if (!bench::isTornHeader(text))
-        throw InputError(out + ": is not a bench log (nor empty); remove it or choose another -o");
-      log->reset(header);
-    } else {
-      const bench::Log old = bench::parseLog(text, out);
-      for (const char* field : {"spec", "size", "shard"})
-        if (old.header[field] != header[field])
-          throw InputError(out + ": is a log of another sweep (header." + field +
-                           " differs); remove it or choose another -o");
-      bench::checkRows(old, bench::enumerateRuns(spec), shard, out);
-      for (const Json& row : old.rows) {
-        done.insert(row["key"].get<std::string>());
-        failed = failed || isFailure(row);
-      }
-      if (old.torn_tail) std::cerr << "bench: " << out << ": dropped a torn last line; resuming\n";
-      log->truncate(old.whole_bytes);
-    }
-  } else {
-    std::cout << header.dump() << "\n" << std::flush;
-  }
-
-  const bench::StopOnSignals stop;
-  Progress progress(runs.size(), done.size());
-  std::size_t interrupted = 0;
-  for (const bench::RunDef& r : runs) {
-    if (bench::StopOnSignals::signal() != 0) break;
-    if (done.count(r.key)) continue;
-    const Json row = bench::runIsolated(spec, r, log ? log->fd() : -1);
-    if (bench::isInterrupted(row)) {
-      ++interrupted;
-      std::cerr << "bench: run " << r.key << " interrupted (" << row["message"].get<std::string>()
-                << "); not logged, a resume runs it again\n";
-    } else if (log) {
-      log->append(row);
-    } else {
-      std::cout << row.dump() << "\n" << std::flush;
-    }
-    failed = failed || isFailure(row);
-    progress.step();
-  }
-  if (const int sig = bench::StopOnSignals::signal()) {
-    std::cerr << "bench: stopped by " << strsignal(sig) << "; every finished run is logged"
+  bench::SweepDef def;
+  def.spec_path = spec_path;
+  def.size = size;
+  def.shard = shard;
+  def.log_path = out;
+  const auto start = std::chrono::steady_clock::now();
+  def.on_run = [&](const bench::RunDef&, const Json&, const bench::SweepResult& so_far) {
+    showProgress(so_far, start);
+  };
+  const bench::SweepResult result = bench::runSweep(spec, def);
+  if (result.stop_signal != 0) {
+    std::cerr << "bench: stopped by " << strsignal(result.stop_signal) << "; every finished run is logged"
               << (out.empty() ? std::string() : "; the same command resumes the sweep") << "\n";
-    return 128 + sig;
+  } else if (result.interrupted > 0) {
+    std::cerr << "bench: " << result.interrupted << " runs were interrupted and are not in the log\n";
   }
-  if (interrupted > 0) {
-    std::cerr << "bench: " << interrupted << " runs were interrupted and are not in the log\n";
-    return 1;
-  }
-  return failed ? 1 : 0;
+  return result.exitCode();
 }
 
 }  // namespace rearrange::cli

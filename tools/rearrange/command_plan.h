@@ -9,7 +9,7 @@
 #include <iostream>
 #include <string>
 
-#include "bench_external.h"
+#include "rearrange/bench/external.h"
 #include "commands.h"
 #include "plan_request.h"
 #include "rearrange/common/json_reader.h"

@@ -6,15 +6,10 @@
 #include <string>
 
 #include "commands.h"
+#include "rearrange/common/build_info.h"
 #include "rearrange/common/file_io.h"
 #include "rearrange/common/input_error.h"
 
-#ifndef REARRANGE_GIT_COMMIT
-#define REARRANGE_GIT_COMMIT "unknown"
-#endif
-#ifndef REARRANGE_VERSION
-#define REARRANGE_VERSION "unknown"
-#endif
 
 namespace rearrange::cli {
 
@@ -73,7 +68,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (cmd == "--version") {
-      std::cout << "rearrange " << REARRANGE_VERSION << " (commit " << REARRANGE_GIT_COMMIT << ")\n";
+      std::cout << "rearrange " << rearrange::version() << " (commit " << rearrange::gitCommit() << ")\n";
       return 0;
     }
     if (cmd == "generate") return generateCommand(args);

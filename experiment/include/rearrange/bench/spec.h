@@ -15,7 +15,7 @@
 
 #include "rearrange/common/json_reader.h"
 
-namespace rearrange::cli::bench {
+namespace rearrange::bench {
 
 enum class Family { kTabletop, kLattice };
 
@@ -95,4 +95,4 @@ struct Shard {
 Shard parseShard(const std::string& text);
 bool inShard(const RunDef& run, const Shard& shard);
 
-}  // namespace rearrange::cli::bench
+}  // namespace rearrange::bench

@@ -1,4 +1,4 @@
-#include "bench_spec.h"
+#include "rearrange/bench/spec.h"
 
 #include <cstdint>
 #include <cstdio>
@@ -10,7 +10,7 @@
 #include "rearrange/lattice/planner.h"
 #include "rearrange/tabletop/planner.h"
 
-namespace rearrange::cli::bench {
+namespace rearrange::bench {
 namespace {
 
 // The fields a size may replace (everything but name, family, planners and base_seed, so a
@@ -343,4 +343,4 @@ bool inShard(const RunDef& run, const Shard& shard) {
          static_cast<std::size_t>(shard.index - 1);
 }
 
-}  // namespace rearrange::cli::bench
+}  // namespace rearrange::bench

@@ -1,8 +1,8 @@
-#include "bench_external.h"
+#include "rearrange/bench/external.h"
 
 #include "rearrange/common/external_command.h"
 
-namespace rearrange::cli::bench {
+namespace rearrange::bench {
 namespace {
 
 // The sweep's own deadline for a run of an external command comes after the command's, so the
@@ -70,4 +70,4 @@ ExternalPlan runPlannerCommand(const PlannerCommandDef& p) {
   return result;
 }
 
-}  // namespace rearrange::cli::bench
+}  // namespace rearrange::bench

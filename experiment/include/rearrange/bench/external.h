@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "bench_spec.h"
+#include "rearrange/bench/spec.h"
 
-namespace rearrange::cli::bench {
+namespace rearrange::bench {
 
 struct ExternalPlan {
   std::string failure;  // empty: `plan` holds the parsed output; else "error" or "killed"
@@ -42,4 +42,4 @@ ExternalPlan runExternalPlanner(const Spec& spec, const RunDef& run, const std::
 // How long the sweep waits for a run before it kills the run itself.
 double runDeadlineSeconds(const Spec& spec, const RunDef& run);
 
-}  // namespace rearrange::cli::bench
+}  // namespace rearrange::bench

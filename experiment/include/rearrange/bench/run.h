@@ -6,9 +6,9 @@
 // runIsolated() does this in a forked child, so its peak memory is the child's own (wait4), and
 // a crash or a hang (killed past twice the time limit plus a grace period) becomes a row with
 // status "crashed" or "killed" instead of the end of the sweep.
-#include "bench_spec.h"
+#include "rearrange/bench/spec.h"
 
-namespace rearrange::cli::bench {
+namespace rearrange::bench {
 
 Json runInProcess(const Spec& spec, const RunDef& run);
 // `close_in_child`: a descriptor the child must not keep (the locked log). The child dies with
@@ -34,4 +34,4 @@ class StopOnSignals {
 // The row fields that measure time or memory, so differ between repeats of the same run.
 const std::vector<std::string>& timingFields();
 
-}  // namespace rearrange::cli::bench
+}  // namespace rearrange::bench

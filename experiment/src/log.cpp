@@ -1,4 +1,4 @@
-#include "bench_log.h"
+#include "rearrange/bench/log.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -14,16 +14,11 @@
 #include <map>
 #include <sstream>
 
+#include "rearrange/common/build_info.h"
 #include "rearrange/common/file_io.h"
 
-#ifndef REARRANGE_GIT_COMMIT
-#define REARRANGE_GIT_COMMIT "unknown"
-#endif
-#ifndef REARRANGE_VERSION
-#define REARRANGE_VERSION "unknown"
-#endif
 
-namespace rearrange::cli::bench {
+namespace rearrange::bench {
 namespace {
 
 std::string hostName() {
@@ -62,8 +57,8 @@ Json makeHeader(const Spec& spec, const std::string& spec_path, const std::strin
                 const Shard& shard, std::size_t runs_in_log) {
   return Json{{"type", "header"},
               {"format", kLogFormat},
-              {"version", REARRANGE_VERSION},
-              {"git_commit", REARRANGE_GIT_COMMIT},
+              {"version", version()},
+              {"git_commit", gitCommit()},
               {"host", hostName()},
               {"cpu", cpuModel()},
               {"started", utcNow()},
@@ -298,4 +293,4 @@ std::string logText(const Json& header, const std::vector<Json>& rows) {
   return text;
 }
 
-}  // namespace rearrange::cli::bench
+}  // namespace rearrange::bench

@@ -1,4 +1,4 @@
-#include "bench_run.h"
+#include "rearrange/bench/run.h"
 
 #include <poll.h>
 #include <signal.h>
@@ -18,7 +18,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "bench_external.h"
+#include "rearrange/bench/external.h"
 #include "rearrange/lattice/generator.h"
 #include "rearrange/lattice/io.h"
 #include "rearrange/lattice/planner.h"
@@ -30,7 +30,7 @@
 #include "rearrange/tabletop/trlb_import.h"
 #include "rearrange/tabletop/validator.h"
 
-namespace rearrange::cli::bench {
+namespace rearrange::bench {
 namespace {
 
 namespace tt = rearrange::tabletop;
@@ -369,4 +369,4 @@ Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
   return row;
 }
 
-}  // namespace rearrange::cli::bench
+}  // namespace rearrange::bench

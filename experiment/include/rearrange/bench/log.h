@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "bench_spec.h"
+#include "rearrange/bench/spec.h"
 
-namespace rearrange::cli::bench {
+namespace rearrange::bench {
 
 constexpr const char* kLogFormat = "rearrange-bench/1";
 
@@ -81,4 +81,4 @@ Merged mergeLogs(const std::vector<Log>& logs, const std::vector<std::string>& p
 
 std::string logText(const Json& header, const std::vector<Json>& rows);
 
-}  // namespace rearrange::cli::bench
+}  // namespace rearrange::bench

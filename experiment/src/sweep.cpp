@@ -1,0 +1,90 @@
+#include "rearrange/bench/sweep.h"
+
+#include <iostream>
+#include <optional>
+#include <set>
+
+#include "rearrange/bench/log.h"
+#include "rearrange/bench/run.h"
+#include "rearrange/common/input_error.h"
+
+namespace rearrange::bench {
+
+int SweepResult::exitCode() const {
+  if (stop_signal != 0) return 128 + stop_signal;
+  return failed > 0 || interrupted > 0 ? 1 : 0;
+}
+
+bool isFailure(const Json& row) {
+  const std::string status = row.value("status", "");
+  return status == "crashed" || status == "killed" || status == "error" ||
+         (status == "solved" && !(row.contains("valid") && row["valid"] == true));
+}
+
+SweepResult runSweep(const Spec& spec, const SweepDef& def) {
+  std::ostream& stream = def.stream ? *def.stream : std::cout;
+  std::ostream& messages = def.messages ? *def.messages : std::cerr;
+  const std::vector<RunDef> all = enumerateRuns(spec);
+  std::vector<const RunDef*> runs;
+  for (const RunDef& r : all)
+    if (inShard(r, def.shard)) runs.push_back(&r);
+  const Json header = makeHeader(spec, def.spec_path, def.size, def.shard, runs.size());
+  SweepResult result;
+  result.runs_in_shard = runs.size();
+
+  // One writer per log: the lock is held from here to the end of the sweep.
+  std::optional<LogFile> log;
+  std::set<std::string> done;
+  if (!def.log_path.empty()) {
+    const std::string& out = def.log_path;
+    log.emplace(out);
+    const std::string text = log->readAll();
+    if (text.find('\n') == std::string::npos) {
+      // new, or a sweep killed before its header was whole; anything else is someone's file
+      if (!isTornHeader(text))
+        throw InputError(out + ": is not a bench log (nor empty); remove it or choose another -o");
+      log->reset(header);
+    } else {
+      const Log old = parseLog(text, out);
+      for (const char* field : {"spec", "size", "shard"})
+        if (old.header[field] != header[field])
+          throw InputError(out + ": is a log of another sweep (header." + field +
+                           " differs); remove it or choose another -o");
+      checkRows(old, all, def.shard, out);
+      for (const Json& row : old.rows) {
+        done.insert(row["key"].get<std::string>());
+        if (isFailure(row)) ++result.failed;
+      }
+      result.resumed = done.size();
+      if (old.torn_tail) messages << "bench: " << out << ": dropped a torn last line; resuming\n";
+      log->truncate(old.whole_bytes);
+    }
+  } else {
+    stream << header.dump() << "\n" << std::flush;
+  }
+
+  std::optional<StopOnSignals> stop;
+  if (def.stop_on_signals) stop.emplace();
+  for (const RunDef* r : runs) {
+    if (StopOnSignals::signal() != 0) break;
+    if (done.count(r->key)) continue;
+    const Json row = runIsolated(spec, *r, log ? log->fd() : -1);
+    if (isInterrupted(row)) {
+      ++result.interrupted;
+      messages << "bench: run " << r->key << " interrupted (" << row["message"].get<std::string>()
+               << "); not logged, a resume runs it again\n";
+    } else {
+      if (log)
+        log->append(row);
+      else
+        stream << row.dump() << "\n" << std::flush;
+      ++result.ran;
+      if (isFailure(row)) ++result.failed;
+    }
+    if (def.on_run) def.on_run(*r, row, result);
+  }
+  result.stop_signal = StopOnSignals::signal();
+  return result;
+}
+
+}  // namespace rearrange::bench
