@@ -42,4 +42,15 @@ if REARRANGE_DATA_DIR="$tmp/nowhere" "$tmp/mine/plan_and_execute" 2>"$tmp/err"; 
   exit 1
 fi
 grep -q "REARRANGE_DATA_DIR=$tmp/nowhere holds no robots/ folder" "$tmp/err"
+
+# a planner of one's own: registered, benchmarked beside TRLB by the library's runner, simulated
+cmake -S "$src/examples/custom_planner" -B "$tmp/custom" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$tmp/custom" -j2 >/dev/null
+(cd "$tmp" && "$tmp/custom/compare_with_trlb" "$src/examples/custom_planner/sweep.json" greedy.jsonl) | tee "$tmp/custom.out"
+grep -q '"planner_name":"greedy-buffer"' "$tmp/greedy.jsonl"
+grep -q '"planner_name":"trlb"' "$tmp/greedy.jsonl"
+grep -q "executed: success" "$tmp/custom.out"
+# the same command resumes the finished sweep: nothing runs again
+(cd "$tmp" && "$tmp/custom/compare_with_trlb" "$src/examples/custom_planner/sweep.json" greedy.jsonl) | grep -q "12 resumed, 0 run now"
 echo "install_test: passed"
