@@ -1,6 +1,6 @@
 // What every lattice planner promises about time, checked over each registered planner on the
 // largest instances that keep the suite short: 1D lattices of 1000 and 100000 cells and a
-// 300 x 300 lattice, with 1 and 3 buffers. Each run stops within 50 ms of its limit (the
+// 300 x 300 lattice, with 1 and 3 buffers, and a 1000 x 1000 one. Each run stops within 50 ms of its limit (the
 // planner's reported time and the wall time around solve()), ends solved or timed_out, and a
 // plan it returns is valid. The lattice equivalent of the tabletop conformance suite's
 // HonoursTheTimeLimitWithin50ms (issue #19).
@@ -72,6 +72,17 @@ TEST_P(LatticeTimeLimit, StopsWithin50msOfTheLimitOnLargeLattices) {
                    " k=" + std::to_string(buffers));
       expectStopInTime(GetParam(), randomInstance(shape, buffers, 7));
     }
+}
+
+// The largest lattice the format accepts, 10^6 cells: every stage of every planner polls the stop
+// (cycle walk, splicing, emission); only the re-check of an offered plan runs to its end, about
+// 20 ms here. Optimised builds only: under ASan+UBSan that re-check alone takes the slack.
+TEST_P(LatticeTimeLimit, StopsWithin50msOfTheLimitAtTheLargestSize) {
+#ifdef REARRANGE_SANITIZE_BUILD
+  GTEST_SKIP() << "the 50 ms promise is for optimised builds at 10^6 cells";
+#endif
+  static const Instance largest = randomInstance(Shape{1000, 1000}, 2, 9);
+  expectStopInTime(GetParam(), largest);
 }
 
 std::vector<std::string> plannerNames() { return latticePlanners().names(); }

@@ -102,6 +102,33 @@ TEST(SimLattice, PlannerPlansOnSeededInstancesExecuteCorrectly) {
   }
 }
 
+// Runs stop within one physics step of their wall-clock limit, set-up included (issue 19): a
+// 15 x 15 tray mid-plan, and a 100 x 100 one, whose 10^4 objects start asleep so that steps stay
+// cheap until the tool touches one.
+TEST(SimLattice, RunsStopAtTheirTimeLimit) {
+#ifdef REARRANGE_SANITIZE_BUILD
+  const double slack = 1.0;  // one step and the report, instrumented
+#else
+  const double slack = 0.25;  // one step and the report
+#endif
+  for (const int side : {15, 100}) {
+    SCOPED_TRACE(std::to_string(side) + " x " + std::to_string(side));
+    lat::GeneratorDef g;
+    g.rows = g.cols = side;
+    Rng rng(8);
+    const lat::Instance inst = lat::generateInstance(g, rng);
+    const lat::Plan plan = lat::latticePlanners().create("sweep", {})->solve(inst, Termination::timeLimit(10), rng);
+    ASSERT_EQ(plan.status, lat::SolveStatus::kSolved);
+    LatticeSimConfig cfg;
+    cfg.time_limit_s = 1.0;
+    const LatticeSimReport report = simulateLatticePlan(inst, plan, cfg);
+    EXPECT_FALSE(report.success);
+    EXPECT_LT(report.operations.size(), plan.operations.size());
+    EXPECT_LE(report.wall_time_s, cfg.time_limit_s + slack);
+    if (side == 15) EXPECT_TRUE(report.timed_out);
+  }
+}
+
 TEST(SimLattice, SecondRunGivesAnIdenticalReport) {
   Json a = latticeReportToJson(simulateLatticePlan(threeCycle(), threeCyclePlan()));
   Json b = latticeReportToJson(simulateLatticePlan(threeCycle(), threeCyclePlan()));

@@ -114,6 +114,12 @@ double spliceCost(const Instance& inst, int a, int w, int b) {
 
 std::vector<Operation> emitSpliceTree(const Instance& inst, const std::vector<Cycle>& cycles,
                                       const SpliceTree& tree) {
+  return *emitSpliceTree(inst, cycles, tree, {});
+}
+
+std::optional<std::vector<Operation>> emitSpliceTree(const Instance& inst, const std::vector<Cycle>& cycles,
+                                                     const SpliceTree& tree,
+                                                     const std::function<bool()>& should_stop) {
   const int n = static_cast<int>(cycles.size());
   if (static_cast<int>(tree.nodes.size()) != n)
     throw std::invalid_argument("emitSpliceTree: one node per cycle expected");
@@ -163,6 +169,7 @@ std::vector<Operation> emitSpliceTree(const Instance& inst, const std::vector<Cy
       throw std::invalid_argument("emitSpliceTree: bad root");
     enter(r, kNoObject);
     while (!stack.empty()) {
+      if (should_stop && (ops.size() & 0xFFFF) == 0 && should_stop()) return std::nullopt;
       Frame& f = stack.back();
       const Cycle& cyc = cycles[f.cycle];
       const int L = cyc.size();

@@ -30,8 +30,8 @@ class SinglePlanner final : public Planner {
   SolveStatus doSolve(SolveContext& ctx) override {
     const Instance& inst = ctx.instance();
     const auto stop = [&] { return ctx.shouldStopNow(); };
-    // every stage is linear in the cells or polls the stop inside, and the stop is checked
-    // between stages, so a 1000 x 1000 lattice stops within a few milliseconds of the limit
+    // every stage polls the stop inside (cycles, splicing, emission); only the re-check of an
+    // offered plan runs to its end (about 20 ms for a 1000 x 1000 lattice)
     const auto polled = nonTrivialCycles(inst, stop);
     if (!polled) return SolveStatus::kTimedOut;
     const std::vector<Cycle>& cycles = *polled;
@@ -39,18 +39,23 @@ class SinglePlanner final : public Planner {
     // a plan in hand before the slower splicing, so an early stop still returns one
     ctx.countIteration();
     if (ctx.shouldStopNow()) return SolveStatus::kTimedOut;
-    ctx.offer(emitSpliceTree(inst, cycles, sweepTree(cycles)));
+    const auto sweep = emitSpliceTree(inst, cycles, sweepTree(cycles), stop);
+    if (!sweep) return SolveStatus::kTimedOut;
+    ctx.offer(*sweep);
     if (ctx.shouldStop()) return SolveStatus::kTimedOut;
     ctx.countIteration();
     if (inst.isOneDimensional()) {
       const SpliceTree tree = optimalTree1D(inst, cycles);
-      if (ctx.shouldStopNow()) return SolveStatus::kTimedOut;
-      ctx.offer(emitSpliceTree(inst, cycles, tree));
+      const auto ops = emitSpliceTree(inst, cycles, tree, stop);
+      if (!ops) return SolveStatus::kTimedOut;
+      ctx.offer(*ops);
       return SolveStatus::kSolved;
     }
     const auto tree = arborescenceTree(inst, cycles, stop);
-    if (!tree || ctx.shouldStopNow()) return SolveStatus::kTimedOut;
-    ctx.offer(emitSpliceTree(inst, cycles, *tree));
+    if (!tree) return SolveStatus::kTimedOut;
+    const auto ops = emitSpliceTree(inst, cycles, *tree, stop);
+    if (!ops) return SolveStatus::kTimedOut;
+    ctx.offer(*ops);
     return SolveStatus::kSolved;
   }
 };

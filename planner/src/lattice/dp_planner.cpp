@@ -40,8 +40,9 @@ std::vector<Operation> emit(const Instance& inst, const BufferCycles& b) {
 std::vector<Operation> followCycles(const Instance& inst, const std::vector<Cycle>& subset,
                                     const std::function<bool()>& should_stop) {
   BufferCycles b{subset, {}};
-  if (!chain(inst, b, should_stop)) return {};
-  return emit(inst, b);
+  if (!chain(inst, b, should_stop) || b.cycles.empty()) return {};
+  auto ops = emitSpliceTree(inst, b.cycles, b.tree, should_stop);
+  return ops ? std::move(*ops) : std::vector<Operation>{};
 }
 
 // Cycle groups as lists of cycle indices: 1D by overlapping ranges, otherwise one group.
@@ -70,7 +71,7 @@ std::optional<std::vector<Operation>> sweepPlan(const Instance& inst,
                                                 const std::function<bool()>& should_stop) {
   const auto cycles = nonTrivialCycles(inst, should_stop);
   if (!cycles || (should_stop && should_stop())) return std::nullopt;
-  return emitSpliceTree(inst, *cycles, sweepTree(*cycles));
+  return emitSpliceTree(inst, *cycles, sweepTree(*cycles), should_stop);
 }
 
 namespace {

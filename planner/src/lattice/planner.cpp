@@ -10,8 +10,11 @@ PlanCost LatticeFamily::cost(const Instance& instance, const std::vector<Operati
   return planCost(instance, ops);
 }
 
-bool LatticeFamily::isValid(const Instance& instance, const std::vector<Operation>& ops) {
-  return validatePlan(instance, ops).valid;
+std::optional<bool> LatticeFamily::isValid(const Instance& instance, const std::vector<Operation>& ops,
+                                           const std::function<bool()>& abandon) {
+  const std::optional<ValidationResult> r = validatePlan(instance, ops, abandon);
+  if (!r) return std::nullopt;
+  return r->valid;
 }
 
 double LatticeFamily::lowerBound(const Instance& instance) { return instance.lowerBoundCost(); }

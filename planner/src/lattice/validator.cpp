@@ -17,7 +17,10 @@ ValidationResult fail(Violation v, int op, int cell, int object, std::string rea
 
 std::string str(int x) { return std::to_string(x); }
 
-ValidationResult replay(const Instance& inst, const std::vector<Operation>& ops) {
+// Thrown out of replay() when abandon() turns true.
+struct Abandoned {};
+
+ValidationResult replay(const Instance& inst, const std::vector<Operation>& ops, const std::function<bool()>& abandon) {
   const int m = inst.cells();
   const int k = inst.buffers();
   // content[c]: object in cell c (kNoObject: empty); held[o]: object o is on the arm
@@ -28,6 +31,7 @@ ValidationResult replay(const Instance& inst, const std::vector<Operation>& ops)
   const auto isHeld = [&](int o) { return o >= 1 && o <= m && held[o]; };
 
   for (std::size_t i = 0; i < ops.size(); ++i) {
+    if (abandon && (i & 0xFFFF) == 0xFFFF && abandon()) throw Abandoned{};
     const Operation& op = ops[i];
     const int oi = static_cast<int>(i);
     // built only for a message: a string per operation was most of the replay's time
@@ -102,9 +106,18 @@ const char* violationName(Violation v) {
 }
 
 ValidationResult validatePlan(const Instance& instance, const std::vector<Operation>& ops) {
-  ValidationResult r = replay(instance, ops);
-  r.operations = ops.size();
-  return r;
+  return *validatePlan(instance, ops, {});
+}
+
+std::optional<ValidationResult> validatePlan(const Instance& instance, const std::vector<Operation>& ops,
+                                             const std::function<bool()>& abandon) {
+  try {
+    ValidationResult r = replay(instance, ops, abandon);
+    r.operations = ops.size();
+    return r;
+  } catch (const Abandoned&) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace rearrange::lattice

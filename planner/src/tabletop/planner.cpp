@@ -9,7 +9,9 @@ PlanCost TabletopFamily::cost(const Instance& instance, const std::vector<Action
   return planCost(instance, actions);
 }
 
-bool TabletopFamily::isValid(const Instance& instance, const std::vector<Action>& actions) {
+// tabletop plans are short (a few actions per object): the re-check always runs to its end
+std::optional<bool> TabletopFamily::isValid(const Instance& instance, const std::vector<Action>& actions,
+                                            const std::function<bool()>&) {
   return validatePlan(instance, actions).valid;
 }
 

@@ -12,12 +12,15 @@
 //   Instance, Plan, Step (one action of a plan), Cost;
 //   static std::vector<Step>& steps(Plan&);
 //   static Cost cost(const Instance&, const std::vector<Step>&);
-//   static bool isValid(const Instance&, const std::vector<Step>&);
+//   static std::optional<bool> isValid(const Instance&, const std::vector<Step>&,
+//                                      const std::function<bool()>& abandon);
+//     (std::nullopt: abandon() turned true before the re-check was done)
 //   static double lowerBound(const Instance&);
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -58,7 +61,10 @@ class SolveContext {
 
   // Offers a complete plan from the start arrangement. It becomes the best when it is valid
   // and strictly cheaper; returns true then. Invalid offers are counted in the stats
-  // ("rejected_invalid_plans") and dropped: they are planner bugs the tests look for.
+  // ("rejected_invalid_plans") and dropped: they are planner bugs the tests look for. An offer
+  // whose re-check would end more than kOfferSlackS past the time limit (or after a stop) is
+  // dropped as well ("abandoned_offers").
+  static constexpr double kOfferSlackS = 0.020;
   bool offer(const std::vector<Step>& steps);
   bool hasSolution() const { return has_solution_; }
   double bestCost() const { return has_solution_ ? best_.cost.total : std::numeric_limits<double>::infinity(); }
@@ -111,8 +117,19 @@ template <class Family>
 bool SolveContext<Family>::offer(const std::vector<Step>& steps) {
   const auto cost = Family::cost(instance_, steps);
   if (has_solution_ && !(cost.total < best_.cost.total)) return false;
-  // only improvements are re-checked, so offering costs little in the common case
-  if (!Family::isValid(instance_, steps)) {
+  // only improvements are re-checked, so offering costs little in the common case; the re-check
+  // of a huge plan (10^6 lattice operations: tens of milliseconds) gives up past the limit's
+  // slack, so that a plan finished just before the limit cannot carry the run beyond it
+  const auto late = [this] {
+    return termination_.stopRequested() ||
+           (termination_.hasTimeLimit() && elapsedSeconds() > termination_.timeLimitSeconds() + kOfferSlackS);
+  };
+  const std::optional<bool> valid = Family::isValid(instance_, steps, late);
+  if (!valid) {
+    addCounter("abandoned_offers");
+    return false;
+  }
+  if (!*valid) {
     addCounter("rejected_invalid_plans");
     return false;
   }

@@ -39,6 +39,11 @@ double spliceCost(const Instance& inst, int a, int w, int b);
 // nested cycles cannot overflow the stack. Throws std::invalid_argument for malformed trees.
 std::vector<Operation> emitSpliceTree(const Instance& inst, const std::vector<Cycle>& cycles,
                                       const SpliceTree& tree);
+// The same, polling should_stop() about once per 2^16 operations: std::nullopt when it turned
+// true (a 10^6-cell plan takes tens of milliseconds to emit, longer than a limit's slack).
+std::optional<std::vector<Operation>> emitSpliceTree(const Instance& inst, const std::vector<Cycle>& cycles,
+                                                     const SpliceTree& tree,
+                                                     const std::function<bool()>& should_stop);
 
 // Every cycle a root, entered at its smallest cell, run in order of that cell: the baseline
 // cycle sweep (no switching).

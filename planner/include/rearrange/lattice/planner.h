@@ -20,7 +20,8 @@ struct LatticeFamily {
   static std::vector<Operation>& steps(Plan& plan) { return plan.operations; }
   static const std::vector<Operation>& steps(const Plan& plan) { return plan.operations; }
   static PlanCost cost(const Instance& instance, const std::vector<Operation>& ops);
-  static bool isValid(const Instance& instance, const std::vector<Operation>& ops);
+  static std::optional<bool> isValid(const Instance& instance, const std::vector<Operation>& ops,
+                                     const std::function<bool()>& abandon);
   static double lowerBound(const Instance& instance);
 };
 

@@ -2,6 +2,8 @@
 // The independent lattice plan validator. It shares nothing with the planners but the cell
 // geometry: it replays the operations on the start arrangement with a k-buffer arm and reports
 // the first violation with the index of the operation that caused it, or the plan's cost.
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,5 +37,9 @@ struct ValidationResult {
 };
 
 ValidationResult validatePlan(const Instance& instance, const std::vector<Operation>& ops);
+// The same, polling abandon() about once per 2^16 operations: std::nullopt when it turned true
+// (the planners' re-check of a huge plan under a time limit).
+std::optional<ValidationResult> validatePlan(const Instance& instance, const std::vector<Operation>& ops,
+                                             const std::function<bool()>& abandon);
 
 }  // namespace rearrange::lattice

@@ -20,7 +20,8 @@ struct TabletopFamily {
   static std::vector<Action>& steps(Plan& plan) { return plan.actions; }
   static const std::vector<Action>& steps(const Plan& plan) { return plan.actions; }
   static PlanCost cost(const Instance& instance, const std::vector<Action>& actions);
-  static bool isValid(const Instance& instance, const std::vector<Action>& actions);
+  static std::optional<bool> isValid(const Instance& instance, const std::vector<Action>& actions,
+                                     const std::function<bool()>& abandon);
   static double lowerBound(const Instance& instance);
 };
 
