@@ -387,7 +387,7 @@ TEST(BadInputCatalogue, SimulateFlags) {
       {sim + " -o {d}/report.json --disk-height -0.04", "--disk-height: must be in (0, 10]"},
       {sim + " -o {d}/report.json --render {d}/ev --fps 0", "--fps: must be in (0, 60]"},
       {sim + " -o {d}/report.json --render {d}/ev --id-resolution 100", "--id-resolution: must be in [1, 8]"},
-      {sim + " -o {d}/report.json --render {d}/ev --width 4", "--width/--height: must be between 16 and 8192"},
+      {sim + " -o {d}/report.json --render {d}/ev --width 4", "--width: must be between 16 and 8192"},
       {sim + " -o {d}/report.json --render {d}/inst.json/ev", "--render: cannot create directory"},
       {sim + " -o {d}/inst.json/report.json", "cannot write"},
   });

@@ -1,6 +1,9 @@
-add_executable(rearrange
-  main.cpp
-  args.cpp
+# The subcommands and their declarations, in a library so that the tests can walk the command
+# tree (tests/cli_help_test.cpp); the program is main.cpp over it.
+find_package(CLI11 CONFIG REQUIRED)
+add_library(rearrange_cli STATIC
+  cli.cpp
+  commands.cpp
   evidence_options.cpp
   plan_request.cpp
   tabletop_commands.cpp
@@ -10,5 +13,8 @@ add_executable(rearrange
   render_commands.cpp
   bench_commands.cpp
 )
-target_link_libraries(rearrange PRIVATE rearrange::planner rearrange::bench rearrange::render rearrange::sim)
-
+target_include_directories(rearrange_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rearrange_cli PUBLIC CLI11::CLI11 rearrange::planner rearrange::bench rearrange::render
+                                           rearrange::sim)
+add_executable(rearrange main.cpp)
+target_link_libraries(rearrange PRIVATE rearrange_cli)

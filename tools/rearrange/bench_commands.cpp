@@ -6,30 +6,20 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
-#include "args.h"
 #include "rearrange/bench/log.h"
 #include "rearrange/bench/sweep.h"
 #include "rearrange/bench/spec.h"
 #include "commands.h"
 #include "rearrange/common/file_io.h"
+#include "rearrange/common/json_reader.h"
 
 namespace rearrange::cli {
 namespace {
-
-constexpr const char* kUsage =
-    "rearrange bench SPEC [--size NAME] [-o LOG] [--shard I/N] [--check]\n"
-    "rearrange bench merge LOG... -o OUT\n"
-    "  Runs every run of the experiment SPEC (scenes/experiments/*.json) at size NAME (default:\n"
-    "  the spec's top level, the paper's size), each in a forked child with a fresh planner and\n"
-    "  its own seed, re-checking every plan with the validator; writes a JSON Lines log (header,\n"
-    "  then one row per run; to stdout without -o). When LOG exists the sweep resumes: finished\n"
-    "  runs are kept and skipped. --shard I/N runs the deterministic slice I of N; merge combines\n"
-    "  the shards' logs into the log the whole sweep would have written. Progress goes to stderr\n"
-    "  when it is a terminal. Exit 0 when every run finished, 1 when a run crashed, was killed or\n"
-    "  its plan failed the validator (the rows say which), or when merged logs miss runs.\n"
-    "  --check: only check the spec and print {runs_total, runs_in_shard}.";
 
 // done/total, rate and ETA, rewritten in place; only when stderr is a terminal.
 void showProgress(const bench::SweepResult& so_far, std::chrono::steady_clock::time_point start) {
@@ -43,22 +33,20 @@ void showProgress(const bench::SweepResult& so_far, std::chrono::steady_clock::t
   if (done == total) std::fprintf(stderr, "\n");
 }
 
-int mergeCommand(const ArgList& argv) {
-  Args a(argv, {"-o"});
-  if (a.help()) {
-    std::cout << kUsage << "\n";
-    return 0;
-  }
-  a.requirePositional(1, 100000, kUsage);
-  if (!a.has("-o")) throw InputError("-o: is required for merge");
+struct MergeArgs {
+  std::vector<std::string> logs;
+  std::string out;
+};
+
+int merge(const MergeArgs& a) {
   std::vector<bench::Log> logs;
-  for (const std::string& path : a.positional()) {
+  for (const std::string& path : a.logs) {
     logs.push_back(bench::readLog(path));
     if (logs.back().torn_tail)
       std::cerr << "bench merge: " << path << ": dropped a torn last line\n";
   }
-  const bench::Merged m = bench::mergeLogs(logs, a.positional());
-  emit(bench::logText(m.header, m.rows), a.text("-o", ""));
+  const bench::Merged m = bench::mergeLogs(logs, a.logs);
+  emit(bench::logText(m.header, m.rows), a.out);
   if (m.missing > 0) {
     std::cerr << "bench merge: " << m.missing << " of " << m.header["runs_total"]
               << " runs are in no log\n";
@@ -67,27 +55,24 @@ int mergeCommand(const ArgList& argv) {
   return 0;
 }
 
-}  // namespace
+struct BenchArgs {
+  std::string spec;
+  std::string size;
+  std::string out;
+  std::optional<std::string> shard;
+  bool check = false;
+};
 
-int benchCommand(const ArgList& argv) {
-  if (!argv.empty() && argv[0] == "merge")
-    return mergeCommand(ArgList(argv.begin() + 1, argv.end()));
-  Args a(argv, {"--size", "-o", "--shard"}, {"--check"});
-  if (a.help()) {
-    std::cout << kUsage << "\n";
-    return 0;
-  }
-  a.requirePositional(1, 1, kUsage);
-  const std::string spec_path = a.positional()[0], size = a.text("--size", ""),
-                    out = a.text("-o", "");
+int bench(const BenchArgs& a) {
+  if (a.spec.empty()) throw UsageError("SPEC is missing");
+  const std::string spec_path = a.spec, size = a.size, out = a.out;
   const bench::Spec spec = bench::readSpec(spec_path, size);
-  const bench::Shard shard =
-      a.has("--shard") ? bench::parseShard(a.text("--shard", "")) : bench::Shard{};
+  const bench::Shard shard = a.shard ? bench::parseShard(*a.shard) : bench::Shard{};
   std::vector<bench::RunDef> runs;
   for (const bench::RunDef& r : bench::enumerateRuns(spec))
     if (bench::inShard(r, shard)) runs.push_back(r);
   const Json header = bench::makeHeader(spec, spec_path, size, shard, runs.size());
-  if (a.flag("--check")) {
+  if (a.check) {
     std::cout << Json{{"runs_total", header["runs_total"]}, {"runs_in_shard", runs.size()}}.dump()
               << "\n";
     return 0;
@@ -110,6 +95,56 @@ int benchCommand(const ArgList& argv) {
     std::cerr << "bench: " << result.interrupted << " runs were interrupted and are not in the log\n";
   }
   return result.exitCode();
+}
+
+// The sizes a spec file names, for --size's help ("" when it names none or cannot be read: the
+// sweep itself says what is wrong with it).
+std::string specSizes(const std::string& path) {
+  try {
+    const Json spec = parseJson(readFile(path), path);
+    std::vector<std::string> sizes;
+    if (spec.contains("sizes") && spec["sizes"].is_object())
+      for (auto it = spec["sizes"].begin(); it != spec["sizes"].end(); ++it) sizes.push_back(it.key());
+    return CLI::detail::join(sizes, ", ");
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+}  // namespace
+
+void declareBenchCommands(Commands& cli) {
+  auto a = std::make_shared<BenchArgs>();
+  CLI::App& c = cli.add(
+      cli.root(), "bench", "run an experiment spec into a resumable JSON Lines log",
+      "  Runs every run of the experiment SPEC (scenes/experiments/*.json) at size NAME, each in a\n"
+      "  forked child with a fresh planner and its own seed, re-checking every plan with the\n"
+      "  validator; writes a JSON Lines log (header, then one row per run; to stdout without -o).\n"
+      "  When LOG exists the sweep resumes: finished runs are kept and skipped. --shard I/N runs\n"
+      "  the deterministic slice I of N; bench merge combines the shards' logs into the log the\n"
+      "  whole sweep would have written. Progress goes to stderr when it is a terminal. Exit 0\n"
+      "  when every run finished, 1 when a run crashed, was killed or its plan failed the\n"
+      "  validator (the rows say which). rearrange bench SPEC --help lists the spec's sizes.",
+      [a] { return bench(*a); });
+  CLI::Option* size = option(c, "--size", a->size, "NAME",
+                             "a size the spec names (default: its top level, the paper's size)");
+  positional(c, "SPEC", a->spec, "the experiment spec", true)->each([size](const std::string& path) {
+    const std::string sizes = specSizes(path);
+    if (!sizes.empty())
+      size->description("a size of this spec: " + sizes + " (default: its top level, the paper's size)");
+  });
+  option(c, "-o", a->out, "LOG", "the log: written, or resumed when it exists (default: stdout)");
+  option(c, "--shard", a->shard, "I/N", "run only the deterministic slice I of N");
+  flag(c, "--check", a->check, "only check the spec and print {runs_total, runs_in_shard}");
+  c.require_subcommand(0, 1);
+  c.group(kExperimentsGroup);
+
+  auto m = std::make_shared<MergeArgs>();
+  CLI::App& merge_cmd = cli.add(
+      c, "merge", "combine the logs of a sweep's shards into one",
+      "  Exit 0, or 1 when the merged logs miss runs.", [m] { return merge(*m); });
+  positional(merge_cmd, "LOG", m->logs, "the shards' logs");
+  option(merge_cmd, "-o", m->out, "OUT", "write the merged log here")->required();
 }
 
 }  // namespace rearrange::cli

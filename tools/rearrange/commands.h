@@ -1,24 +1,27 @@
 #pragma once
-// The rearrange subcommands. Each takes the arguments after its name and returns the exit
-// code: 0 success, 1 a negative outcome (invalid plan, no plan within the limit), 2 bad input
-// or usage (InputError, reported by main()).
+// The rearrange subcommands, each declared into the command tree (cli.h) with its options and
+// the action that runs it. Exit codes: 0 success, 1 a negative outcome (invalid plan, no plan
+// within the limit), 2 bad input or usage (InputError, reported by Commands::run).
 #include <string>
-#include <vector>
+
+#include "cli.h"
 
 namespace rearrange::cli {
 
-using ArgList = std::vector<std::string>;
+// Every subcommand, in the order `rearrange --help` lists them, and the root's help.
+void declareCommands(Commands& cli);
 
-int generateCommand(const ArgList& args);
-int importTrlbCommand(const ArgList& args);
-int validateCommand(const ArgList& args);
-int planCommand(const ArgList& args);
-int infoCommand(const ArgList& args);
-int renderCommand(const ArgList& args);  // pictures (sim/render)
-int simulateCommand(const ArgList& args);  // physics execution (sim/)
-int latticeCommand(const ArgList& args);  // lattice generate | validate | plan | analyze
-int latticeSimulateCommand(const ArgList& args);  // lattice simulate (sim/)
-int benchCommand(const ArgList& args);    // experiment specs -> JSON Lines logs; bench merge
+void declareTabletopCommands(Commands& cli);  // generate, import-trlb, validate, info, plan
+void declareRenderCommand(Commands& cli);     // pictures (sim/render)
+void declareSimulateCommand(Commands& cli);   // physics execution (sim/)
+void declareLatticeCommands(Commands& cli);   // lattice generate | validate | plan | analyze | simulate
+void declareLatticeSimulateCommand(Commands& cli, CLI::App& lattice);  // lattice simulate (sim/)
+void declareBenchCommands(Commands& cli);     // experiment specs -> JSON Lines logs; bench merge
+
+// The groups of subcommands in `rearrange --help`.
+extern const char* const kTabletopGroup;
+extern const char* const kLatticeGroup;
+extern const char* const kExperimentsGroup;
 
 // Writes text to `path` (as rearrange::OutputFile: never destroying what is there), or to
 // stdout when path is empty or "-".

@@ -1,66 +1,51 @@
 #include "evidence_options.h"
 
-#include <cmath>
-
-#include "rearrange/common/input_error.h"
 #include "rearrange/render/image_limits.h"
 
 namespace rearrange::cli {
 
-const std::vector<std::string> kCameraFlags = {"--azimuth", "--elevation", "--distance", "--fov"};
-const std::vector<std::string> kEvidenceFlags = {"--render", "--width",   "--height",    "--fps",      "--id-resolution",
-                                                 "--view",   "--azimuth", "--elevation", "--distance", "--fov"};
-const char* const kCameraUsage =
-    "  Three-quarter camera: --azimuth DEG (about z from +x) --elevation DEG (above the table)\n"
-    "  --distance D (table sizes from the target) --fov DEG (vertical); the defaults look from\n"
-    "  above the far side at the robot.\n";
-const char* const kEvidenceUsage =
-    "  Evidence: --width PX --height PX (default 640 x 480; at most 8192 per side and 4096 x 4096\n"
-    "  pixels in all, image_limits.h) --fps F (animation frames per simulated\n"
-    "  second, default 10) --id-resolution PX_PER_MM (ID render, 1-8) --view perspective|top (the\n"
-    "  start, per-step and animation frames; top: from above, --width wide).\n";
-
-namespace {
-
-double inRange(const Args& a, const std::string& flag, double fallback, double lo, double hi) {
-  const double v = a.number(flag, fallback);
-  if (!(v >= lo && v <= hi))
-    throw InputError(flag + ": must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                     a.text(flag, ""));
-  return v;
+CLI::Validator imageSide() {
+  const std::string most = std::to_string(render::kMaxImageSide);
+  return numberCheck("16.." + most, "between 16 and " + most + " pixels (the limit per side)",
+                     [](double v) { return v >= 16 && v <= render::kMaxImageSide; });
 }
 
-}  // namespace
-
-render::OrbitView orbitView(const Args& a, const render::OrbitView& defaults) {
-  render::OrbitView v = defaults;
-  v.azimuth_deg = inRange(a, "--azimuth", v.azimuth_deg, -360, 360);
-  v.elevation_deg = inRange(a, "--elevation", v.elevation_deg, 1, 89);
-  v.distance = inRange(a, "--distance", v.distance, 0.5, 100);
-  v.fov_y_deg = inRange(a, "--fov", v.fov_y_deg, 5, 150);
-  return v;
+void addCameraOptions(CLI::App& app, render::OrbitView& view) {
+  const char* group = "Three-quarter camera (the defaults look from above the far side at the robot)";
+  option(app, "--azimuth", view.azimuth_deg, "DEG", "about z from +x")->check(closedRange(-360, 360))->group(group);
+  option(app, "--elevation", view.elevation_deg, "DEG", "above the table")->check(closedRange(1, 89))->group(group);
+  option(app, "--distance", view.distance, "D", "table sizes from the target")
+      ->check(closedRange(0.5, 100))
+      ->group(group);
+  option(app, "--fov", view.fov_y_deg, "DEG", "vertical field of view")->check(closedRange(5, 150))->group(group);
 }
 
-std::optional<render::EvidenceDef> evidenceDef(const Args& a, const render::EvidenceDef& defaults) {
-  if (!a.has("--render")) return std::nullopt;
-  render::EvidenceDef def = defaults;
-  def.directory = a.text("--render", "");
-  const std::string view = a.text("--view", "perspective");
-  if (view != "top" && view != "perspective") throw InputError("--view: must be perspective or top, got '" + view + "'");
-  def.top_frames = view == "top";
-  const std::int64_t width = a.integer("--width", def.width), height = a.integer("--height", def.height);
-  if (width < 16 || width > render::kMaxImageSide || height < 16 || height > render::kMaxImageSide)
-    throw InputError("--width/--height: must be between 16 and " + std::to_string(render::kMaxImageSide) + " pixels (the limit per side)");
+void addEvidenceOptions(CLI::App& app, EvidenceArgs& a) {
+  const char* group = "Evidence";
+  option(app, "--render", a.directory, "DIR", "write images and an animation here, and check them")->group(group);
+  option(app, "--width", a.def.width, "PX", "frame width (at most 4096 x 4096 pixels in all)")
+      ->check(imageSide())
+      ->group(group);
+  option(app, "--height", a.def.height, "PX", "frame height")->check(imageSide())->group(group);
+  option(app, "--fps", a.def.fps, "F", "animation frames per simulated second")
+      ->check(halfOpenRange(0, 60))
+      ->group(group);
+  option(app, "--id-resolution", a.def.id_px_per_mm, "PX_PER_MM", "the ID render's resolution")
+      ->check(closedRange(1, 8, "pixels per mm"))
+      ->group(group);
+  option(app, "--view", a.view, "VIEW", "the start, per-step and animation frames; top: from above, --width wide")
+      ->check(oneOf({"perspective", "top"}))
+      ->group(group);
+  addCameraOptions(app, a.def.camera);
+}
+
+std::optional<render::EvidenceDef> evidenceDef(const EvidenceArgs& a) {
+  if (!a.directory) return std::nullopt;
+  render::EvidenceDef def = a.def;
+  def.directory = *a.directory;
+  def.top_frames = a.view == "top";
   // top frames take their height from the table: EvidenceFiles checks them once it is known
-  if (!def.top_frames) render::requireImageSize(width, height, "--width/--height");
-  def.width = static_cast<int>(width);
-  def.height = static_cast<int>(height);
-  def.fps = a.number("--fps", def.fps);
-  if (!(def.fps > 0 && def.fps <= 60)) throw InputError("--fps: must be in (0, 60], got " + a.text("--fps", ""));
-  def.id_px_per_mm = a.number("--id-resolution", def.id_px_per_mm);
-  if (!(def.id_px_per_mm >= 1 && def.id_px_per_mm <= 8))
-    throw InputError("--id-resolution: must be in [1, 8] pixels per mm, got " + a.text("--id-resolution", ""));
-  def.camera = orbitView(a, def.camera);
+  if (!def.top_frames) render::requireImageSize(def.width, def.height, "--width/--height");
   return def;
 }
 

@@ -1,27 +1,33 @@
 #pragma once
-// The evidence flags shared by `simulate` and `lattice simulate`:
+// The evidence options shared by `simulate` and `lattice simulate`:
 //   --render DIR [--width PX] [--height PX] [--fps F] [--id-resolution PX_PER_MM]
 //   [--view perspective|top] [--azimuth DEG] [--elevation DEG] [--distance D] [--fov DEG]
-// and the three-quarter camera's flags alone, which `render` takes too.
+// and the three-quarter camera's options alone, which `render` takes too.
 #include <optional>
 #include <string>
-#include <vector>
 
-#include "args.h"
+#include "cli.h"
 #include "rearrange/render/evidence.h"
 #include "rearrange/render/tabletop_view.h"
 
 namespace rearrange::cli {
 
-extern const std::vector<std::string> kCameraFlags;
-extern const std::vector<std::string> kEvidenceFlags;  // the camera flags included
-extern const char* const kCameraUsage;
-extern const char* const kEvidenceUsage;
+// What --render and its companions were given; def's values before parsing are the defaults.
+struct EvidenceArgs {
+  std::optional<std::string> directory;  // --render
+  std::string view = "perspective";
+  render::EvidenceDef def;
+};
 
-// The flags' view over `defaults`; InputError names the flag that is out of range.
-render::OrbitView orbitView(const Args& args, const render::OrbitView& defaults = {});
+// Image sides: 16 to render::kMaxImageSide pixels.
+CLI::Validator imageSide();
 
-// Empty without --render. Every value is checked before anything is simulated or written.
-std::optional<render::EvidenceDef> evidenceDef(const Args& args, const render::EvidenceDef& defaults = {});
+// The camera's options, into `view` (whose values are the defaults help shows).
+void addCameraOptions(CLI::App& app, render::OrbitView& view);
+// --render and the options of its evidence, the camera's included.
+void addEvidenceOptions(CLI::App& app, EvidenceArgs& args);
+
+// Empty without --render. Checks what the options cannot check alone (the image's area).
+std::optional<render::EvidenceDef> evidenceDef(const EvidenceArgs& args);
 
 }  // namespace rearrange::cli

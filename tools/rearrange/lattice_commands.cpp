@@ -1,8 +1,9 @@
 // Lattice subcommands: generate, validate, plan, analyze.
 #include <cmath>
 #include <iostream>
+#include <memory>
 
-#include "args.h"
+#include "cli.h"
 #include "commands.h"
 #include "command_plan.h"
 #include "plan_request.h"
@@ -20,69 +21,41 @@ namespace lat = rearrange::lattice;
 
 namespace {
 
-constexpr const char* kLatticeUsage = R"(usage: rearrange lattice SUBCOMMAND [ARGS] [--help]
+struct GenerateArgs {
+  std::pair<double, double> shape{0, 0};
+  lat::GeneratorDef def;  // buffers and costs
+  std::uint64_t seed = 1;
+  std::string out;
+};
 
-  generate  --shape RxC [--buffers K] [--pick-swap-cost X] [--travel-cost Y] [--seed S] [-o FILE]
-  validate  INSTANCE PLAN
-  plan      INSTANCE --planner NAME|list [--time-limit SEC] [--iterations N] [--seed S] [-o PLAN]
-  analyze   INSTANCE
-  simulate  INSTANCE PLAN [-o REPORT] [--tolerance MM] [--render DIR ...]
-
-Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input or usage.
-)";
-
-
-int positiveInt(double x, const std::string& flag, const std::string& text) {
-  if (!(x >= 1) || x != std::floor(x) || x > 2147483647.0)
-    throw InputError(flag + ": must be positive integers, got '" + text + "'");
-  return static_cast<int>(x);
+// --shape: R and C whole and positive.
+CLI::Validator positiveIntegers() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto x = text.find('x');
+        for (const std::string& side : {text.substr(0, x), text.substr(x + 1)}) {
+          const double v = std::strtod(side.c_str(), nullptr);
+          if (!(v >= 1) || v != std::floor(v) || v > 2147483647.0)
+            return "must be positive integers, got '" + text + "'";
+        }
+        return "";
+      },
+      "");
 }
 
-int generate(const ArgList& argv) {
-  const char* usage =
-      "rearrange lattice generate --shape RxC [--buffers K] [--pick-swap-cost X] [--travel-cost Y]\n"
-      "                           [--seed S] [-o FILE]\n"
-      "  A random start permutation of the R x C lattice, goal ordered (object o in cell o).\n"
-      "  Defaults: --buffers 1 --pick-swap-cost 1 --travel-cost 1 --seed 1.";
-  Args a(argv, {"--shape", "--buffers", "--pick-swap-cost", "--travel-cost", "--seed", "-o"});
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
-  a.requirePositional(0, 0, usage);
-  if (!a.has("--shape")) throw InputError("--shape: is required (RxC, e.g. 1x8 or 4x4)");
-  const auto [r, c] = a.pair("--shape", {0, 0}, 'x');
-  lat::GeneratorDef def;
-  def.rows = positiveInt(r, "--shape", a.text("--shape", ""));
-  def.cols = positiveInt(c, "--shape", a.text("--shape", ""));
-  const std::int64_t k = a.integer("--buffers", 1);
-  if (k < 1 || k > lat::kMaxBuffers)
-    throw InputError("--buffers: must be in 1.." + std::to_string(lat::kMaxBuffers) + ", got " +
-                     a.text("--buffers", ""));
-  def.buffers = static_cast<int>(k);
-  def.pick_swap_cost = a.number("--pick-swap-cost", 1.0);
-  def.travel_cost = a.number("--travel-cost", 1.0);
-  if (def.pick_swap_cost < 0) throw InputError("--pick-swap-cost: must be non-negative");
-  if (def.travel_cost < 0) throw InputError("--travel-cost: must be non-negative");
-  Rng rng(a.seed("--seed", 1));
+int generate(const GenerateArgs& a) {
+  lat::GeneratorDef def = a.def;
+  def.rows = static_cast<int>(a.shape.first);
+  def.cols = static_cast<int>(a.shape.second);
+  Rng rng(a.seed);
   const lat::Instance inst = lat::generateInstance(def, rng);
-  emit(lat::toText(lat::instanceToJson(inst)), a.text("-o", ""));
+  emit(lat::toText(lat::instanceToJson(inst)), a.out);
   return 0;
 }
 
-int validate(const ArgList& argv) {
-  const char* usage =
-      "rearrange lattice validate INSTANCE PLAN\n"
-      "  Replays PLAN on INSTANCE; prints {valid, reason, operations, cost}.\n"
-      "  Exit 0 valid, 1 invalid plan, 2 bad input.";
-  Args a(argv, {});
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
-  a.requirePositional(2, 2, usage);
-  const lat::Instance inst = lat::readInstanceFile(a.positional()[0]);
-  const lat::Plan plan = lat::readPlanFile(a.positional()[1]);
+int validate(const std::string& instance, const std::string& plan_path) {
+  const lat::Instance inst = lat::readInstanceFile(instance);
+  const lat::Plan plan = lat::readPlanFile(plan_path);
   const lat::ValidationResult v = lat::validatePlan(inst, plan.operations);
   Json out{{"valid", v.valid}, {"reason", v.reason}, {"operations", v.operations}};
   if (v.valid) {
@@ -96,28 +69,13 @@ int validate(const ArgList& argv) {
   return v.valid ? 0 : 1;
 }
 
-int plan(const ArgList& argv) {
-  const char* usage =
-      "rearrange lattice plan INSTANCE --planner NAME [--time-limit SEC] [--iterations N] [--seed S]\n"
-      "                       [--option NAME=VALUE]... [-o PLAN]\n"
-      "rearrange lattice plan --planner list\n"
-      "rearrange lattice plan INSTANCE --command \"PROGRAM ARGS...\" [--time-limit SEC] [--iterations N] [--seed S] [-o PLAN]\n"
-      "  Exit 0 solved, 1 no plan within the limit, 2 bad input. Ctrl-C stops the planner and\n"
-      "  keeps the best plan so far (exit 0), or exits 130 when it had none. --command runs an\n"
-      "  external planner in any language through /bin/sh: the instance on its stdin,\n"
-      "  REARRANGE_TIME_LIMIT, REARRANGE_SEED, REARRANGE_FAMILY (REARRANGE_ITERATIONS) in its\n"
-      "  environment, one plan on its stdout, re-checked by the validator (exit 1 when invalid).";
-  const Args a = parsePlanArgs(argv);
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
+int plan(const PlanArgs& a) {
   const auto& registry = lat::latticePlanners();
-  if (a.text("--planner", "") == "list") {
+  if (a.planner == "list") {
     printPlannerList(registry);
     return 0;
   }
-  const PlanRequest req = readPlanRequest(a, usage);
+  const PlanRequest req = readPlanRequest(a);
   const lat::Instance inst = lat::readInstanceFile(req.instance_path);
   if (!req.command.empty()) {
     struct Io {
@@ -130,7 +88,7 @@ int plan(const ArgList& argv) {
     };
     return planWithCommand<lat::Instance, lat::Plan>(req, "lattice", inst, Io{});
   }
-  auto planner = registry.create(req.planner, a.all("--option"));
+  auto planner = registry.create(req.planner, a.options);
   Rng rng(req.seed);
   lat::Plan result;
   {
@@ -147,18 +105,8 @@ int plan(const ArgList& argv) {
   return planExitCode(name, result.status == lat::SolveStatus::kSolved);
 }
 
-int analyze(const ArgList& argv) {
-  const char* usage =
-      "rearrange lattice analyze INSTANCE\n"
-      "  Prints the permutation structure as JSON: cycles (in cycle order), N*, lower bounds, and\n"
-      "  for 1 x m or m x 1 lattices the cycle groups, uncovered length G and D*_1.";
-  Args a(argv, {});
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
-  a.requirePositional(1, 1, usage);
-  const lat::Instance inst = lat::readInstanceFile(a.positional()[0]);
+int analyze(const std::string& instance) {
+  const lat::Instance inst = lat::readInstanceFile(instance);
   const std::vector<lat::Cycle> cycles = lat::nonTrivialCycles(inst);
   const lat::LowerBounds lb = lat::lowerBounds(inst);
   Json cyc = Json::array();
@@ -202,23 +150,44 @@ int analyze(const ArgList& argv) {
 
 }  // namespace
 
-int latticeCommand(const ArgList& args) {
-  if (args.empty()) {
-    std::cerr << kLatticeUsage;
-    return 2;
+void declareLatticeCommands(Commands& cli) {
+  CLI::App& lattice = cli.add(cli.root(), "lattice", "lattice rearrangement: generate, validate, plan, analyze, simulate",
+                              "  Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input or usage.");
+  lattice.group(kLatticeGroup);
+  {
+    auto a = std::make_shared<GenerateArgs>();
+    CLI::App& c = cli.add(lattice, "generate", "a random start permutation of an R x C lattice, goal ordered",
+                          "  Object o's goal is cell o.", [a] { return generate(*a); });
+    pairOption(c, "--shape", a->shape, 'x', "RxC", "rows x columns, e.g. 1x8 or 4x4")
+        ->required()
+        ->check(positiveIntegers());
+    option(c, "--buffers", a->def.buffers, "K", "the number of buffers")
+        ->check(numberCheck("1.." + std::to_string(lat::kMaxBuffers), "in 1.." + std::to_string(lat::kMaxBuffers),
+                            [](double k) { return k >= 1 && k <= lat::kMaxBuffers; }));
+    option(c, "--pick-swap-cost", a->def.pick_swap_cost, "X", "the cost of one pick-n-swap")->check(nonNegative());
+    option(c, "--travel-cost", a->def.travel_cost, "Y", "the cost of a unit of travel")->check(nonNegative());
+    option(c, "--seed", a->seed, "S", "the seed of the start permutation");
+    option(c, "-o", a->out, "FILE", "write the instance here (default: stdout)");
   }
-  const std::string sub = args[0];
-  const ArgList rest(args.begin() + 1, args.end());
-  if (sub == "--help" || sub == "-h" || sub == "help") {
-    std::cout << kLatticeUsage;
-    return 0;
+  {
+    auto a = std::make_shared<std::pair<std::string, std::string>>();
+    CLI::App& c = cli.add(lattice, "validate", "replay a plan on an instance: {valid, reason, operations, cost}",
+                          "  Exit 0 valid, 1 invalid plan, 2 bad input.",
+                          [a] { return validate(a->first, a->second); });
+    positional(c, "INSTANCE", a->first, "the instance file");
+    positional(c, "PLAN", a->second, "the plan file");
   }
-  if (sub == "generate") return generate(rest);
-  if (sub == "validate") return validate(rest);
-  if (sub == "plan") return plan(rest);
-  if (sub == "analyze") return analyze(rest);
-  if (sub == "simulate") return latticeSimulateCommand(rest);
-  throw InputError("unknown subcommand '" + sub + "' (generate, validate, plan, analyze, simulate)");
+  declarePlanCommand(cli, lattice, "lattice", plan);
+  {
+    auto a = std::make_shared<std::string>();
+    CLI::App& c = cli.add(
+        lattice, "analyze", "the permutation structure of an instance, as JSON",
+        "  Cycles (in cycle order), N*, lower bounds, and for 1 x m or m x 1 lattices the cycle\n"
+        "  groups, uncovered length G and D*_1.",
+        [a] { return analyze(*a); });
+    positional(c, "INSTANCE", *a, "the instance file");
+  }
+  declareLatticeSimulateCommand(cli, lattice);
 }
 
 }  // namespace rearrange::cli

@@ -4,8 +4,9 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <string>
 
-#include "args.h"
+#include "cli.h"
 #include "evidence_options.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
@@ -50,49 +51,20 @@ Json imageCheckToJson(const render::LatticeImageCheck& c) {
           {"cells", cells}};
 }
 
-}  // namespace
-
-int latticeSimulateCommand(const ArgList& argv) {
-  const std::string usage =
-      "rearrange lattice simulate INSTANCE PLAN [-o REPORT] [--tolerance MM] [--cell-size M]\n"
-      "                           [--time-limit SEC]\n"
-      "                           [--render DIR [evidence flags] [camera flags]]\n"
-      "  Executes PLAN in a fresh Bullet world: a tray of rows x cols cells with low walls, one\n"
-      "  cylinder per cell, and the KUKA KR5 at the middle of the tray's y = 0 side carrying k + 1\n"
-      "  suction cups in a ring (k buffers and the swap slot), each lowered on its own stroke.\n"
-      "  Writes a JSON report: success, cells (expected, found, position_error_mm, correct),\n"
-      "  operations (cups used, sim_time_s), failures (operation, kind, message), sim_time_s,\n"
-      "  wall_time_s. Defaults: --tolerance 5 (mm, world) --cell-size min(0.05, 0.4 / max(R, C)) m\n"
-      "  --time-limit 600 (s of wall clock for the whole run; when it runs out nothing is written\n"
-      "  and the exit code is 1).\n"
-      "  --render DIR writes start.png, goal.png, op_NNN.png after every operation, final.png and\n"
-      "  animation.gif (animation.mp4 with ffmpeg), and adds image_check: the object in every cell\n"
-      "  located from an ID render beside the physics answer, disagreements above 1 mm flagged.\n"
-      "  --id-resolution is in pixels per world mm (default 2).\n" +
-      std::string(kEvidenceUsage) + kCameraUsage + "  Exit 0 success, 1 execution failed or out of time, 2 bad input.";
-  std::vector<std::string> valued = {"-o", "--tolerance", "--cell-size", "--time-limit"};
-  valued.insert(valued.end(), kEvidenceFlags.begin(), kEvidenceFlags.end());
-  Args a(argv, valued);
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
-  a.requirePositional(2, 2, usage);
+struct LatticeSimulateArgs {
+  std::string instance, plan, out;
   sim::LatticeSimConfig cfg;
-  cfg.tolerance_mm = a.number("--tolerance", cfg.tolerance_mm);
-  if (!(cfg.tolerance_mm > 0)) throw InputError("--tolerance: must be positive, got " + a.text("--tolerance", ""));
-  cfg.cell_size = a.number("--cell-size", 0.0);
-  if (a.has("--cell-size") && !(cfg.cell_size > 0 && cfg.cell_size <= 0.2))
-    throw InputError("--cell-size: must be in (0, 0.2] m, got " + a.text("--cell-size", ""));
-  cfg.time_limit_s = a.number("--time-limit", 600.0);
-  if (!(cfg.time_limit_s > 0)) throw InputError("--time-limit: must be positive, got " + a.text("--time-limit", ""));
-  const lat::Instance inst = lat::readInstanceFile(a.positional()[0]);
-  const lat::Plan plan = lat::readPlanFile(a.positional()[1]);
+  std::optional<double> cell_size;
+  EvidenceArgs evidence;
+};
 
-  render::EvidenceDef evidence_defaults;
-  evidence_defaults.id_px_per_mm = 2.0;
-  evidence_defaults.camera = render::latticeDefaultView();
-  const std::optional<render::EvidenceDef> evidence = evidenceDef(a, evidence_defaults);
+int latticeSimulate(const LatticeSimulateArgs& a) {
+  sim::LatticeSimConfig cfg = a.cfg;
+  cfg.cell_size = a.cell_size.value_or(0.0);
+  const lat::Instance inst = lat::readInstanceFile(a.instance);
+  const lat::Plan plan = lat::readPlanFile(a.plan);
+
+  const std::optional<render::EvidenceDef> evidence = evidenceDef(a.evidence);
   const sim::LatticeTray tray = sim::LatticeTray::sized(inst.rows(), inst.cols(), cfg.cell_size);
   std::unique_ptr<render::LatticeEvidenceRecorder> recorder;
   std::optional<render::LatticeImageCheck> image_check;
@@ -134,7 +106,7 @@ int latticeSimulateCommand(const ArgList& argv) {
     out["evidence"] = recorder ? recorder->written() : std::vector<std::string>{};
   }
   recorder.reset();
-  emit(lat::toText(out), a.text("-o", ""));
+  emit(lat::toText(out), a.out);
   int correct = 0;
   for (const auto& c : report.cells) correct += c.correct ? 1 : 0;
   std::cerr << "lattice simulate: " << (report.success ? "success" : "FAILED") << ", " << report.operations.size()
@@ -146,6 +118,40 @@ int latticeSimulateCommand(const ArgList& argv) {
               << image_check->max_disagreement_mm << " mm" << (image_check->flagged.empty() ? "" : " (FLAGGED)");
   std::cerr << "\n";
   return report.success ? 0 : 1;
+}
+
+}  // namespace
+
+void declareLatticeSimulateCommand(Commands& cli, CLI::App& lattice) {
+  auto a = std::make_shared<LatticeSimulateArgs>();
+  a->cfg.time_limit_s = 600;
+  a->evidence.def.id_px_per_mm = 2.0;
+  a->evidence.def.camera = render::latticeDefaultView();
+  CLI::App& c = cli.add(
+      lattice, "simulate", "execute a lattice plan in Bullet with the KR5 and the k-buffer cup tool",
+      "  Executes PLAN in a fresh Bullet world: a tray of rows x cols cells with low walls, one\n"
+      "  cylinder per cell, and the KUKA KR5 at the middle of the tray's y = 0 side carrying k + 1\n"
+      "  suction cups in a ring (k buffers and the swap slot), each lowered on its own stroke.\n"
+      "  Writes a JSON report: success, cells (expected, found, position_error_mm, correct),\n"
+      "  operations (cups used, sim_time_s), failures (operation, kind, message), sim_time_s,\n"
+      "  wall_time_s. When --time-limit runs out nothing is written and the exit code is 1.\n"
+      "  --render DIR writes start.png, goal.png, op_NNN.png after every operation, final.png and\n"
+      "  animation.gif (animation.mp4 with ffmpeg), and adds image_check: the object in every cell\n"
+      "  located from an ID render beside the physics answer, disagreements above 1 mm flagged.\n"
+      "  --id-resolution is in pixels per world mm.\n"
+      "  Exit 0 success, 1 execution failed or out of time, 2 bad input.",
+      [a] { return latticeSimulate(*a); });
+  positional(c, "INSTANCE", a->instance, "the instance file");
+  positional(c, "PLAN", a->plan, "the plan file");
+  option(c, "-o", a->out, "REPORT", "write the report here (default: stdout)");
+  option(c, "--tolerance", a->cfg.tolerance_mm, "MM", "position error (world mm) that still counts as correct")
+      ->check(positive());
+  option(c, "--cell-size", a->cell_size, "M", "the side of the tray's cells")
+      ->check(halfOpenRange(0, 0.2, "m"))
+      ->default_str("min(0.05, 0.4 / max(R, C))");
+  option(c, "--time-limit", a->cfg.time_limit_s, "SEC", "seconds of wall clock for the whole run")
+      ->check(positive());
+  addEvidenceOptions(c, a->evidence);
 }
 
 }  // namespace rearrange::cli

@@ -3,19 +3,34 @@
 // limits, seed and output of a planning request, with Ctrl-C wired to the planner's stop flag.
 #include <cstdint>
 #include <atomic>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
-#include "args.h"
+#include "cli.h"
 #include "rearrange/common/options.h"
 #include "rearrange/common/registry.h"
 #include "rearrange/common/termination.h"
 
 namespace rearrange::cli {
 
-// The flags a plan subcommand accepts.
-Args parsePlanArgs(const std::vector<std::string>& argv);
+// What a plan subcommand is given.
+struct PlanArgs {
+  std::string instance;
+  std::string planner;
+  std::string command;
+  double time_limit = 10;
+  std::optional<std::int64_t> iterations;
+  std::uint64_t seed = 1;
+  std::vector<std::string> options;  // NAME=VALUE, for the planner
+  std::string out;
+};
+
+// The subcommand `plan` of `parent` (tabletop or lattice), running `action` on its arguments.
+CLI::App& declarePlanCommand(Commands& cli, CLI::App& parent, const std::string& family,
+                        std::function<int(const PlanArgs&)> action);
 
 template <typename PlannerT>
 void printPlannerList(const Registry<PlannerT>& registry) {
@@ -39,9 +54,9 @@ struct PlanRequest {
   const std::atomic<bool>* stop = nullptr;  // set by Ctrl-C while an InterruptGuard lives
 };
 
-// Checks --planner (or --command), --time-limit (default 10 s), --iterations, --seed and one INSTANCE; throws
-// InputError naming the flag.
-PlanRequest readPlanRequest(const Args& args, const std::string& usage);
+// Checks that one of --planner and --command is given, and INSTANCE; throws InputError naming the
+// flag (UsageError without INSTANCE).
+PlanRequest readPlanRequest(const PlanArgs& args);
 
 // The plan commands' exit code: 0 solved, 1 no plan within the limit, and 130 when Ctrl-C
 // stopped the planner before any plan. An interruption is said on stderr (the planner itself

@@ -1,9 +1,10 @@
 // rearrange render: pictures of an instance or a plan diagram, without physics.
 #include <algorithm>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
-#include "args.h"
+#include "cli.h"
 #include "evidence_options.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
@@ -16,38 +17,23 @@
 namespace rearrange::cli {
 namespace tt = rearrange::tabletop;
 
-int renderCommand(const ArgList& argv) {
-  const std::string usage =
-      "rearrange render INSTANCE [PLAN] -o FILE.png [--view top|perspective] [--width PX] [--height PX]\n"
-      "  Draws the start arrangement with goal outlines in each object's colour; with PLAN, the plan\n"
-      "  diagram: pick -> place arrows (moves to a buffer pale and thin, buffer poses dashed).\n"
-      "  A title, a legend and object labels are added unless --plain (then the image has exactly\n"
-      "  the size asked for). Defaults: --view top --width 800 (top: height from the table's\n"
-      "  aspect; perspective: 600); at most 8192 per side and 4096 x 4096 pixels in all.\n" +
-      std::string(kCameraUsage);
-  std::vector<std::string> valued = {"-o", "--view", "--width", "--height"};
-  valued.insert(valued.end(), kCameraFlags.begin(), kCameraFlags.end());
-  Args a(argv, valued, {"--plain"});
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
-  a.requirePositional(1, 2, usage);
-  const std::string out = a.text("-o", "");
-  if (out.empty()) throw InputError("-o: is required (a .png file)");
-  const std::string view = a.text("--view", "top");
-  if (view != "top" && view != "perspective") throw InputError("--view: must be top or perspective, got '" + view + "'");
-  const std::int64_t width = a.integer("--width", 800);
-  const std::int64_t height = a.integer("--height", 600);
-  const render::OrbitView camera = orbitView(a);
-  if (width < 16 || width > render::kMaxImageSide)
-    throw InputError("--width: must be between 16 and " + std::to_string(render::kMaxImageSide) +
-                     " pixels (the limit per side)");
-  if (height < 16 || height > render::kMaxImageSide)
-    throw InputError("--height: must be between 16 and " + std::to_string(render::kMaxImageSide) +
-                     " pixels (the limit per side)");
+namespace {
 
-  const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
+struct RenderArgs {
+  std::string instance, plan;
+  std::string out;
+  std::string view = "top";
+  std::int64_t width = 800, height = 600;
+  render::OrbitView camera;
+  bool plain = false;
+};
+
+int renderPicture(const RenderArgs& a) {
+  const std::string& out = a.out;
+  const std::string& view = a.view;
+  const std::int64_t width = a.width, height = a.height;
+  const render::OrbitView& camera = a.camera;
+  const tt::Instance inst = tt::readInstanceFile(a.instance);
   // the top view's height follows the table's aspect
   if (view == "top")
     render::requireImageSize(width, render::TabletopRenderer::topDownCamera(inst.table(), static_cast<int>(width), 0.04).height,
@@ -58,11 +44,11 @@ int renderCommand(const ArgList& argv) {
   frame.table = inst.table();
   frame.disks = render::restingDisks(inst, inst.startArrangement());
   frame.outlines = render::goalOutlines(inst);
-  std::string title = inst.name().empty() ? a.positional()[0] : inst.name();
+  std::string title = inst.name().empty() ? a.instance : inst.name();
   std::vector<int> moves(inst.size(), 0), buffered(inst.size(), 0);
-  const bool with_plan = a.positional().size() == 2;
+  const bool with_plan = !a.plan.empty();
   if (with_plan) {
-    const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
+    const tt::Plan plan = tt::readPlanFile(a.plan);
     const tt::ValidationResult v = tt::validatePlan(inst, plan.actions);
     if (!v.valid) std::cerr << "rearrange render: warning: the plan is invalid: " << v.reason << "\n";
     render::addPlanDiagram(inst, plan.actions, frame);
@@ -81,7 +67,7 @@ int renderCommand(const ArgList& argv) {
   }
   render::TabletopRenderer renderer;
   render::Image img;
-  const bool plain = a.flag("--plain");
+  const bool plain = a.plain;
   if (view == "top") {
     img = renderer.topDown(frame, static_cast<int>(width));
   } else {
@@ -108,6 +94,29 @@ int renderCommand(const ArgList& argv) {
   }
   render::writePng(out, render::withLegend(text, img, title, legend));
   return 0;
+}
+
+}  // namespace
+
+void declareRenderCommand(Commands& cli) {
+  auto a = std::make_shared<RenderArgs>();
+  CLI::App& c = cli.add(
+      cli.root(), "render", "a picture of an instance, or a plan diagram, without physics",
+      "  Draws the start arrangement with goal outlines in each object's colour; with PLAN, the plan\n"
+      "  diagram: pick -> place arrows (moves to a buffer pale and thin, buffer poses dashed).\n"
+      "  A title, a legend and object labels are added unless --plain (then the image has exactly\n"
+      "  the size asked for). The top view takes its height from the table's aspect; at most 4096 x\n"
+      "  4096 pixels in all.",
+      [a] { return renderPicture(*a); });
+  positional(c, "INSTANCE", a->instance, "the instance file");
+  positional(c, "PLAN", a->plan, "a plan file", true);
+  option(c, "-o", a->out, "FILE.png", "write the picture here")->required();
+  option(c, "--view", a->view, "VIEW", "from above, or the three-quarter camera")->check(oneOf({"top", "perspective"}));
+  option(c, "--width", a->width, "PX", "image width")->check(imageSide());
+  option(c, "--height", a->height, "PX", "image height (perspective)")->check(imageSide());
+  flag(c, "--plain", a->plain, "the picture alone: no title, legend or labels");
+  addCameraOptions(c, a->camera);
+  c.group(kTabletopGroup);
 }
 
 }  // namespace rearrange::cli

@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <iostream>
 #include <memory>
+#include <string>
 #include <optional>
 
-#include "args.h"
+#include "cli.h"
 #include "evidence_options.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
@@ -16,46 +17,21 @@
 namespace rearrange::cli {
 namespace tt = rearrange::tabletop;
 
-int simulateCommand(const ArgList& argv) {
-  const std::string usage =
-      "rearrange simulate INSTANCE PLAN [-o REPORT] [--tolerance MM] [--world-scale S]\n"
-      "                   [--disk-height H] [--render DIR [--width PX] [--height PX] [--fps F]\n"
-      "                   [--id-resolution PX_PER_MM] [--view perspective|top] [camera flags]]\n"
-      "  Executes PLAN with the instance's robot (stationary: KUKA KR5 arm at the middle of the\n"
-      "  y = 0 side; mobile: the KR5 on a base driving around the table) in a fresh Bullet world\n"
-      "  and writes a JSON report: success, max_goal_error_mm, objects, ee_path_m, base_path_m,\n"
-      "  model_travel, sim_time_s, wall_time_s, failures. Lengths are instance units.\n"
-      "  Defaults: --tolerance 5 (mm) --world-scale 0.4 (world metres per instance unit)\n"
-      "  --disk-height 0.04 (instance units).\n"
-      "  --render DIR writes start.png, goal.png, place_NNN.png after every place, final.png and\n"
-      "  animation.gif, and adds image_check to the report: every object located from an ID render\n"
-      "  (unlit unique colours, orthographic, robot hidden), its goal error and its disagreement with\n"
-      "  the physics position (flagged above 1 mm); --id-resolution is in pixels per instance mm\n"
-      "  (default 1).\n" +
-      std::string(kEvidenceUsage) + kCameraUsage + "  Exit 0 success, 1 execution failed, 2 bad input.";
-  std::vector<std::string> valued = {"-o", "--tolerance", "--world-scale", "--disk-height"};
-  valued.insert(valued.end(), kEvidenceFlags.begin(), kEvidenceFlags.end());
-  Args a(argv, valued);
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
-  a.requirePositional(2, 2, usage);
+namespace {
+
+struct SimulateArgs {
+  std::string instance, plan, out;
   sim::SimConfig cfg;
-  cfg.tolerance_mm = a.number("--tolerance", cfg.tolerance_mm);
-  if (!(cfg.tolerance_mm > 0)) throw InputError("--tolerance: must be positive, got " + a.text("--tolerance", ""));
-  cfg.world_scale = a.number("--world-scale", cfg.world_scale);
-  if (!(cfg.world_scale >= 1e-3 && cfg.world_scale <= 100))
-    throw InputError("--world-scale: must be in [0.001, 100] world metres per instance unit, got " +
-                     a.text("--world-scale", ""));
-  cfg.disk_height = a.number("--disk-height", cfg.disk_height);
-  if (!(cfg.disk_height > 0 && cfg.disk_height <= 10))
-    throw InputError("--disk-height: must be in (0, 10] instance units, got " + a.text("--disk-height", ""));
-  const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
-  const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
+  EvidenceArgs evidence;
+};
+
+int simulate(const SimulateArgs& a) {
+  sim::SimConfig cfg = a.cfg;
+  const tt::Instance inst = tt::readInstanceFile(a.instance);
+  const tt::Plan plan = tt::readPlanFile(a.plan);
 
   // evidence: the recorder lives from the episode's start to its end, inside the episode
-  const std::optional<render::EvidenceDef> evidence = evidenceDef(a);
+  const std::optional<render::EvidenceDef> evidence = evidenceDef(a.evidence);
   std::unique_ptr<render::EvidenceRecorder> recorder;
   std::optional<render::ImageCheck> image_check;
   if (evidence) {
@@ -102,7 +78,7 @@ int simulateCommand(const ArgList& argv) {
     out["evidence"] = recorder ? recorder->written() : std::vector<std::string>{};
   }
   recorder.reset();
-  emit(tt::toText(out), a.text("-o", ""));
+  emit(tt::toText(out), a.out);
   std::cerr << "simulate: " << (report.success ? "success" : "FAILED") << ", " << report.actions.size()
             << " actions, max goal error " << report.max_goal_error_mm << " mm, " << report.failures.size()
             << " failures, " << report.sim_time_s << " s simulated in " << report.wall_time_s << " s";
@@ -112,6 +88,34 @@ int simulateCommand(const ArgList& argv) {
               << image_check->max_disagreement_mm << " mm" << (image_check->flagged.empty() ? "" : " (FLAGGED)");
   std::cerr << "\n";
   return report.success ? 0 : 1;
+}
+
+}  // namespace
+
+void declareSimulateCommand(Commands& cli) {
+  auto a = std::make_shared<SimulateArgs>();
+  CLI::App& c = cli.add(
+      cli.root(), "simulate", "execute a plan in Bullet with the instance's robot; a JSON report",
+      "  Executes PLAN with the instance's robot (stationary: KUKA KR5 arm at the middle of the\n"
+      "  y = 0 side; mobile: the KR5 on a base driving around the table) in a fresh Bullet world\n"
+      "  and writes a JSON report: success, max_goal_error_mm, objects, ee_path_m, base_path_m,\n"
+      "  model_travel, sim_time_s, wall_time_s, failures. Lengths are instance units.\n"
+      "  --render DIR writes start.png, goal.png, place_NNN.png after every place, final.png and\n"
+      "  animation.gif, and adds image_check to the report: every object located from an ID render\n"
+      "  (unlit unique colours, orthographic, robot hidden), its goal error and its disagreement with\n"
+      "  the physics position (flagged above 1 mm); --id-resolution is in pixels per instance mm.\n"
+      "  Exit 0 success, 1 execution failed, 2 bad input.",
+      [a] { return simulate(*a); });
+  positional(c, "INSTANCE", a->instance, "the instance file");
+  positional(c, "PLAN", a->plan, "the plan file");
+  option(c, "-o", a->out, "REPORT", "write the report here (default: stdout)");
+  option(c, "--tolerance", a->cfg.tolerance_mm, "MM", "goal error that still counts as placed")->check(positive());
+  option(c, "--world-scale", a->cfg.world_scale, "S", "the scale of the simulated world")
+      ->check(closedRange(0.001, 100, "world metres per instance unit"));
+  option(c, "--disk-height", a->cfg.disk_height, "H", "the disks' height")
+      ->check(halfOpenRange(0, 10, "instance units"));
+  addEvidenceOptions(c, a->evidence);
+  c.group(kTabletopGroup);
 }
 
 }  // namespace rearrange::cli

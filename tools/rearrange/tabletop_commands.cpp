@@ -1,10 +1,11 @@
-// Tabletop subcommands: generate, import-trlb, validate, plan.
+// Tabletop subcommands: generate, import-trlb, validate, info, plan.
 #include <algorithm>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 
-#include "args.h"
+#include "cli.h"
 #include "commands.h"
 #include "command_plan.h"
 #include "plan_request.h"
@@ -23,44 +24,33 @@ namespace tt = rearrange::tabletop;
 
 namespace {
 
-
 Json costJson(const tt::PlanCost& c) {
   return Json{{"travel", c.travel}, {"manipulation", c.manipulation}, {"total", c.total}};
 }
 
-}  // namespace
+struct GenerateArgs {
+  std::int64_t objects = 0;
+  double density = 0;
+  std::string density_text;  // as written, for the default name
+  std::pair<double, double> table{1.0, 1.0};
+  std::string robot = "stationary";
+  tt::GeneratorDef def;  // manipulation cost and separation
+  std::uint64_t seed = 1;
+  std::optional<std::string> name;
+  double time_limit = 60;
+  std::string out;
+};
 
-int generateCommand(const ArgList& argv) {
-  const char* usage =
-      "rearrange generate --objects N --density D [--table W,H] [--robot stationary|mobile]\n"
-      "                   [--manipulation-cost MC] [--separation K] [--seed S] [--time-limit SEC]\n"
-      "                   [-o FILE]\n"
-      "  n equal disks of radius sqrt(D*W*H/(pi*n)); start and goal each a random valid\n"
-      "  arrangement. Defaults: --table 1,1 --robot stationary --manipulation-cost 0.001\n"
-      "  (the papers' 1 unit on a 1000-unit table) --separation 1.04 --seed 1 --time-limit 60.\n"
-      "  Exit 0 written, 1 no instance within --time-limit (nothing written), 2 bad input.";
-  Args a(argv, {"--objects", "--density", "--table", "--robot", "--manipulation-cost", "--separation",
-                "--seed", "-o", "--name", "--time-limit"});
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
-  a.requirePositional(0, 0, usage);
-  if (!a.has("--objects")) throw InputError("--objects: is required");
-  if (!a.has("--density")) throw InputError("--density: is required");
-  tt::GeneratorDef def;
-  def.objects = static_cast<int>(std::clamp<std::int64_t>(a.integer("--objects", 0), -1, 1 << 30));
-  def.density = a.number("--density", 0);
-  const auto [w, h] = a.pair("--table", {1.0, 1.0}, ',');
-  def.table = tt::Table{w, h};
-  def.robot = tt::parseRobotType(a.text("--robot", "stationary"), "--robot");
-  def.manipulation_cost = a.number("--manipulation-cost", def.manipulation_cost);
-  def.separation = a.number("--separation", def.separation);
-  const std::uint64_t seed = a.seed("--seed", 1);
-  def.name = a.text("--name", "generated n=" + std::to_string(def.objects) + " D=" +
-                                  a.text("--density", "") + " seed=" + std::to_string(seed));
-  const double limit = a.number("--time-limit", 60.0);
-  if (!(limit > 0)) throw InputError("--time-limit: must be positive, got " + a.text("--time-limit", ""));
+int generate(const GenerateArgs& a) {
+  tt::GeneratorDef def = a.def;
+  def.objects = static_cast<int>(std::clamp<std::int64_t>(a.objects, -1, 1 << 30));
+  def.density = a.density;
+  def.table = tt::Table{a.table.first, a.table.second};
+  def.robot = tt::parseRobotType(a.robot, "--robot");
+  const std::uint64_t seed = a.seed;
+  def.name = a.name.value_or("generated n=" + std::to_string(def.objects) + " D=" + a.density_text +
+                             " seed=" + std::to_string(seed));
+  const double limit = a.time_limit;
   def.termination = Termination::timeLimit(limit);
   Rng rng(seed);
   const std::optional<tt::Instance> inst = tt::generateInstanceWithin(def, rng);
@@ -70,41 +60,28 @@ int generateCommand(const ArgList& argv) {
               << " s (--time-limit); nothing written\n";
     return 1;
   }
-  emit(tt::toText(tt::instanceToJson(*inst)), a.text("-o", ""));
+  emit(tt::toText(tt::instanceToJson(*inst)), a.out);
   return 0;
 }
 
-int importTrlbCommand(const ArgList& argv) {
-  const char* usage =
-      "rearrange import-trlb START.json GOAL.json [--scale S] [--robot stationary|mobile] [-o FILE]\n"
-      "  Two files of the public TRLB disk suite -> one instance; S units = 1 m (default 1000).";
-  Args a(argv, {"--scale", "--robot", "-o"});
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
-  a.requirePositional(2, 2, usage);
+struct ImportTrlbArgs {
+  std::string start, goal;
   tt::TrlbImportDef def;
-  def.units_per_metre = a.number("--scale", def.units_per_metre);
-  def.robot = tt::parseRobotType(a.text("--robot", "stationary"), "--robot");
-  const tt::Instance inst = tt::importTrlbPair(a.positional()[0], a.positional()[1], def);
-  emit(tt::toText(tt::instanceToJson(inst)), a.text("-o", ""));
+  std::string robot = "stationary";
+  std::string out;
+};
+
+int importTrlb(const ImportTrlbArgs& a) {
+  tt::TrlbImportDef def = a.def;
+  def.robot = tt::parseRobotType(a.robot, "--robot");
+  const tt::Instance inst = tt::importTrlbPair(a.start, a.goal, def);
+  emit(tt::toText(tt::instanceToJson(inst)), a.out);
   return 0;
 }
 
-int validateCommand(const ArgList& argv) {
-  const char* usage =
-      "rearrange validate INSTANCE PLAN\n"
-      "  Replays PLAN on INSTANCE; prints {valid, reason, actions, cost}.\n"
-      "  Exit 0 valid, 1 invalid plan, 2 bad input.";
-  Args a(argv, {});
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
-  a.requirePositional(2, 2, usage);
-  const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
-  const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
+int validate(const std::string& instance, const std::string& plan_path) {
+  const tt::Instance inst = tt::readInstanceFile(instance);
+  const tt::Plan plan = tt::readPlanFile(plan_path);
   const tt::ValidationResult v = tt::validatePlan(inst, plan.actions);
   Json out{{"valid", v.valid}, {"reason", v.reason}, {"actions", v.actions}};
   if (v.valid) {
@@ -118,19 +95,13 @@ int validateCommand(const ArgList& argv) {
   return v.valid ? 0 : 1;
 }
 
-int infoCommand(const ArgList& argv) {
-  const char* usage =
-      "rearrange info INSTANCE [PLAN] [--summary]\n"
-      "  One JSON line about an instance (objects, density, robot, lower bound) and, with a plan,\n"
-      "  its validity, actions, cost and cost / lower bound; --summary prints one line of text.\n"
-      "  Exit 0, or 1 when the plan is invalid.";
-  Args a(argv, {}, {"--summary"});
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
-  a.requirePositional(1, 2, usage);
-  const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
+struct InfoArgs {
+  std::string instance, plan;
+  bool summary = false;
+};
+
+int info(const InfoArgs& a) {
+  const tt::Instance inst = tt::readInstanceFile(a.instance);
   double area = 0;
   std::size_t away = 0;
   for (const tt::Disk& d : inst.disks()) {
@@ -151,8 +122,8 @@ int infoCommand(const ArgList& argv) {
            {"largest_strongly_connected_component", largest_scc},
            {"lower_bound", lb}};
   bool valid = true;
-  if (a.positional().size() == 2) {
-    const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
+  if (!a.plan.empty()) {
+    const tt::Plan plan = tt::readPlanFile(a.plan);
     const tt::ValidationResult v = tt::validatePlan(inst, plan.actions);
     valid = v.valid;
     out["plan"] = {{"planner", plan.planner}, {"valid", v.valid}, {"reason", v.reason}, {"actions", v.actions}};
@@ -161,7 +132,7 @@ int infoCommand(const ArgList& argv) {
       out["plan"]["cost_over_lower_bound"] = lb > 0 ? v.cost.total / lb : 1.0;
     }
   }
-  if (a.flag("--summary")) {
+  if (a.summary) {
     std::ostringstream line;
     line.precision(4);
     line << out["robot"].get<std::string>() << ", " << inst.size() << " objects (" << away
@@ -184,28 +155,13 @@ int infoCommand(const ArgList& argv) {
   return valid ? 0 : 1;
 }
 
-int planCommand(const ArgList& argv) {
-  const char* usage =
-      "rearrange plan INSTANCE --planner NAME [--time-limit SEC] [--iterations N] [--seed S]\n"
-      "               [--option NAME=VALUE]... [-o PLAN]\n"
-      "rearrange plan --planner list\n"
-      "rearrange plan INSTANCE --command \"PROGRAM ARGS...\" [--time-limit SEC] [--iterations N] [--seed S] [-o PLAN]\n"
-      "  Exit 0 solved, 1 no plan within the limit, 2 bad input. Ctrl-C stops the planner and\n"
-      "  keeps the best plan so far (exit 0), or exits 130 when it had none. --command runs an\n"
-      "  external planner in any language through /bin/sh: the instance on its stdin,\n"
-      "  REARRANGE_TIME_LIMIT, REARRANGE_SEED, REARRANGE_FAMILY (REARRANGE_ITERATIONS) in its\n"
-      "  environment, one plan on its stdout, re-checked by the validator (exit 1 when invalid).";
-  const Args a = parsePlanArgs(argv);
-  if (a.help()) {
-    std::cout << usage << "\n";
-    return 0;
-  }
+int plan(const PlanArgs& a) {
   const auto& registry = tt::tabletopPlanners();
-  if (a.text("--planner", "") == "list") {
+  if (a.planner == "list") {
     printPlannerList(registry);
     return 0;
   }
-  const PlanRequest req = readPlanRequest(a, usage);
+  const PlanRequest req = readPlanRequest(a);
   const tt::Instance inst = tt::readInstanceFile(req.instance_path);
   if (!req.command.empty()) {
     struct Io {
@@ -218,7 +174,7 @@ int planCommand(const ArgList& argv) {
     };
     return planWithCommand<tt::Instance, tt::Plan>(req, "tabletop", inst, Io{});
   }
-  auto planner = registry.create(req.planner, a.all("--option"));
+  auto planner = registry.create(req.planner, a.options);
   Rng rng(req.seed);
   tt::Plan plan;
   {
@@ -233,6 +189,70 @@ int planCommand(const ArgList& argv) {
             << " actions, cost " << plan.cost.total << " (lower bound " << plan.stats.lower_bound << ") in "
             << plan.stats.planning_time_s << " s\n";
   return planExitCode(name, plan.status == tt::SolveStatus::kSolved);
+}
+
+}  // namespace
+
+void declareTabletopCommands(Commands& cli) {
+  CLI::App& root = cli.root();
+  {
+    auto a = std::make_shared<GenerateArgs>();
+    CLI::App& c = cli.add(
+        root, "generate", "a random tabletop instance",
+        "  n equal disks of radius sqrt(D*W*H/(pi*n)); start and goal each a random valid\n"
+        "  arrangement. Exit 0 written, 1 no instance within --time-limit (nothing written),\n"
+        "  2 bad input.",
+        [a] { return generate(*a); });
+    option(c, "--objects", a->objects, "N", "the number of disks")->required();
+    option(c, "--density", a->density, "D", "total disk area / table area, in (0, 0.7]")
+        ->required()
+        ->each([a](const std::string& text) { a->density_text = text; });
+    pairOption(c, "--table", a->table, ',', "W,H", "the table's sides in m");
+    option(c, "--robot", a->robot, "TYPE", "the robot")->check(oneOf({"stationary", "mobile"}));
+    option(c, "--manipulation-cost", a->def.manipulation_cost, "MC",
+           "cost of one pick and place (the papers' 1 unit on a 1000-unit table)");
+    option(c, "--separation", a->def.separation, "K",
+           "centres at least K (r_i + r_j) apart and K r from the edges; 1 lets disks touch");
+    option(c, "--seed", a->seed, "S", "the seed of the arrangements");
+    option(c, "--name", a->name, "TEXT", "the instance's name")->default_str("\"generated n=N D=D seed=S\"");
+    option(c, "--time-limit", a->time_limit, "SEC", "give up after this many seconds of wall clock")
+        ->check(positive());
+    option(c, "-o", a->out, "FILE", "write the instance here (default: stdout)");
+    c.group(kTabletopGroup);
+  }
+  {
+    auto a = std::make_shared<ImportTrlbArgs>();
+    CLI::App& c = cli.add(root, "import-trlb", "an instance from two files of the public TRLB disk suite",
+                          "", [a] { return importTrlb(*a); });
+    positional(c, "START.json", a->start, "the start arrangement");
+    positional(c, "GOAL.json", a->goal, "the goal arrangement");
+    option(c, "--scale", a->def.units_per_metre, "S", "S units of the suite = 1 m");
+    option(c, "--robot", a->robot, "TYPE", "the robot")->check(oneOf({"stationary", "mobile"}));
+    option(c, "-o", a->out, "FILE", "write the instance here (default: stdout)");
+    c.group(kTabletopGroup);
+  }
+  {
+    auto a = std::make_shared<std::pair<std::string, std::string>>();
+    CLI::App& c = cli.add(root, "validate", "replay a plan on an instance: {valid, reason, actions, cost}",
+                          "  Exit 0 valid, 1 invalid plan, 2 bad input.",
+                          [a] { return validate(a->first, a->second); });
+    positional(c, "INSTANCE", a->first, "the instance file");
+    positional(c, "PLAN", a->second, "the plan file");
+    c.group(kTabletopGroup);
+  }
+  {
+    auto a = std::make_shared<InfoArgs>();
+    CLI::App& c = cli.add(
+        root, "info", "facts about an instance, and about a plan of it",
+        "  One JSON line about an instance (objects, density, robot, lower bound) and, with a plan,\n"
+        "  its validity, actions, cost and cost / lower bound. Exit 0, or 1 when the plan is invalid.",
+        [a] { return info(*a); });
+    positional(c, "INSTANCE", a->instance, "the instance file");
+    positional(c, "PLAN", a->plan, "a plan file", true);
+    flag(c, "--summary", a->summary, "one line of text instead of JSON");
+    c.group(kTabletopGroup);
+  }
+  declarePlanCommand(cli, root, "tabletop", plan).group(kTabletopGroup);
 }
 
 }  // namespace rearrange::cli
