@@ -171,7 +171,7 @@ TEST(BoundedMemory, HugeImageSizesAreRefusedUpFrontNamingTheFlag) {
   const std::string sim = "simulate " + inst + " " + plan + " -o " + dir.file("r.json") + " --render " + dir.file("ev");
   expectRefused(sim + " --width 8192 --height 8192", "--width/--height", dir);
   expectRefused(sim + " --width 8000 --view top", "--width", dir);  // 8000 x 8000 from the square table
-  expectRefused(sim + " --width 9000", "--width/--height", dir);
+  expectRefused(sim + " --width 9000", "--width: must be between 16 and 8192", dir);
   expectRefused("render " + inst + " " + plan + " -o " + dir.file("p.png") + " --view perspective --width 8192 --height 4096",
                 "--width/--height", dir);
   expectRefused("render " + inst + " " + plan + " -o " + dir.file("p.png") + " --width 6000", "--width", dir);
