@@ -76,8 +76,9 @@ TEST(CliHelp, EverySubcommandsHelpShowsEveryDeclaredOptionAndItsDefault) {
       }
       const std::string line = helpLine(r.out, o->get_name());
       EXPECT_NE(line, "") << o->get_name() << " is not in the help:\n" << r.out;
-      if (!o->get_default_str().empty() && !o->get_required())
+      if (!o->get_default_str().empty() && !o->get_required()) {
         EXPECT_NE(line.find("default " + o->get_default_str()), std::string::npos) << line;
+      }
     }
     // the descriptions and footers speak of declared flags only
     for (const std::string& f : flagsIn(r.out))
@@ -100,7 +101,9 @@ TEST(CliHelp, DefaultsTheDocsPromiseAreShown) {
   EXPECT_NE(line("render", "--width").find("default 800)"), std::string::npos);
   // a spec's sizes, when the spec is given
   const std::string spec = std::string(REARRANGE_SCENES) + "/experiments/strap-fig5.json";
-  if (fs::exists(spec)) EXPECT_NE(line("bench " + spec, "--size").find("local"), std::string::npos);
+  if (fs::exists(spec)) {
+    EXPECT_NE(line("bench " + spec, "--size").find("local"), std::string::npos);
+  }
 }
 
 TEST(CliHelp, RootHelpListsEverySubcommandAndVersionExitsZero) {
