@@ -11,4 +11,4 @@ add_library(rearrange_bench
 add_library(rearrange::bench ALIAS rearrange_bench)
 target_include_directories(rearrange_bench PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:include>)
-target_link_libraries(rearrange_bench PUBLIC rearrange::planner)
+target_link_libraries(rearrange_bench PUBLIC rearrange::planner PRIVATE Threads::Threads)

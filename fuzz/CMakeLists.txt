@@ -26,6 +26,7 @@ add_link_options(-fsanitize=address,undefined)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.9 REQUIRED)
+find_package(Threads REQUIRED)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../planner planner)
 
 set(REARRANGE_FUZZ_TARGETS tabletop_instance tabletop_plan lattice_instance lattice_plan

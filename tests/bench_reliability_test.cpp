@@ -103,7 +103,7 @@ TEST(BenchReliability, ARunKilledFromOutsideIsNotLoggedAndResumeRunsItAgain) {
 }
 
 // The acceptance soak: ten kills with SIGKILL, SIGTERM and SIGINT at seeded random moments,
-// each followed by a resume, then a last resume to the end.
+// each followed by a resume (one job or three at a time), then a last resume to the end.
 TEST(BenchReliability, SweepKilledAtRandomMomentsThenResumedEqualsAnUninterruptedOne) {
   ScratchDir dir;
   const std::string spec = soakSpec(dir), whole = dir.file("whole.jsonl"), log = dir.file("log.jsonl");
@@ -112,7 +112,8 @@ TEST(BenchReliability, SweepKilledAtRandomMomentsThenResumedEqualsAnUninterrupte
   std::mt19937_64 rng(19);
   const int signals[] = {SIGKILL, SIGTERM, SIGINT};
   for (int i = 0; i < 10; ++i) {
-    CliProcess sweep({"bench", spec, "-o", log});
+    // every other sweep runs three runs at once (issue 18): its kills leave the same kind of log
+    CliProcess sweep({"bench", spec, "-o", log, "--jobs", i % 2 == 0 ? "1" : "3"});
     std::this_thread::sleep_for(std::chrono::microseconds(rng() % 150000));
     sweep.signal(signals[i % 3]);
     const CliResult r = sweep.wait();

@@ -213,6 +213,35 @@ TEST(BenchShards, MergedShardsEqualTheUnshardedSweep) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("mixed.jsonl")));
 }
 
+// --jobs N runs N runs at once: the log holds the same rows as one job's (in the order they
+// finished), its header records the jobs, the cores and the load, and more jobs than cores warn.
+TEST(BenchJobs, ParallelSweepLogsTheRowsOfOneJob) {
+  ScratchDir dir;
+  const std::string spec = writeSpec(dir, "spec.json", latticeSpec());
+  ASSERT_EQ(runCli("bench " + spec + " -o " + dir.file("one.jsonl")).exit_code, 0);
+  const CliResult four = runCli("bench " + spec + " --jobs 4 -o " + dir.file("four.jsonl"));
+  ASSERT_EQ(four.exit_code, 0) << four.err;
+  const std::vector<Json> one = rowsOf(dir.file("one.jsonl")), par = rowsOf(dir.file("four.jsonl"));
+  EXPECT_EQ(par.size(), 36u);
+  EXPECT_EQ(untimedByKey(par), untimedByKey(one));
+  const Json header = readLines(dir.file("four.jsonl")).front();
+  EXPECT_EQ(header["jobs"], 4);
+  EXPECT_GE(header["cores"].get<int>(), 1);
+  EXPECT_TRUE(header["load_average"].is_array() || header["load_average"].is_null());
+  if (header["cores"].get<int>() < 4) {
+    EXPECT_NE(four.err.find("warning: 4 jobs on"), std::string::npos) << four.err;
+  }
+  // a parallel log resumes (nothing left to run) and merges like any other
+  ASSERT_EQ(runCli("bench " + spec + " --jobs 2 -o " + dir.file("four.jsonl")).exit_code, 0);
+  EXPECT_EQ(rowsOf(dir.file("four.jsonl")).size(), 36u);
+  const CliResult merge = runCli("bench merge " + dir.file("four.jsonl") + " -o " + dir.file("merged.jsonl"));
+  ASSERT_EQ(merge.exit_code, 0) << merge.err;
+  const std::vector<Json> merged = rowsOf(dir.file("merged.jsonl"));
+  ASSERT_EQ(merged.size(), one.size());
+  for (std::size_t i = 0; i < one.size(); ++i) EXPECT_EQ(untimed(merged[i]), untimed(one[i])) << i;
+  EXPECT_EQ(runCli("bench " + spec + " --jobs 0").exit_code, 2);
+}
+
 TEST(BenchResume, ATornLogResumesToTheFullSweep) {
   ScratchDir dir;
   const std::string spec = writeSpec(dir, "spec.json", latticeSpec());

@@ -35,15 +35,15 @@ Instance randomInstance(Shape shape, int buffers, std::uint64_t seed) {
 }
 
 // The planner's own stop, not instance generation or process start-up; the machine is shared,
-// so a run over the slack is repeated once (alone each overshoots < 10 ms; a planner that really
-// overshoots does so twice).
-void expectStopInTime(const std::string& name, const Instance& inst) {
+// so a run over the slack is repeated (alone each overshoots < 10 ms; a planner that really
+// overshoots does so every time).
+void expectStopInTime(const std::string& name, const Instance& inst, int attempts = 2) {
   // mcts runs until the limit, not its default rollout budget; the others may finish early
   const std::vector<std::string> options =
       name == "mcts" ? std::vector<std::string>{"max_iterations=0"} : std::vector<std::string>{};
   Plan plan;
   double wall = 0;
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  for (int attempt = 0; attempt < attempts; ++attempt) {
     auto planner = latticePlanners().create(name, options);
     Rng rng(1);
     const auto t0 = std::chrono::steady_clock::now();
@@ -82,7 +82,9 @@ TEST_P(LatticeTimeLimit, StopsWithin50msOfTheLimitAtTheLargestSize) {
   GTEST_SKIP() << "the 50 ms promise is for optimised builds at 10^6 cells";
 #endif
   static const Instance largest = randomInstance(Shape{1000, 1000}, 2, 9);
-  expectStopInTime(GetParam(), largest);
+  // its few uninterruptible milliseconds (the offer's cost) triple when the suite runs beside
+  // other work on two cores: three tries
+  expectStopInTime(GetParam(), largest, 3);
 }
 
 std::vector<std::string> plannerNames() { return latticePlanners().names(); }

@@ -125,7 +125,9 @@ TEST(SimLattice, RunsStopAtTheirTimeLimit) {
     EXPECT_FALSE(report.success);
     EXPECT_LT(report.operations.size(), plan.operations.size());
     EXPECT_LE(report.wall_time_s, cfg.time_limit_s + slack);
-    if (side == 15) EXPECT_TRUE(report.timed_out);
+    if (side == 15) {
+      EXPECT_TRUE(report.timed_out);
+    }
   }
 }
 

@@ -5,6 +5,7 @@
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <pthread.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
@@ -293,6 +295,11 @@ Json runInProcess(const Spec& spec, const RunDef& r) {
 }
 
 Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
+  // Parallel sweeps call this from several threads: pipe, fork and closing the parent's write
+  // end happen under one lock, so no other run's child inherits this pipe's write end (the
+  // parent would see the end of the row only when that child, too, exited).
+  static std::mutex fork_mutex;
+  std::unique_lock<std::mutex> forking(fork_mutex);
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   std::fflush(nullptr);
@@ -300,13 +307,15 @@ Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
   sigset_t stop_set, before;
   sigemptyset(&stop_set);
   for (int sig : kStopSignals) sigaddset(&stop_set, sig);
-  ::sigprocmask(SIG_BLOCK, &stop_set, &before);
+  ::pthread_sigmask(SIG_BLOCK, &stop_set, &before);
   const pid_t pid = ::fork();
   if (pid == 0) becomeRunChild(parent, close_in_child, before);
-  if (pid > 0) ::sigprocmask(SIG_SETMASK, &before, nullptr);
+  if (pid > 0) ::pthread_sigmask(SIG_SETMASK, &before, nullptr);
   if (pid < 0) {
     const int err = errno;
-    ::sigprocmask(SIG_SETMASK, &before, nullptr);
+    ::pthread_sigmask(SIG_SETMASK, &before, nullptr);
+    ::close(fds[0]);
+    ::close(fds[1]);
     throw std::runtime_error(std::string("fork: ") + std::strerror(err));
   }
   if (pid == 0) {
@@ -315,6 +324,7 @@ Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
     ::_exit(ok ? 0 : 1);
   }
   ::close(fds[1]);
+  forking.unlock();
   // read the child's row, killing it when it overruns
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::duration<double>(runDeadlineSeconds(spec, r));
@@ -335,7 +345,8 @@ Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
       break;
     }
     pollfd p{fds[0], POLLIN, 0};
-    const int ready = ::poll(&p, 1, static_cast<int>(std::min(left * 1000, 1000.0)) + 1);
+    // wakes at least every 0.2 s: a stop signal interrupts the poll of one thread only
+    const int ready = ::poll(&p, 1, static_cast<int>(std::min(left * 1000, 200.0)) + 1);
     if (ready < 0 && errno == EINTR) continue;
     if (ready <= 0) continue;
     const ssize_t got = ::read(fds[0], buf, sizeof buf);

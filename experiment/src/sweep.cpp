@@ -1,8 +1,13 @@
 #include "rearrange/bench/sweep.h"
 
+#include <algorithm>
+#include <cstdlib>
+#include <exception>
 #include <iostream>
+#include <mutex>
 #include <optional>
 #include <set>
+#include <thread>
 
 #include "rearrange/bench/log.h"
 #include "rearrange/bench/run.h"
@@ -28,7 +33,18 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   std::vector<const RunDef*> runs;
   for (const RunDef& r : all)
     if (inShard(r, def.shard)) runs.push_back(&r);
-  const Json header = makeHeader(spec, def.spec_path, def.size, def.shard, runs.size());
+  if (def.jobs < 1 || def.jobs > kMaxJobs)
+    throw InputError("--jobs: must be in [1, " + std::to_string(kMaxJobs) + "], got " + std::to_string(def.jobs));
+  Json header = makeHeader(spec, def.spec_path, def.size, def.shard, runs.size());
+  // how the machine was shared: times of time-limited runs depend on it
+  const unsigned cores = std::thread::hardware_concurrency();
+  double load[3] = {0, 0, 0};
+  header["jobs"] = def.jobs;
+  header["cores"] = cores;
+  header["load_average"] = ::getloadavg(load, 3) == 3 ? Json::array({load[0], load[1], load[2]}) : Json(nullptr);
+  if (cores > 0 && static_cast<unsigned>(def.jobs) > cores)
+    messages << "bench: warning: " << def.jobs << " jobs on " << cores
+             << " cores: time-limited runs share cores, so they plan less than they would alone\n";
   SweepResult result;
   result.runs_in_shard = runs.size();
 
@@ -65,24 +81,54 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
 
   std::optional<StopOnSignals> stop;
   if (def.stop_on_signals) stop.emplace();
-  for (const RunDef* r : runs) {
-    if (StopOnSignals::signal() != 0) break;
-    if (done.count(r->key)) continue;
-    const Json row = runIsolated(spec, *r, log ? log->fd() : -1);
-    if (isInterrupted(row)) {
-      ++result.interrupted;
-      messages << "bench: run " << r->key << " interrupted (" << row["message"].get<std::string>()
-               << "); not logged, a resume runs it again\n";
-    } else {
-      if (log)
-        log->append(row);
-      else
-        stream << row.dump() << "\n" << std::flush;
-      ++result.ran;
-      if (isFailure(row)) ++result.failed;
+  std::vector<const RunDef*> todo;
+  for (const RunDef* r : runs)
+    if (!done.count(r->key)) todo.push_back(r);
+  // workers take the next run; the log, the stream, the counts and the callback are one
+  // writer's, under `mutex`
+  std::mutex mutex;
+  std::size_t next = 0;
+  std::exception_ptr error;
+  const auto worker = [&] {
+    for (;;) {
+      const RunDef* r = nullptr;
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (next >= todo.size() || error || StopOnSignals::signal() != 0) return;
+        r = todo[next++];
+      }
+      try {
+        const Json row = runIsolated(spec, *r, log ? log->fd() : -1);
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (isInterrupted(row)) {
+          ++result.interrupted;
+          messages << "bench: run " << r->key << " interrupted (" << row["message"].get<std::string>()
+                   << "); not logged, a resume runs it again\n";
+        } else {
+          if (log)
+            log->append(row);
+          else
+            stream << row.dump() << "\n" << std::flush;
+          ++result.ran;
+          if (isFailure(row)) ++result.failed;
+        }
+        if (def.on_run) def.on_run(*r, row, result);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        return;
+      }
     }
-    if (def.on_run) def.on_run(*r, row, result);
+  };
+  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(def.jobs), todo.size());
+  if (threads <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (std::thread& t : pool) t.join();
   }
+  if (error) std::rethrow_exception(error);
   result.stop_signal = StopOnSignals::signal();
   return result;
 }

@@ -148,6 +148,7 @@ class LatticeEpisode {
     wd.table_depth = tray_.depth();
     wd.disk_height = tray_.object_height;
     wd.walls = tray_.walls();
+    wd.objects_start_asleep = true;  // a 100 x 100 tray steps in milliseconds until touched
     // object o is disk o - 1
     std::vector<DiskDef> disks;
     for (int o = 1; o <= inst_.cells(); ++o) disks.push_back({tray_.object_radius, tray_.cellCentre(inst_.startCell(o))});

@@ -207,9 +207,7 @@ World::World(const WorldDef& def, const std::vector<DiskDef>& disk_defs, const r
     w.disks.back()->setUserIndex(Contact::kDisk);
     w.disks.back()->setUserIndex2(static_cast<int>(i));
     w.world->addRigidBody(w.disks.back().get(), kGroupDisk, kMaskDisk);
-    // objects start at rest, asleep: Bullet skips pairs of sleeping bodies, so a tray of 10^4
-    // objects costs nothing per step until the tool touches one (which wakes its island)
-    w.disks.back()->setActivationState(ISLAND_SLEEPING);
+    if (def.objects_start_asleep) w.disks.back()->setActivationState(ISLAND_SLEEPING);
   }
 
   // robot: links[0] is a fixed base, every joint's child link a Bullet link at its centre of mass

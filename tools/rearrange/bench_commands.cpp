@@ -60,6 +60,7 @@ struct BenchArgs {
   std::string size;
   std::string out;
   std::optional<std::string> shard;
+  int jobs = 1;
   bool check = false;
 };
 
@@ -83,6 +84,7 @@ int bench(const BenchArgs& a) {
   def.size = size;
   def.shard = shard;
   def.log_path = out;
+  def.jobs = a.jobs;
   const auto start = std::chrono::steady_clock::now();
   def.on_run = [&](const bench::RunDef&, const Json&, const bench::SweepResult& so_far) {
     showProgress(so_far, start);
@@ -135,6 +137,10 @@ void declareBenchCommands(Commands& cli) {
   });
   option(c, "-o", a->out, "LOG", "the log: written, or resumed when it exists (default: stdout)");
   option(c, "--shard", a->shard, "I/N", "run only the deterministic slice I of N");
+  option(c, "--jobs", a->jobs, "N",
+         "runs at once, each in its own child (the log gets the same rows whatever N is; more than the "
+         "machine's cores draws a warning)")
+      ->check(closedRange(1, bench::kMaxJobs));
   flag(c, "--check", a->check, "only check the spec and print {runs_total, runs_in_shard}");
   c.require_subcommand(0, 1);
   c.group(kExperimentsGroup);

@@ -31,7 +31,7 @@ ValidationResult replay(const Instance& inst, const std::vector<Operation>& ops,
   const auto isHeld = [&](int o) { return o >= 1 && o <= m && held[o]; };
 
   for (std::size_t i = 0; i < ops.size(); ++i) {
-    if (abandon && (i & 0xFFFF) == 0xFFFF && abandon()) throw Abandoned{};
+    if (abandon && (i & 0x3FFF) == 0x3FFF && abandon()) throw Abandoned{};
     const Operation& op = ops[i];
     const int oi = static_cast<int>(i);
     // built only for a message: a string per operation was most of the replay's time

@@ -22,13 +22,18 @@ struct SweepDef {
   std::string spec_path;  // as the log header names the spec (informational)
   std::string size;       // the size the spec was read at (empty: top level)
   Shard shard;            // 1/1: the whole sweep
+  // Runs at once, each still in its own child with its own seed; the log gets the same set of
+  // rows whatever this is (in the order they finish), written by one writer. Time-limited
+  // planners that share cores are slower than alone: more jobs than cores draws a warning.
+  int jobs = 1;
   // The log: resumed when it holds runs of this sweep (same spec, size and shard), started when
   // absent, empty or holding only a header cut short; anything else is refused (InputError).
   // Held under an exclusive lock for the whole sweep. Empty: header and rows go to `stream`.
   std::string log_path;
   std::ostream* stream = nullptr;    // default std::cout
   std::ostream* messages = nullptr;  // torn tails, interrupted runs; default std::cerr
-  // Called after each run this call did (logged or interrupted), with the counts so far.
+  // Called after each run this call did (logged or interrupted), with the counts so far; one
+  // call at a time, whatever `jobs` is.
   std::function<void(const RunDef&, const Json& row, const struct SweepResult& so_far)> on_run;
   // While the sweep runs, SIGINT, SIGTERM and SIGHUP stop it (the running child is killed and
   // reported interrupted) instead of killing the process.
@@ -46,7 +51,9 @@ struct SweepResult {
   int exitCode() const;
 };
 
-// Throws InputError for a log that is not this sweep's, or that another process holds.
+// Throws InputError for a log that is not this sweep's, or that another process holds, and for
+// jobs outside [1, kMaxJobs].
+constexpr int kMaxJobs = 256;
 SweepResult runSweep(const Spec& spec, const SweepDef& def);
 
 // A logged run that counts against the sweep: crashed, killed, error, or solved with a plan the

@@ -64,7 +64,7 @@ class SolveContext {
   // ("rejected_invalid_plans") and dropped: they are planner bugs the tests look for. An offer
   // whose re-check would end more than kOfferSlackS past the time limit (or after a stop) is
   // dropped as well ("abandoned_offers").
-  static constexpr double kOfferSlackS = 0.020;
+  static constexpr double kOfferSlackS = 0.010;
   bool offer(const std::vector<Step>& steps);
   bool hasSolution() const { return has_solution_; }
   double bestCost() const { return has_solution_ ? best_.cost.total : std::numeric_limits<double>::infinity(); }

@@ -37,7 +37,7 @@ struct ValidationResult {
 };
 
 ValidationResult validatePlan(const Instance& instance, const std::vector<Operation>& ops);
-// The same, polling abandon() about once per 2^16 operations: std::nullopt when it turned true
+// The same, polling abandon() about once per 2^14 operations: std::nullopt when it turned true
 // (the planners' re-check of a huge plan under a time limit).
 std::optional<ValidationResult> validatePlan(const Instance& instance, const std::vector<Operation>& ops,
                                              const std::function<bool()>& abandon);

@@ -39,6 +39,10 @@ struct WorldDef {
   double broadphase_padding = 0.001; // [m] added to every body's box for the broadphase
   double broadphase_margin = 0.002;  // [m] and this more once the body has moved
   std::vector<StaticBox> walls;      // added after the table, reported as the table in contacts
+  // Objects start asleep: Bullet skips pairs of sleeping bodies, so a resting object costs
+  // nothing per step until something touches it and wakes its island. The lattice executor's
+  // trays (up to 10^4 objects) need it; the tabletop scenes keep the settling they were tuned on.
+  bool objects_start_asleep = false;
 };
 
 struct DiskDef {
