@@ -84,15 +84,7 @@ int validate(const ArgList& argv) {
   const lat::Instance inst = lat::readInstanceFile(a.positional()[0]);
   const lat::Plan plan = lat::readPlanFile(a.positional()[1]);
   const lat::ValidationResult v = lat::validatePlan(inst, plan.operations);
-  Json out{{"valid", v.valid}, {"reason", v.reason}, {"operations", v.operations}};
-  if (v.valid) {
-    out["cost"] = lat::costToJson(v.cost);
-  } else {
-    out["cost"] = nullptr;
-    out["violation"] = lat::violationName(v.violation);
-    out["operation_index"] = v.operation_index;
-  }
-  std::cout << out.dump() << "\n";
+  std::cout << lat::validationToJson(v).dump() << "\n";
   return v.valid ? 0 : 1;
 }
 

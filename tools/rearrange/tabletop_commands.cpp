@@ -106,15 +106,7 @@ int validateCommand(const ArgList& argv) {
   const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
   const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
   const tt::ValidationResult v = tt::validatePlan(inst, plan.actions);
-  Json out{{"valid", v.valid}, {"reason", v.reason}, {"actions", v.actions}};
-  if (v.valid) {
-    out["cost"] = costJson(v.cost);
-  } else {
-    out["cost"] = nullptr;
-    out["violation"] = tt::violationName(v.violation);
-    out["action_index"] = v.action_index;
-  }
-  std::cout << out.dump() << "\n";
+  std::cout << tt::validationToJson(v).dump() << "\n";
   return v.valid ? 0 : 1;
 }
 

@@ -130,6 +130,18 @@ Json costToJson(const PlanCost& c) {
   return Json{{"operations", c.operations}, {"distance", c.distance}, {"total", c.total}};
 }
 
+Json validationToJson(const ValidationResult& v) {
+  Json out{{"valid", v.valid}, {"reason", v.reason}, {"operations", v.operations}};
+  if (v.valid) {
+    out["cost"] = costToJson(v.cost);
+  } else {
+    out["cost"] = nullptr;
+    out["violation"] = violationName(v.violation);
+    out["operation_index"] = v.operation_index;
+  }
+  return out;
+}
+
 Json planToJson(const Plan& plan) {
   Json j;
   j["type"] = "lattice-plan";

@@ -122,6 +122,22 @@ Plan planFromJson(const Json& j) {
   return plan;
 }
 
+Json costToJson(const PlanCost& c) {
+  return Json{{"travel", c.travel}, {"manipulation", c.manipulation}, {"total", c.total}};
+}
+
+Json validationToJson(const ValidationResult& v) {
+  Json out{{"valid", v.valid}, {"reason", v.reason}, {"actions", v.actions}};
+  if (v.valid) {
+    out["cost"] = costToJson(v.cost);
+  } else {
+    out["cost"] = nullptr;
+    out["violation"] = violationName(v.violation);
+    out["action_index"] = v.action_index;
+  }
+  return out;
+}
+
 Json planToJson(const Plan& plan) {
   Json j;
   j["type"] = "tabletop-plan";
@@ -131,7 +147,7 @@ Json planToJson(const Plan& plan) {
   for (const Action& a : plan.actions)
     actions.push_back({{"object", a.object}, {"pick", pointJson(a.pick)}, {"place", pointJson(a.place)}});
   j["actions"] = std::move(actions);
-  j["cost"] = {{"travel", plan.cost.travel}, {"manipulation", plan.cost.manipulation}, {"total", plan.cost.total}};
+  j["cost"] = costToJson(plan.cost);
   j["stats"] = planStatsToJson(plan.stats);
   return j;
 }

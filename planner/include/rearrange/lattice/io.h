@@ -7,6 +7,7 @@
 #include "rearrange/common/json_reader.h"
 #include "rearrange/lattice/instance.h"
 #include "rearrange/lattice/plan.h"
+#include "rearrange/lattice/validator.h"
 
 namespace rearrange::lattice {
 
@@ -23,6 +24,10 @@ Plan planFromJson(const Json& j);
 Json planToJson(const Plan& plan);
 Json costToJson(const PlanCost& cost);
 Plan readPlanFile(const std::string& path);
+
+// What `rearrange lattice validate` prints: {"valid", "reason", "operations", "cost"} (cost
+// null when invalid), and for an invalid plan "violation" and "operation_index".
+Json validationToJson(const ValidationResult& result);
 
 // Pretty JSON text with a trailing newline, as every file of ours is written.
 std::string toText(const Json& j);
