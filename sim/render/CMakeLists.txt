@@ -20,6 +20,7 @@ add_library(rearrange_render
   src/osmesa_context.cpp
   src/renderer.cpp
   src/robot_view.cpp
+  src/simulation_report.cpp
   src/tabletop_view.cpp
   src/text.cpp
 )
@@ -27,5 +28,5 @@ add_library(rearrange::render ALIAS rearrange_render)
 target_include_directories(rearrange_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                   $<INSTALL_INTERFACE:include>)
 target_link_libraries(rearrange_render
-  PUBLIC rearrange::planner rearrange::robots Eigen3::Eigen
+  PUBLIC rearrange::planner rearrange::robots rearrange::sim Eigen3::Eigen
   PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF Freetype::Freetype)

@@ -2,7 +2,6 @@
 // tool, and reports per cell which object really ends up there (sim/lattice_executor.h).
 #include <algorithm>
 #include <iostream>
-#include <memory>
 #include <optional>
 
 #include "args.h"
@@ -10,47 +9,10 @@
 #include "commands.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/lattice/io.h"
-#include "rearrange/render/lattice_evidence.h"
-#include "rearrange/sim/lattice_executor.h"
+#include "rearrange/render/simulation_report.h"
 
 namespace rearrange::cli {
 namespace lat = rearrange::lattice;
-
-namespace {
-
-render::LatticeScene sceneOf(const lat::Instance& inst, const sim::LatticeTray& tray) {
-  render::LatticeScene s;
-  s.rows = tray.rows;
-  s.cols = tray.cols;
-  s.cell = tray.cell;
-  s.object_radius = tray.object_radius;
-  s.object_height = tray.object_height;
-  for (int c = 1; c <= inst.cells(); ++c) {
-    s.cell_centres.push_back(tray.cellCentre(c));
-    s.goal.push_back(inst.goalObject(c));
-  }
-  for (const sim::StaticBox& w : tray.walls()) s.walls.push_back({w.centre, w.size});
-  return s;
-}
-
-Json imageCheckToJson(const render::LatticeImageCheck& c) {
-  Json cells = Json::array();
-  for (const auto& r : c.cells)
-    cells.push_back({{"cell", r.cell},
-                     {"found", r.found == 0 ? Json(nullptr) : Json(r.found)},
-                     {"position_error_mm", r.found == 0 ? Json(nullptr) : Json(r.position_error_mm)},
-                     {"physics_found", r.physics_found == 0 ? Json(nullptr) : Json(r.physics_found)},
-                     {"disagreement_mm", r.disagreement_mm},
-                     {"agrees", r.agrees}});
-  return {{"success", c.success},
-          {"max_position_error_mm", c.max_position_error_mm},
-          {"max_disagreement_mm", c.max_disagreement_mm},
-          {"flagged", c.flagged},
-          {"px_per_mm", c.px_per_mm},
-          {"cells", cells}};
-}
-
-}  // namespace
 
 int latticeSimulateCommand(const ArgList& argv) {
   const std::string usage =
@@ -89,52 +51,18 @@ int latticeSimulateCommand(const ArgList& argv) {
   const lat::Instance inst = lat::readInstanceFile(a.positional()[0]);
   const lat::Plan plan = lat::readPlanFile(a.positional()[1]);
 
-  render::EvidenceDef evidence_defaults;
-  evidence_defaults.id_px_per_mm = 2.0;
-  evidence_defaults.camera = render::latticeDefaultView();
+  const render::EvidenceDef evidence_defaults = render::latticeEvidenceDefaults();
   const std::optional<render::EvidenceDef> evidence = evidenceDef(a, evidence_defaults);
-  const sim::LatticeTray tray = sim::LatticeTray::sized(inst.rows(), inst.cols(), cfg.cell_size);
-  std::unique_ptr<render::LatticeEvidenceRecorder> recorder;
-  std::optional<render::LatticeImageCheck> image_check;
-  if (evidence) {
-    cfg.observer_period_s = 1.0 / evidence->fps;
-    cfg.observer = [&](sim::SimEvent event, int op, const sim::World& world) {
-      render::EvidenceSnapshot snap;
-      snap.time = world.time();
-      for (std::size_t i = 0; i < world.diskCount(); ++i) snap.disks.push_back(world.diskPose(i));
-      snap.links = world.robot().linkPoses(world.robotBase(), world.jointPositions());
-      snap.pedestal_top = world.robotBase().translation();
-      switch (event) {
-        case sim::SimEvent::kStart:
-          recorder = std::make_unique<render::LatticeEvidenceRecorder>(sceneOf(inst, tray), world.robot(), *evidence);
-          recorder->start(snap);
-          break;
-        case sim::SimEvent::kStep: recorder->frame(snap); break;
-        case sim::SimEvent::kPlaced: recorder->operation(op, snap); break;
-        case sim::SimEvent::kEnd: {
-          std::vector<Eigen::Vector2d> physics;
-          for (const auto& p : snap.disks) physics.push_back(p.translation().head<2>());
-          image_check = recorder->finish(snap, physics, cfg.tolerance_mm);
-          break;
-        }
-      }
-    };
-  }
-  const sim::LatticeSimReport report = sim::simulateLatticePlan(inst, plan, cfg);
+  const render::LatticeSimulation simulation = render::simulateLattice(inst, plan, cfg, evidence);
+  const sim::LatticeSimReport& report = simulation.report;
+  const std::optional<render::LatticeImageCheck>& image_check = simulation.image_check;
   if (report.timed_out) {
-    recorder.reset();
     std::cerr << "lattice simulate: stopped after " << report.operations.size() << " of "
               << plan.operations.size() << " operations: the time limit of " << cfg.time_limit_s
               << " s (--time-limit) ran out; no report written\n";
     return 1;
   }
-  Json out = sim::latticeReportToJson(report);
-  if (image_check) {
-    out["image_check"] = imageCheckToJson(*image_check);
-    out["evidence"] = recorder ? recorder->written() : std::vector<std::string>{};
-  }
-  recorder.reset();
-  emit(lat::toText(out), a.text("-o", ""));
+  emit(lat::toText(simulation.json), a.text("-o", ""));
   int correct = 0;
   for (const auto& c : report.cells) correct += c.correct ? 1 : 0;
   std::cerr << "lattice simulate: " << (report.success ? "success" : "FAILED") << ", " << report.operations.size()

@@ -2,15 +2,13 @@
 // objects end up (sim/executor.h).
 #include <algorithm>
 #include <iostream>
-#include <memory>
 #include <optional>
 
 #include "args.h"
 #include "evidence_options.h"
 #include "commands.h"
 #include "rearrange/common/input_error.h"
-#include "rearrange/render/evidence.h"
-#include "rearrange/sim/executor.h"
+#include "rearrange/render/simulation_report.h"
 #include "rearrange/tabletop/io.h"
 
 namespace rearrange::cli {
@@ -54,55 +52,11 @@ int simulateCommand(const ArgList& argv) {
   const tt::Instance inst = tt::readInstanceFile(a.positional()[0]);
   const tt::Plan plan = tt::readPlanFile(a.positional()[1]);
 
-  // evidence: the recorder lives from the episode's start to its end, inside the episode
   const std::optional<render::EvidenceDef> evidence = evidenceDef(a);
-  std::unique_ptr<render::EvidenceRecorder> recorder;
-  std::optional<render::ImageCheck> image_check;
-  if (evidence) {
-    cfg.observer_period_s = 1.0 / evidence->fps;
-    cfg.observer = [&](sim::SimEvent event, int action, const sim::World& world) {
-      render::EvidenceSnapshot snap;
-      snap.time = world.time();
-      for (std::size_t i = 0; i < world.diskCount(); ++i) snap.disks.push_back(world.diskPose(i));
-      snap.links = world.robot().linkPoses(world.robotBase(), world.jointPositions());
-      if (inst.robot().type == tt::RobotType::kStationary) snap.pedestal_top = world.robotBase().translation();
-      switch (event) {
-        case sim::SimEvent::kStart:
-          recorder = std::make_unique<render::EvidenceRecorder>(inst, cfg.world_scale, world.definition().disk_height,
-                                                                world.robot(), *evidence);
-          recorder->start(snap);
-          break;
-        case sim::SimEvent::kStep: recorder->frame(snap); break;
-        case sim::SimEvent::kPlaced: recorder->placed(action, snap); break;
-        case sim::SimEvent::kEnd: {
-          std::vector<Eigen::Vector2d> physics;
-          for (const auto& p : snap.disks) physics.push_back(p.translation().head<2>() / cfg.world_scale);
-          image_check = recorder->finish(snap, physics, cfg.tolerance_mm);
-          break;
-        }
-      }
-    };
-  }
-  const sim::SimReport report = sim::simulatePlan(inst, plan, cfg);
-  Json out = sim::reportToJson(report);
-  if (image_check) {
-    Json objects = Json::array();
-    for (const auto& o : image_check->objects)
-      objects.push_back({{"id", o.id},
-                         {"seen", o.seen},
-                         {"position", {o.position.x(), o.position.y()}},
-                         {"goal_error_mm", o.seen ? Json(o.goal_error_mm) : Json(nullptr)},
-                         {"disagreement_mm", o.disagreement_mm}});
-    out["image_check"] = {{"success", image_check->success},
-                          {"max_goal_error_mm", image_check->max_goal_error_mm},
-                          {"max_disagreement_mm", image_check->max_disagreement_mm},
-                          {"flagged", image_check->flagged},
-                          {"px_per_mm", image_check->px_per_mm},
-                          {"objects", objects}};
-    out["evidence"] = recorder ? recorder->written() : std::vector<std::string>{};
-  }
-  recorder.reset();
-  emit(tt::toText(out), a.text("-o", ""));
+  const render::TabletopSimulation simulation = render::simulateTabletop(inst, plan, cfg, evidence);
+  const sim::SimReport& report = simulation.report;
+  const std::optional<render::ImageCheck>& image_check = simulation.image_check;
+  emit(tt::toText(simulation.json), a.text("-o", ""));
   std::cerr << "simulate: " << (report.success ? "success" : "FAILED") << ", " << report.actions.size()
             << " actions, max goal error " << report.max_goal_error_mm << " mm, " << report.failures.size()
             << " failures, " << report.sim_time_s << " s simulated in " << report.wall_time_s << " s";
