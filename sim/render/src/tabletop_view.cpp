@@ -124,6 +124,15 @@ void addPlanDiagram(const tabletop::Instance& inst, const std::vector<tabletop::
   frame.outlines.insert(frame.outlines.end(), outlines.rbegin(), outlines.rend());
 }
 
+TabletopFrame sceneFrame(const tabletop::Instance& inst, const std::vector<tabletop::Action>* actions) {
+  TabletopFrame frame;
+  frame.table = inst.table();
+  frame.disks = restingDisks(inst, inst.startArrangement());
+  frame.outlines = goalOutlines(inst);
+  if (actions) addPlanDiagram(inst, *actions, frame);
+  return frame;
+}
+
 TabletopRenderer::TabletopRenderer(std::unique_ptr<GlContext> context) : renderer_(std::move(context)) {
   table_ = renderer_.upload(boxMesh(Eigen::Vector3f(1, 1, 1)));
   disk_ = renderer_.upload(cylinderMesh(1.0f, 1.0f, 96));
@@ -174,6 +183,22 @@ Image TabletopRenderer::topDown(const TabletopFrame& frame, int width, double ma
   RenderOptions o;
   o.supersample = supersample;
   return renderer_.render(items(frame, true, overlayHeight(frame)), topDownCamera(frame.table, width, margin), o);
+}
+
+Camera TabletopRenderer::topDownFittedCamera(const tabletop::Table& t, int width, int height, double margin) {
+  const double mx = margin * std::max(t.width, t.height);
+  double w = t.width + 2 * mx, h = t.height + 2 * mx;
+  if (w * height > h * width) h = w * height / width;
+  else w = h * width / height;
+  const double cx = t.width / 2, cy = t.height / 2;
+  return Camera::topDown(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2, width, height);
+}
+
+Image TabletopRenderer::topDownFitted(const TabletopFrame& frame, int width, int height, double margin,
+                                      int supersample) {
+  RenderOptions o;
+  o.supersample = supersample;
+  return renderer_.render(items(frame, true, overlayHeight(frame)), topDownFittedCamera(frame.table, width, height, margin), o);
 }
 
 Camera TabletopRenderer::perspectiveCamera(const tabletop::Table& t, int width, int height, const OrbitView& view) {

@@ -56,6 +56,10 @@ std::vector<Outline> goalOutlines(const tabletop::Instance& instance);
 // is drawn once (the same pixels), so a long plan costs its distinct moves.
 void addPlanDiagram(const tabletop::Instance& instance, const std::vector<tabletop::Action>& actions,
                     TabletopFrame& frame);
+// What `rearrange render` draws: the start arrangement with goal outlines and, given actions,
+// the plan diagram.
+TabletopFrame sceneFrame(const tabletop::Instance& instance,
+                         const std::vector<tabletop::Action>* actions = nullptr);
 
 struct LocatedObject {
   std::size_t index = 0;
@@ -83,6 +87,10 @@ class TabletopRenderer {
   // Orthographic view of the table with a margin; the height follows from the aspect.
   Image topDown(const TabletopFrame& frame, int width, double margin = 0.04, int supersample = 2);
   static Camera topDownCamera(const tabletop::Table& table, int width, double margin);
+  // The same fitted into width x height: the view grows along one axis so pixels stay square.
+  Image topDownFitted(const TabletopFrame& frame, int width, int height, double margin = 0.04,
+                      int supersample = 2);
+  static Camera topDownFittedCamera(const tabletop::Table& table, int width, int height, double margin);
   // Three-quarter perspective view, robot included.
   Image perspective(const TabletopFrame& frame, int width, int height, int supersample = 2,
                     const OrbitView& view = {});
