@@ -2,10 +2,14 @@
 # Install the build into a temporary prefix, move the prefix, and use it from there: no path of
 # the source or build tree inside it, `rearrange simulate --render` works, and a program of one's
 # own configured from an empty folder finds the package, links and runs (issue 13).
-# Usage: install_test.sh BUILD_DIR SOURCE_DIR
+# With the Python module built, the moved package is imported from the prefix's Python path and
+# plans and simulates (its data found from the package's own folder).
+# Usage: install_test.sh BUILD_DIR SOURCE_DIR [PYTHON PYTHON_DIR]  (PYTHON_DIR relative to the prefix)
 set -euo pipefail
 build="$1"
 src="$2"
+python="${3:-}"
+python_dir="${4:-}"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
@@ -42,4 +46,25 @@ if REARRANGE_DATA_DIR="$tmp/nowhere" "$tmp/mine/plan_and_execute" 2>"$tmp/err"; 
   exit 1
 fi
 grep -q "REARRANGE_DATA_DIR=$tmp/nowhere holds no robots/ folder" "$tmp/err"
+
+# the Python module, moved with the prefix: imported from there (not from the build tree), it
+# finds the models beside itself
+if [ -n "$python" ]; then
+  [ -f "$prefix/$python_dir/rearrange/__init__.py" ] || { echo "install_test: no $python_dir/rearrange" >&2; exit 1; }
+  (cd "$tmp" && env -u REARRANGE_DATA_DIR PYTHONPATH="$prefix/$python_dir" PYTHONDONTWRITEBYTECODE=1 \
+     "$python" - "$prefix" "$src/scenes/swap4.json" "$src/scenes/swap4.plan.json" <<'PY'
+import json, os, sys
+import rearrange
+prefix, inst_path, plan_path = sys.argv[1:]
+assert os.path.realpath(rearrange.__file__).startswith(os.path.realpath(prefix)), rearrange.__file__
+assert os.path.realpath(rearrange._rearrange._data_directory()).startswith(os.path.realpath(prefix))
+inst = json.load(open(inst_path))
+plan = rearrange.plan(inst, "trlb", time_limit=5.0, seed=1)
+assert rearrange.validate(inst, plan)["valid"]
+report = rearrange.simulate(inst, json.load(open(plan_path)))
+assert report["success"], report["failures"]
+print("install_test: the moved Python module plans and simulates,", rearrange.__version__)
+PY
+  )
+fi
 echo "install_test: passed"

@@ -1,0 +1,97 @@
+#include "keywords.h"
+
+#include <algorithm>
+
+#include "rearrange/common/input_error.h"
+
+namespace rearrange::python {
+namespace {
+
+std::string typeName(py::handle v) { return py::str(py::type::handle_of(v).attr("__name__")); }
+
+}  // namespace
+
+py::handle Keywords::get(const char* name) {
+  seen_.insert(name);
+  if (!kwargs_.contains(name)) return py::handle();
+  const py::handle v = kwargs_[name];
+  return v.is_none() ? py::handle() : v;
+}
+
+std::optional<double> Keywords::number(const char* name) {
+  const py::handle v = get(name);
+  if (!v) return std::nullopt;
+  if (PyBool_Check(v.ptr()) ||
+      !(PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr()) || PyIndex_Check(v.ptr())))
+    throw py::type_error(function_ + "(): " + name + " must be a number, got " + typeName(v));
+  return py::cast<double>(v);
+}
+
+std::optional<std::int64_t> Keywords::integer(const char* name) {
+  const py::handle v = get(name);
+  if (!v) return std::nullopt;
+  if (PyBool_Check(v.ptr()) || !PyIndex_Check(v.ptr()))
+    throw py::type_error(function_ + "(): " + name + " must be an int, got " + typeName(v));
+  int overflow = 0;
+  const py::object i = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
+  const long long x = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+  if (overflow)
+    throw InputError(std::string(name) + ": is out of range, got " + std::string(py::str(v)));
+  return x;
+}
+
+std::optional<std::string> Keywords::text(const char* name) {
+  const py::handle v = get(name);
+  if (!v) return std::nullopt;
+  if (!py::isinstance<py::str>(v))
+    throw py::type_error(function_ + "(): " + name + " must be a str, got " + typeName(v));
+  return std::string(py::str(v));
+}
+
+void Keywords::finish() const {
+  for (const auto& [k, v] : kwargs_) {
+    const std::string name = py::str(k);
+    if (!seen_.count(name))
+      throw py::type_error(function_ + "() got an unexpected keyword argument '" + name + "'");
+  }
+}
+
+render::OrbitView orbitArgument(Keywords& kw, render::OrbitView v) {
+  v.azimuth_deg = kw.number("azimuth").value_or(v.azimuth_deg);
+  v.elevation_deg = kw.number("elevation").value_or(v.elevation_deg);
+  v.distance = kw.number("distance").value_or(v.distance);
+  v.fov_y_deg = kw.number("fov").value_or(v.fov_y_deg);
+  return v;
+}
+
+std::optional<render::EvidenceDef> evidenceArgument(Keywords& kw,
+                                                    const std::optional<std::string>& render_dir,
+                                                    const render::EvidenceDef& defaults) {
+  render::EvidenceDef d = defaults;
+  const auto width = kw.integer("width"), height = kw.integer("height");
+  const auto fps = kw.number("fps"), id = kw.number("id_resolution");
+  const auto view = kw.text("view");
+  d.camera = orbitArgument(kw, d.camera);
+  if (!render_dir) {
+    for (const char* name : {"width", "height", "fps", "id_resolution", "view", "azimuth",
+                             "elevation", "distance", "fov"})
+      if (kw.has(name))
+        throw InputError(std::string(name) + ": applies to rendered evidence; give render_dir too");
+    return std::nullopt;
+  }
+  d.directory = *render_dir;
+  if (view && *view != "top" && *view != "perspective")
+    throw InputError("view: must be perspective or top, got '" + *view + "'");
+  d.top_frames = view && *view == "top";
+  // beyond int: refused by the size checks, never wrapped round
+  const auto side = [](std::int64_t x) {
+    return static_cast<int>(std::clamp<std::int64_t>(x, -1, 1 << 30));
+  };
+  d.width = width ? side(*width) : d.width;
+  d.height = height ? side(*height) : d.height;
+  d.fps = fps.value_or(d.fps);
+  d.id_px_per_mm = id.value_or(d.id_px_per_mm);
+  return d;
+}
+
+}  // namespace rearrange::python
