@@ -168,8 +168,8 @@ py::object planWithFunction(const py::object& f, py::handle instance,
 // Ctrl-C stops a registered planner: its best plan so far is returned; without one the
 // KeyboardInterrupt is raised.
 template <typename Io>
-py::object plan(py::handle instance, const py::object& planner, double time_limit,
-                py::handle seed_arg, std::optional<std::int64_t> iterations,
+py::object plan(const py::dict& instance, const py::object& planner, double time_limit,
+                const py::object& seed_arg, std::optional<std::int64_t> iterations,
                 const std::optional<py::dict>& options) {
   const typename Io::Instance inst = instanceArgument<Io>(instance);
   positiveArgument(time_limit, "time_limit");
@@ -203,7 +203,7 @@ py::object plan(py::handle instance, const py::object& planner, double time_limi
 }
 
 template <typename Io>
-py::object validate(py::handle instance, py::handle plan) {
+py::object validate(const py::dict& instance, const py::dict& plan) {
   const typename Io::Instance inst = instanceArgument<Io>(instance);
   const typename Io::Plan p = planArgument<Io>(plan);
   return toPython(Io::validationJson(Io::validate(inst, p)));
@@ -212,7 +212,7 @@ py::object validate(py::handle instance, py::handle plan) {
 // Seconds of each of n C++ calls (planner created, solved) on one instance: the overhead
 // benchmark's reference (bench/python_overhead.py).
 template <typename Io>
-std::vector<double> timePlanCpp(py::handle instance, int n, const std::string& name,
+std::vector<double> timePlanCpp(const py::dict& instance, int n, const std::string& name,
                                 double time_limit, std::uint64_t seed) {
   const typename Io::Instance inst = instanceArgument<Io>(instance);
   std::vector<double> out;

@@ -18,7 +18,7 @@ namespace lat = rearrange::lattice;
 namespace {
 
 py::object generate(std::pair<std::int64_t, std::int64_t> shape, std::int64_t buffers,
-                    double pick_swap_cost, double travel_cost, py::handle seed_arg) {
+                    double pick_swap_cost, double travel_cost, const py::object& seed_arg) {
   // beyond int: refused by the instance's limits, never wrapped round
   const auto clamped = [](std::int64_t x) {
     return static_cast<int>(std::clamp<std::int64_t>(x, -1, 1 << 30));
@@ -33,7 +33,7 @@ py::object generate(std::pair<std::int64_t, std::int64_t> shape, std::int64_t bu
   return toPython(lat::instanceToJson(lat::generateInstance(def, rng)));
 }
 
-py::object simulate(py::handle instance, py::handle plan, double tolerance_mm,
+py::object simulate(const py::dict& instance, const py::dict& plan, double tolerance_mm,
                     const std::optional<std::string>& render_dir, const py::kwargs& kwargs) {
   Keywords kw(kwargs, "lattice.simulate");
   sim::LatticeSimConfig cfg;

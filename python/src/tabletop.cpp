@@ -22,8 +22,9 @@ namespace tt = rearrange::tabletop;
 namespace {
 
 py::object generate(std::int64_t objects, double density, const std::string& robot,
-                    py::handle seed_arg, std::pair<double, double> table, double manipulation_cost,
-                    double separation, std::optional<std::pair<double, double>> robot_start,
+                    const py::object& seed_arg, std::pair<double, double> table,
+                    double manipulation_cost, double separation,
+                    std::optional<std::pair<double, double>> robot_start,
                     std::optional<std::string> name, double time_limit) {
   tt::GeneratorDef def;
   def.objects = static_cast<int>(std::clamp<std::int64_t>(objects, -1, 1 << 30));
@@ -57,7 +58,7 @@ py::object generate(std::int64_t objects, double density, const std::string& rob
   return toPython(tt::instanceToJson(*inst));
 }
 
-py::object simulate(py::handle instance, py::handle plan, double tolerance_mm,
+py::object simulate(const py::dict& instance, const py::dict& plan, double tolerance_mm,
                     const std::optional<std::string>& render_dir, const py::kwargs& kwargs) {
   Keywords kw(kwargs, "simulate");
   sim::SimConfig cfg;
@@ -76,8 +77,9 @@ py::object simulate(py::handle instance, py::handle plan, double tolerance_mm,
   return toPython(report);
 }
 
-py::array render(py::handle instance, py::handle plan, const std::string& view, std::int64_t width,
-                 std::int64_t height, const py::kwargs& kwargs) {
+py::array render(const py::dict& instance, const std::optional<py::dict>& plan,
+                 const std::string& view, std::int64_t width, std::int64_t height,
+                 const py::kwargs& kwargs) {
   Keywords kw(kwargs, "render");
   const render::OrbitView camera = orbitArgument(kw, {});
   kw.finish();
@@ -92,8 +94,8 @@ py::array render(py::handle instance, py::handle plan, const std::string& view, 
   if (view == "perspective") render::checkOrbitView(camera);
   const tt::Instance inst = instanceArgument<TabletopIo>(instance);
   std::optional<tt::Plan> p;
-  if (!plan.is_none()) {
-    p = planArgument<TabletopIo>(plan);
+  if (plan) {
+    p = planArgument<TabletopIo>(*plan);
     const tt::ValidationResult v = tt::validatePlan(inst, p->actions);
     if (!v.valid &&
         PyErr_WarnEx(PyExc_UserWarning, ("the plan is invalid: " + v.reason).c_str(), 1) != 0)

@@ -109,6 +109,8 @@ def test_plan_options_are_checked(swap4):
         rearrange.plan(swap4, "trlb", iterations=0)
     with pytest.raises(TypeError):
         rearrange.plan(swap4, 42)
+    with pytest.raises(TypeError):
+        rearrange.plan("scenes/swap4.json")
 
 
 @pytest.mark.parametrize("edit, message", [
