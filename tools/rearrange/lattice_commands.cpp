@@ -57,15 +57,7 @@ int validate(const std::string& instance, const std::string& plan_path) {
   const lat::Instance inst = lat::readInstanceFile(instance);
   const lat::Plan plan = lat::readPlanFile(plan_path);
   const lat::ValidationResult v = lat::validatePlan(inst, plan.operations);
-  Json out{{"valid", v.valid}, {"reason", v.reason}, {"operations", v.operations}};
-  if (v.valid) {
-    out["cost"] = lat::costToJson(v.cost);
-  } else {
-    out["cost"] = nullptr;
-    out["violation"] = lat::violationName(v.violation);
-    out["operation_index"] = v.operation_index;
-  }
-  std::cout << out.dump() << "\n";
+  std::cout << lat::validationToJson(v).dump() << "\n";
   return v.valid ? 0 : 1;
 }
 

@@ -83,15 +83,7 @@ int validate(const std::string& instance, const std::string& plan_path) {
   const tt::Instance inst = tt::readInstanceFile(instance);
   const tt::Plan plan = tt::readPlanFile(plan_path);
   const tt::ValidationResult v = tt::validatePlan(inst, plan.actions);
-  Json out{{"valid", v.valid}, {"reason", v.reason}, {"actions", v.actions}};
-  if (v.valid) {
-    out["cost"] = costJson(v.cost);
-  } else {
-    out["cost"] = nullptr;
-    out["violation"] = tt::violationName(v.violation);
-    out["action_index"] = v.action_index;
-  }
-  std::cout << out.dump() << "\n";
+  std::cout << tt::validationToJson(v).dump() << "\n";
   return v.valid ? 0 : 1;
 }
 
