@@ -12,6 +12,8 @@ add_library(rearrange_sim
   src/motion.cpp
   src/lattice_tool.cpp
   src/lattice_executor.cpp
+  src/perturbation.cpp
+  src/rollout.cpp
 )
 add_library(rearrange::sim ALIAS rearrange_sim)
 target_include_directories(rearrange_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

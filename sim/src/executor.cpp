@@ -52,6 +52,11 @@ class Episode {
     h_ = cfg.disk_height * s_;
     safe_z_ = (2 * cfg.disk_height + cfg.clearance) * s_;
     clearance_ = cfg.mobile.clearance;
+    if (perturb_) {
+      report_.perturbation = PerturbationRecord{};
+      report_.perturbation->definition = *perturb_;
+      report_.perturbation->seed = cfg.perturbation_seed;
+    }
   }
 
   SimReport run() {
@@ -110,14 +115,28 @@ class Episode {
   long observe_every_ = static_cast<long>(std::lround(cfg_.observer_period_s / cfg_.world.time_step));
   int handled_ = -1;  // disk index being handled (descent to retreat)
   bool fatal_ = false, diverged_ = false;
+  // perturbations (perturbation.h): null without one, and then nothing below is used
+  const Perturbation* perturb_ = cfg_.perturbation ? &*cfg_.perturbation : nullptr;
+  Rng grasp_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kGraspOffset);
+  Rng base_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kBasePose);
+  Rng observation_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kObservation);
+  std::vector<Vector3d> start_error_;       // [m] per disk: real start - instance start
+  Vector3d base_error_ = Vector3d::Zero();  // [m] mobile: real base position - believed
   std::vector<Vector3d> reference_;  // disturbance reference positions (world)
   std::vector<bool> disturbed_;
   std::set<std::pair<int, int>> touched_;  // (action, disk) collisions already reported
   Vector3d grasp_in_tool_ = Vector3d::Zero();  // held disk's centre in the tool frame
+  // where the robot believes the held disk's centre is in the tool frame: grasp_in_tool_ less
+  // what a perturbation hides from it (start pose, grasp miss, base error at the pick)
+  Vector3d believed_in_tool_ = Vector3d::Zero();
   double ee_path_ = 0, base_path_ = 0;
   Vector2d last_tcp_ = Vector2d::Zero(), last_base_ = Vector2d::Zero();
 
   Vector3d toWorld(const tt::Vec2& p, double z) const { return Vector3d(p.x() * s_, p.y() * s_, z); }
+
+  // A tool target the robot computes in its belief (the instance's frame, its base where it
+  // thinks it stopped), where the tool really goes: shifted by the base's localisation error.
+  Vector3d aim(const Vector3d& believed) const { return perturb_ ? Vector3d(believed + base_error_) : believed; }
 
   void fail(const std::string& kind, const std::string& message, bool fatal) {
     report_.failures.push_back({action_, kind, message});
@@ -136,6 +155,7 @@ class Episode {
     wd.disk_height = h_;
     std::vector<DiskDef> disks;
     for (const tt::Disk& d : inst_.disks()) disks.push_back({d.radius * s_, d.start * s_});
+    if (perturb_) perturbObjects(disks);
 
     VectorXd q0;
     if (mobile_) {
@@ -171,6 +191,34 @@ class Episode {
     for (std::size_t i = 0; i < disks.size(); ++i) reference_[i] = world_->diskPose(i).translation();
     last_tcp_ = world_->toolPose().translation().head<2>();
     last_base_ = mobile_ ? Vector2d(q0[0], q0[1]) : Vector2d(base_.translation().head<2>());
+  }
+
+  // Real starts, friction and mass of every disk, drawn and recorded.
+  void perturbObjects(std::vector<DiskDef>& disks) {
+    const std::uint64_t seed = cfg_.perturbation_seed;
+    Rng start_rng = perturbationRng(seed, PerturbationStream::kStartPose);
+    Rng friction_rng = perturbationRng(seed, PerturbationStream::kFriction);
+    Rng mass_rng = perturbationRng(seed, PerturbationStream::kMassScale);
+    const std::vector<StartDraw> starts = drawStartOffsets(inst_, perturb_->start_pose_mm, start_rng);
+    start_error_.assign(disks.size(), Vector3d::Zero());
+    for (std::size_t i = 0; i < disks.size(); ++i) {
+      PerturbationRecord::Object o;
+      o.id = inst_.disk(i).id;
+      o.start_offset_mm = starts[i].offset * 1000;
+      o.start_attempts = starts[i].attempts;
+      o.start_kept_nominal = starts[i].kept_nominal;
+      disks[i].xy = (inst_.disk(i).start + starts[i].offset) * s_;
+      start_error_[i] << starts[i].offset * s_, 0;
+      if (perturb_->friction) {
+        o.friction = uniformReal(friction_rng, perturb_->friction->lo, perturb_->friction->hi);
+        disks[i].friction = *o.friction;
+      }
+      if (perturb_->mass_scale) {
+        o.mass_scale = uniformReal(mass_rng, perturb_->mass_scale->lo, perturb_->mass_scale->hi);
+        disks[i].mass_scale = *o.mass_scale;
+      }
+      report_.perturbation->objects.push_back(o);
+    }
   }
 
   // IK for the start posture; the start must be reachable or the instance is not executable.
@@ -321,7 +369,7 @@ class Episode {
 
   // Horizontal offset from the tool point to the held disk's centre at posture q.
   Vector3d heldOffset(const VectorXd& q) const {
-    Vector3d o = model_.toolPose(base_, q).linear() * grasp_in_tool_;
+    Vector3d o = model_.toolPose(base_, q).linear() * believed_in_tool_;
     o.z() = 0;
     return o;
   }
@@ -340,7 +388,8 @@ class Episode {
   void driveTo(const tt::Vec2& location) {
     if (!mobile_) return;
     const BasePose stop = baseStop(table_, location * s_, clearance_);
-    const Vector2d here(q_cmd_[0], q_cmd_[1]);
+    // where the base believes it is (perturbed: the real base is base_error_ off)
+    const Vector2d here = Vector2d(q_cmd_[0], q_cmd_[1]) - (perturb_ ? Vector2d(base_error_.head<2>()) : Vector2d::Zero());
     if ((Vector2d(stop.x, stop.y) - here).norm() < 1e-9 &&
         std::abs(std::remainder(stop.yaw - q_cmd_[2], 2 * M_PI)) < 1e-9)
       return;
@@ -348,13 +397,26 @@ class Episode {
     follow(cartesian(carryPoint(q_cmd_), cfg_.tool_speed));
     const std::vector<BasePose> path =
         basePath(table_, here, Vector2d(stop.x, stop.y), clearance_, 0.01, q_cmd_[2]);
+    // perturbed: the real base drifts from the old localisation error to a new one on the way
+    const Vector2d error_from = base_error_.head<2>();
+    Vector2d error_to = error_from;
+    if (perturb_ && perturb_->base_pose_mm > 0) {
+      error_to = normal2(base_rng_, perturb_->base_pose_mm) / 1000 * s_;
+      report_.perturbation->base_stops.push_back({action_, error_to / s_ * 1000});
+    }
     std::vector<VectorXd> qs;
-    for (const BasePose& p : path) {
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      const BasePose& p = path[k];
       VectorXd q = q_cmd_;
       q.head(3) << p.x, p.y, p.yaw;
+      if (perturb_) {
+        const double f = path.size() > 1 ? static_cast<double>(k) / static_cast<double>(path.size() - 1) : 1.0;
+        q.head(2) += error_from + (error_to - error_from) * f;
+      }
       qs.push_back(q);
     }
     follow(JointTrajectory(qs, base_limits_));
+    base_error_.head<2>() = error_to;
   }
 
   void execute(const tt::Action& a) {
@@ -381,12 +443,19 @@ class Episode {
       }
     }
 
-    // pick
+    // pick (perturbed: the cup misses where it aims by a drawn offset)
     driveTo(a.pick);
-    follow(cartesian(toWorld(a.pick, safe_z_), cfg_.tool_speed));
+    Vector3d miss = Vector3d::Zero();
+    if (perturb_ && perturb_->grasp_offset_mm > 0) {
+      const Vector2d m = normal2(grasp_rng_, perturb_->grasp_offset_mm) / 1000;
+      report_.perturbation->grasps.push_back({action_, m * 1000});
+      miss << m * s_, 0;
+    }
+    const auto pickAt = [&](double z) { return perturb_ ? Vector3d(aim(toWorld(a.pick, z)) + miss) : toWorld(a.pick, z); };
+    follow(cartesian(pickAt(safe_z_), cfg_.tool_speed));
     handled_ = index;
     // descend until the cup touches the disk top; 3 mm further is the end of the search
-    const bool touched = follow(cartesian(toWorld(a.pick, h_ - 0.003), cfg_.slow_tool_speed),
+    const bool touched = follow(cartesian(pickAt(h_ - 0.003), cfg_.slow_tool_speed),
                                 [&] { return toolTouches(index); });
     if (!touched) fail("grasp_failed", obj + ": no contact with it below the cup at " + point(a.pick), true);
     // hold the posture measured at contact: the commanded one leads it by the motors' tracking
@@ -395,9 +464,15 @@ class Episode {
     q_cmd_ = world_->jointPositions();
     world_->setJointTargets(q_cmd_, VectorXd::Zero(q_cmd_.size()));
     world_->attach(static_cast<std::size_t>(index));
-    grasp_in_tool_ = model_.toolPose(base_, q_cmd_).inverse() * world_->diskPose(static_cast<std::size_t>(index)).translation();
+    const Isometry3d tool_at_grasp = model_.toolPose(base_, q_cmd_);
+    const Vector3d centre = world_->diskPose(static_cast<std::size_t>(index)).translation();
+    grasp_in_tool_ = tool_at_grasp.inverse() * centre;
+    believed_in_tool_ = grasp_in_tool_;
+    // the robot takes the disk to be where the instance says and its cup where it aimed
+    if (perturb_)
+      believed_in_tool_ = tool_at_grasp.inverse() * (centre - (start_error_[static_cast<std::size_t>(index)] - base_error_ - miss));
     hold(cfg_.dwell_s);
-    follow(cartesian(toWorld(a.pick, safe_z_), cfg_.slow_tool_speed));
+    follow(cartesian(pickAt(safe_z_), cfg_.slow_tool_speed));
 
     // place: the tool goes where the disk centre must be, less the in-hand offset. The offset
     // turns with the tool about its axis, which IK leaves free (a different shoulder yaw at the
@@ -407,12 +482,12 @@ class Episode {
     for (int round = 0; round < 2; ++round) {
       VectorXd q;
       std::string kind, message;
-      if (solve(toWorld(a.place, safe_z_) - offset, q_cmd_, q, kind, message)) offset = heldOffset(q);
+      if (solve(aim(toWorld(a.place, safe_z_)) - offset, q_cmd_, q, kind, message)) offset = heldOffset(q);
     }
-    follow(cartesian(toWorld(a.place, safe_z_) - offset, cfg_.tool_speed));
+    follow(cartesian(aim(toWorld(a.place, safe_z_)) - offset, cfg_.tool_speed));
     // the disk's bottom 0.5 mm above the table when released; the offset as it came out
     offset = heldOffset(q_cmd_);
-    const Vector3d release = toWorld(a.place, h_ + 0.0005) - offset;
+    const Vector3d release = aim(toWorld(a.place, h_ + 0.0005)) - offset;
     follow(cartesian(release, cfg_.slow_tool_speed));
     // the joint motors hold the arm a little off its command (up to 0.3 mm at the stationary
     // arm's tool, measured): shift the command by the measured tool error, as an outer loop on
@@ -428,7 +503,7 @@ class Episode {
     world_->release();
     hold(cfg_.dwell_s);
     observe(SimEvent::kPlaced);
-    follow(cartesian(toWorld(a.place, safe_z_) - offset, cfg_.slow_tool_speed));
+    follow(cartesian(aim(toWorld(a.place, safe_z_)) - offset, cfg_.slow_tool_speed));
     reference_[static_cast<std::size_t>(index)] = world_->diskPose(static_cast<std::size_t>(index)).translation();
     handled_ = -1;
   }
@@ -459,6 +534,10 @@ class Episode {
       o.at_rest = world_->diskLinearVelocity(i).norm() < cfg_.rest_speed;
       // upright on the table top, not on another disk or tipped over
       o.on_table = std::abs(pose.translation().z() - h_ / 2) < 0.002 && pose.linear()(2, 2) > 0.999;
+      if (perturb_) {
+        o.observed = Vector2d(xy + normal2(observation_rng_, perturb_->observation_mm) / 1000);
+        o.observed_goal_error_mm = (*o.observed - inst_.disk(i).goal).norm() * 1000;
+      }
       errors.push_back(o.goal_error_mm);
       all_ok = all_ok && std::isfinite(o.goal_error_mm) && o.goal_error_mm <= cfg_.tolerance_mm && o.at_rest && o.on_table;
       report_.objects.push_back(o);
@@ -485,15 +564,48 @@ SimReport simulatePlan(const tt::Instance& instance, const tt::Plan& plan, const
   return episode.run();
 }
 
+namespace {
+
+Json pair(const Vector2d& v) { return Json{v.x(), v.y()}; }
+Json optionalNumber(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
+
+Json perturbationRecordToJson(const PerturbationRecord& p) {
+  Json objects = Json::array();
+  for (const PerturbationRecord::Object& o : p.objects)
+    objects.push_back({{"id", o.id},
+                       {"start_offset_mm", pair(o.start_offset_mm)},
+                       {"start_attempts", o.start_attempts},
+                       {"start_kept_nominal", o.start_kept_nominal},
+                       {"friction", optionalNumber(o.friction)},
+                       {"mass_scale", optionalNumber(o.mass_scale)}});
+  Json grasps = Json::array();
+  for (const PerturbationRecord::Grasp& g : p.grasps) grasps.push_back({{"action", g.action}, {"offset_mm", pair(g.offset_mm)}});
+  Json stops = Json::array();
+  for (const PerturbationRecord::BaseStop& b : p.base_stops)
+    stops.push_back({{"action", b.action}, {"error_mm", pair(b.error_mm)}});
+  return Json{{"seed", p.seed},
+              {"definition", perturbationToJson(p.definition)},
+              {"objects", objects},
+              {"grasps", grasps},
+              {"base_stops", stops}};
+}
+
+}  // namespace
+
 Json reportToJson(const SimReport& r) {
   Json objects = Json::array();
-  for (const ObjectResult& o : r.objects)
+  for (const ObjectResult& o : r.objects) {
     objects.push_back({{"id", o.id},
                        {"final", {o.final.x(), o.final.y(), o.final.z()}},
                        {"goal_error_mm", o.goal_error_mm},
                        {"disturbed", o.disturbed},
                        {"at_rest", o.at_rest},
                        {"on_table", o.on_table}});
+    if (o.observed) {
+      objects.back()["observed"] = {o.observed->x(), o.observed->y()};
+      objects.back()["observed_goal_error_mm"] = o.observed_goal_error_mm;
+    }
+  }
   Json actions = Json::array();
   for (const ActionResult& a : r.actions)
     actions.push_back({{"index", a.index},
@@ -505,7 +617,7 @@ Json reportToJson(const SimReport& r) {
   Json failures = Json::array();
   for (const Failure& f : r.failures)
     failures.push_back({{"action", f.action < 0 ? Json(nullptr) : Json(f.action)}, {"kind", f.kind}, {"message", f.message}});
-  return Json{{"type", "tabletop-sim-report"},
+  Json out{{"type", "tabletop-sim-report"},
               {"robot", r.robot},
               {"model", r.model},
               {"success", r.success},
@@ -523,6 +635,8 @@ Json reportToJson(const SimReport& r) {
               {"world_scale", r.world_scale},
               {"actions", actions},
               {"failures", failures}};
+  if (r.perturbation) out["perturbation"] = perturbationRecordToJson(*r.perturbation);
+  return out;
 }
 
 }  // namespace rearrange::sim

@@ -49,6 +49,11 @@ class LatticeEpisode {
     report_.cups = tool_.cups;
     report_.cell_size_m = tray_.cell;
     report_.time_step_s = cfg.world.time_step;
+    if (perturb_) {
+      report_.perturbation = LatticePerturbationRecord{};
+      report_.perturbation->definition = *perturb_;
+      report_.perturbation->seed = cfg.perturbation_seed;
+    }
   }
 
   LatticeSimReport run() {
@@ -119,6 +124,11 @@ class LatticeEpisode {
   bool fatal_ = false, diverged_ = false;
   std::vector<int> cup_holds_;              // object index held by each cup, -1 when free
   std::vector<Vector3d> grasp_in_link_;     // held object's centre in its cup's link frame
+  // where the robot believes it is: grasp_in_link_ less the grasp miss a perturbation hides
+  std::vector<Vector3d> believed_in_link_;
+  const Perturbation* perturb_ = cfg_.perturbation ? &*cfg_.perturbation : nullptr;
+  Rng grasp_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kGraspOffset);
+  Rng observation_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kObservation);
   std::set<int> handled_;                   // object indices being picked or placed now
   std::set<std::pair<int, int>> touched_;   // (operation, object) collisions already reported
   std::vector<double> rest_motion_;         // [m] each object's largest motion in the final watch
@@ -179,6 +189,7 @@ class LatticeEpisode {
     q_cmd_ = q0;
     cup_holds_.assign(static_cast<std::size_t>(cups()), -1);
     grasp_in_link_.assign(static_cast<std::size_t>(cups()), Vector3d::Zero());
+    believed_in_link_ = grasp_in_link_;
   }
 
   // --- kinematics -------------------------------------------------------------------------
@@ -396,23 +407,37 @@ class LatticeEpisode {
   }
 
   void pick(int cup, int index, int cell) {
-    moveCup(cup, above(cell), cfg_.tool_speed);
+    // perturbed: the cup misses the cell centre it aims at by a drawn offset
+    Vector3d miss = Vector3d::Zero();
+    if (perturb_ && perturb_->grasp_offset_mm > 0) {
+      const Vector2d m = normal2(grasp_rng_, perturb_->grasp_offset_mm) / 1000;
+      report_.perturbation->grasps.push_back({op_, cup, m * 1000});
+      miss << m, 0;
+    }
+    moveCup(cup, perturb_ ? Vector3d(above(cell) + miss) : above(cell), cfg_.tool_speed);
     handled_.insert(index);
     // lower the cup until it touches the object; 4 mm past the expected top ends the search
     const bool touched = strokeTo(cup, tool_.stroke + 0.004, [&] { return cupTouches(cup, index); });
     if (!touched) fail("grasp_failed", "cup " + std::to_string(cup) + " found no object in cell " + std::to_string(cell), true);
     freeze();
     world_->attach(static_cast<std::size_t>(index), cupLink(cup), cupTip(cup, q_cmd_));
-    grasp_in_link_[static_cast<std::size_t>(cup)] =
-        cupLinkPose(cup, q_cmd_).inverse() * world_->diskPose(static_cast<std::size_t>(index)).translation();
+    const Vector3d centre = world_->diskPose(static_cast<std::size_t>(index)).translation();
+    grasp_in_link_[static_cast<std::size_t>(cup)] = cupLinkPose(cup, q_cmd_).inverse() * centre;
+    // the robot takes the object to be centred under the cup where it aimed
+    believed_in_link_[static_cast<std::size_t>(cup)] =
+        perturb_ ? Vector3d(cupLinkPose(cup, q_cmd_).inverse() * (centre + miss)) : grasp_in_link_[static_cast<std::size_t>(cup)];
     cup_holds_[static_cast<std::size_t>(cup)] = index;
     hold(cfg_.dwell_s);
     strokeTo(cup, 0.0);
     handled_.erase(index);
   }
 
-  // Horizontal offset from cup's tip to its held object's centre at posture q.
-  Vector2d heldOffset(int cup, const VectorXd& q) const { return (heldCentre(cup, q) - cupTip(cup, q)).head<2>(); }
+  // Where the robot believes cup's held object's centre is at posture q.
+  Vector3d believedCentre(int cup, const VectorXd& q) const {
+    return cupLinkPose(cup, q) * believed_in_link_[static_cast<std::size_t>(cup)];
+  }
+  // Horizontal offset from cup's tip to its held object's centre at posture q, as believed.
+  Vector2d heldOffset(int cup, const VectorXd& q) const { return (believedCentre(cup, q) - cupTip(cup, q)).head<2>(); }
 
   void place(int cup, int index, int cell) {
     const Vector3d centre = above(cell);
@@ -433,14 +458,14 @@ class LatticeEpisode {
     // error of the object's centre over the cell, as an outer loop on the encoders would
     for (int round = 0; round < 2; ++round) {
       hold(cfg_.dwell_s / 2);
-      const Vector2d error = centre.head<2>() - heldCentre(cup, world_->jointPositions()).head<2>();
+      const Vector2d error = centre.head<2>() - believedCentre(cup, world_->jointPositions()).head<2>();
       if (error.norm() < 1e-5) break;
       const Vector3d tip = cup_ik_[static_cast<std::size_t>(cup)].toolPose(base_, q_cmd_.head(kArmJoints)).translation();
       moveCup(cup, tip + Vector3d(error.x(), error.y(), 0), cfg_.fine_tool_speed);
     }
     // lower until the object's bottom is 0.5 mm above the floor
     handled_.insert(index);
-    const double drop = heldCentre(cup, q_cmd_).z() - (tray_.object_height / 2 + 0.0005);
+    const double drop = believedCentre(cup, q_cmd_).z() - (tray_.object_height / 2 + 0.0005);
     strokeTo(cup, strokes_[cup] + drop);
     hold(cfg_.dwell_s);
     world_->release(static_cast<std::size_t>(index));
@@ -498,6 +523,10 @@ class LatticeEpisode {
         cr.correct = here.size() == 1 && cr.found == cr.expected && cr.position_error_mm <= cfg_.tolerance_mm &&
                      cr.upright && cr.at_rest;
         report_.max_position_error_mm = std::max(report_.max_position_error_mm, cr.position_error_mm);
+        if (perturb_) {
+          const Vector2d seen = pose.translation().head<2>() + normal2(observation_rng_, perturb_->observation_mm) / 1000;
+          cr.observed_position_error_mm = (seen - tray_.cellCentre(c)).norm() * 1000;
+        }
       }
       ok = ok && cr.correct;
       report_.cells.push_back(cr);
@@ -529,6 +558,8 @@ Json latticeReportToJson(const LatticeSimReport& r) {
                      {"upright", c.upright},
                      {"at_rest", c.at_rest},
                      {"correct", c.correct}});
+  for (std::size_t i = 0; i < r.cells.size(); ++i)
+    if (r.cells[i].observed_position_error_mm) cells[i]["observed_position_error_mm"] = *r.cells[i].observed_position_error_mm;
   Json ops = Json::array();
   for (const OperationResult& o : r.operations)
     ops.push_back({{"index", o.index},
@@ -544,7 +575,7 @@ Json latticeReportToJson(const LatticeSimReport& r) {
     failures.push_back({{"operation", f.operation < 0 ? Json(nullptr) : Json(f.operation)}, {"kind", f.kind}, {"message", f.message}});
   int correct = 0;
   for (const CellResult& c : r.cells) correct += c.correct ? 1 : 0;
-  return Json{{"type", "lattice-sim-report"},
+  Json out{{"type", "lattice-sim-report"},
               {"model", r.model},
               {"success", r.success},
               {"tolerance_mm", r.tolerance_mm},
@@ -559,6 +590,15 @@ Json latticeReportToJson(const LatticeSimReport& r) {
               {"steps", r.steps},
               {"time_step_s", r.time_step_s},
               {"failures", failures}};
+  if (r.perturbation) {
+    Json grasps = Json::array();
+    for (const LatticePerturbationRecord::Grasp& g : r.perturbation->grasps)
+      grasps.push_back({{"operation", g.operation}, {"cup", g.cup}, {"offset_mm", {g.offset_mm.x(), g.offset_mm.y()}}});
+    Json definition = perturbationToJson(r.perturbation->definition);
+    for (const char* key : {"start_pose_mm", "base_pose_mm", "friction", "mass_scale"}) definition.erase(key);
+    out["perturbation"] = {{"seed", r.perturbation->seed}, {"definition", definition}, {"grasps", grasps}};
+  }
+  return out;
 }
 
 }  // namespace rearrange::sim

@@ -191,13 +191,14 @@ World::World(const WorldDef& def, const std::vector<DiskDef>& disk_defs, const r
   for (std::size_t i = 0; i < disk_defs.size(); ++i) {
     const DiskDef& d = disk_defs[i];
     auto* shape = w.own(new btCylinderShapeZ(btVector3(d.radius, d.radius, def.disk_height / 2)));
-    const double mass = def.disk_density * M_PI * d.radius * d.radius * def.disk_height;
+    double mass = def.disk_density * M_PI * d.radius * d.radius * def.disk_height;
+    if (d.mass_scale != 1) mass *= d.mass_scale;
     btVector3 inertia;
     shape->calculateLocalInertia(mass, inertia);
     btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
     info.m_startWorldTransform.setIdentity();
     info.m_startWorldTransform.setOrigin(btVector3(d.xy.x(), d.xy.y(), def.disk_height / 2));
-    info.m_friction = def.disk_friction;
+    info.m_friction = d.friction >= 0 ? d.friction : def.disk_friction;
     info.m_restitution = 0;
     // Bullet's defaults (0.8 m/s, 1 rad/s) would put slowly sliding disks to sleep; these match
     // the executor's "at rest" speed (1 mm/s), and resting disks are far below them (1e-8 m/s)

@@ -10,6 +10,7 @@ add_library(rearrange_cli STATIC
   lattice_commands.cpp
   lattice_sim_command.cpp
   sim_commands.cpp
+  rollout_commands.cpp
   render_commands.cpp
   bench_commands.cpp
 )

@@ -19,6 +19,7 @@ void declareCommands(Commands& cli) {
   declareTabletopCommands(cli);
   declareRenderCommand(cli);
   declareSimulateCommand(cli);
+  declareRolloutCommand(cli);
   declareLatticeCommands(cli);
   declareBenchCommands(cli);
 }

@@ -49,4 +49,15 @@ std::optional<render::EvidenceDef> evidenceDef(const EvidenceArgs& a) {
   return def;
 }
 
+void addPerturbOptions(CLI::App& app, PerturbArgs& a, const std::string& seed_help) {
+  const char* group = "Perturbations (docs/formats.md, \"Perturbation files\")";
+  option(app, "--perturb", a.file, "FILE", "perturb the execution as this JSON file says")->group(group);
+  option(app, "--seed", a.seed, "S", seed_help)->group(group);
+}
+
+std::optional<sim::Perturbation> perturbation(const PerturbArgs& a, sim::PerturbationFamily family) {
+  if (!a.file) return std::nullopt;
+  return sim::readPerturbationFile(*a.file, family);
+}
+
 }  // namespace rearrange::cli

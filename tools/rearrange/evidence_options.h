@@ -2,13 +2,15 @@
 // The evidence options shared by `simulate` and `lattice simulate`:
 //   --render DIR [--width PX] [--height PX] [--fps F] [--id-resolution PX_PER_MM]
 //   [--view perspective|top] [--azimuth DEG] [--elevation DEG] [--distance D] [--fov DEG]
-// and the three-quarter camera's options alone, which `render` takes too.
+// and the three-quarter camera's options alone, which `render` takes too; and the perturbation
+// options, --perturb FILE [--seed S].
 #include <optional>
 #include <string>
 
 #include "cli.h"
 #include "rearrange/render/evidence.h"
 #include "rearrange/render/tabletop_view.h"
+#include "rearrange/sim/perturbation.h"
 
 namespace rearrange::cli {
 
@@ -29,5 +31,15 @@ void addEvidenceOptions(CLI::App& app, EvidenceArgs& args);
 
 // Empty without --render. Checks what the options cannot check alone (the image's area).
 std::optional<render::EvidenceDef> evidenceDef(const EvidenceArgs& args);
+
+// --perturb FILE and --seed S (perturbation.h): what they were given.
+struct PerturbArgs {
+  std::optional<std::string> file;
+  std::uint64_t seed = 1;
+};
+// `seed_help` says what the seed seeds (one episode, or the episodes of a rollout).
+void addPerturbOptions(CLI::App& app, PerturbArgs& args, const std::string& seed_help);
+// The file read strictly for the family; empty without --perturb.
+std::optional<sim::Perturbation> perturbation(const PerturbArgs& args, sim::PerturbationFamily family);
 
 }  // namespace rearrange::cli

@@ -151,7 +151,7 @@ int analyze(const std::string& instance) {
 }  // namespace
 
 void declareLatticeCommands(Commands& cli) {
-  CLI::App& lattice = cli.add(cli.root(), "lattice", "lattice rearrangement: generate, validate, plan, analyze, simulate",
+  CLI::App& lattice = cli.add(cli.root(), "lattice", "lattice rearrangement: generate, validate, plan, analyze, simulate, rollout",
                               "  Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input or usage.");
   lattice.group(kLatticeGroup);
   {
@@ -188,6 +188,7 @@ void declareLatticeCommands(Commands& cli) {
     positional(c, "INSTANCE", *a, "the instance file");
   }
   declareLatticeSimulateCommand(cli, lattice);
+  declareLatticeRolloutCommand(cli, lattice);
 }
 
 }  // namespace rearrange::cli

@@ -56,11 +56,14 @@ struct LatticeSimulateArgs {
   sim::LatticeSimConfig cfg;
   std::optional<double> cell_size;
   EvidenceArgs evidence;
+  PerturbArgs perturb;
 };
 
 int latticeSimulate(const LatticeSimulateArgs& a) {
   sim::LatticeSimConfig cfg = a.cfg;
   cfg.cell_size = a.cell_size.value_or(0.0);
+  cfg.perturbation = perturbation(a.perturb, sim::PerturbationFamily::kLattice);
+  cfg.perturbation_seed = a.perturb.seed;
   const lat::Instance inst = lat::readInstanceFile(a.instance);
   const lat::Plan plan = lat::readPlanFile(a.plan);
 
@@ -139,6 +142,8 @@ void declareLatticeSimulateCommand(Commands& cli, CLI::App& lattice) {
       "  animation.gif (animation.mp4 with ffmpeg), and adds image_check: the object in every cell\n"
       "  located from an ID render beside the physics answer, disagreements above 1 mm flagged.\n"
       "  --id-resolution is in pixels per world mm.\n"
+      "  --perturb FILE perturbs the episode (grasp_offset_mm, observation_mm; world mm), drawn\n"
+      "  from --seed; the report's perturbation says what was drawn.\n"
       "  Exit 0 success, 1 execution failed or out of time, 2 bad input.",
       [a] { return latticeSimulate(*a); });
   positional(c, "INSTANCE", a->instance, "the instance file");
@@ -152,6 +157,7 @@ void declareLatticeSimulateCommand(Commands& cli, CLI::App& lattice) {
   option(c, "--time-limit", a->cfg.time_limit_s, "SEC", "seconds of wall clock for the whole run")
       ->check(positive());
   addEvidenceOptions(c, a->evidence);
+  addPerturbOptions(c, a->perturb, "the seed of the perturbations' draws (with --perturb)");
 }
 
 }  // namespace rearrange::cli

@@ -23,10 +23,13 @@ struct SimulateArgs {
   std::string instance, plan, out;
   sim::SimConfig cfg;
   EvidenceArgs evidence;
+  PerturbArgs perturb;
 };
 
 int simulate(const SimulateArgs& a) {
   sim::SimConfig cfg = a.cfg;
+  cfg.perturbation = perturbation(a.perturb, sim::PerturbationFamily::kTabletop);
+  cfg.perturbation_seed = a.perturb.seed;
   const tt::Instance inst = tt::readInstanceFile(a.instance);
   const tt::Plan plan = tt::readPlanFile(a.plan);
 
@@ -104,6 +107,8 @@ void declareSimulateCommand(Commands& cli) {
       "  animation.gif, and adds image_check to the report: every object located from an ID render\n"
       "  (unlit unique colours, orthographic, robot hidden), its goal error and its disagreement with\n"
       "  the physics position (flagged above 1 mm); --id-resolution is in pixels per instance mm.\n"
+      "  --perturb FILE perturbs the episode (start poses, grasp misses, base stops, observation\n"
+      "  noise, friction, mass), drawn from --seed; the report's perturbation says what was drawn.\n"
       "  Exit 0 success, 1 execution failed, 2 bad input.",
       [a] { return simulate(*a); });
   positional(c, "INSTANCE", a->instance, "the instance file");
@@ -115,6 +120,7 @@ void declareSimulateCommand(Commands& cli) {
   option(c, "--disk-height", a->cfg.disk_height, "H", "the disks' height")
       ->check(halfOpenRange(0, 10, "instance units"));
   addEvidenceOptions(c, a->evidence);
+  addPerturbOptions(c, a->perturb, "the seed of the perturbations' draws (with --perturb)");
   c.group(kTabletopGroup);
 }
 

@@ -24,6 +24,7 @@
 #include "rearrange/robots/presets.h"
 #include "rearrange/tabletop/instance.h"
 #include "rearrange/tabletop/plan.h"
+#include "rearrange/sim/perturbation.h"
 #include "rearrange/sim/world.h"
 
 namespace rearrange::sim {
@@ -58,6 +59,11 @@ struct SimConfig {
   // the end (after the final settle). Observing never changes the physics.
   SimObserver observer;
   double observer_period_s = 0.1;     // [s] simulated
+  // Perturbations of this episode (perturbation.h), drawn from streams of perturbation_seed.
+  // Absent: the instance's perfect world, and the report has no "perturbation" (the same bytes
+  // as before perturbations existed). Present with every field zero: the same physics.
+  std::optional<Perturbation> perturbation;
+  std::uint64_t perturbation_seed = 1;
 };
 
 struct Failure {
@@ -74,6 +80,9 @@ struct ObjectResult {
   bool disturbed = false;
   bool at_rest = true;
   bool on_table = true;
+  // with a perturbation: the final position as observed (observation_mm noise), and its error
+  std::optional<Eigen::Vector2d> observed;
+  double observed_goal_error_mm = 0;
 };
 
 struct ActionResult {
@@ -83,6 +92,30 @@ struct ActionResult {
   double ee_path = 0;    // instance units
   double base_path = 0;  // instance units
   bool completed = false;
+};
+
+// What one perturbed episode drew (instance millimetres).
+struct PerturbationRecord {
+  Perturbation definition;
+  std::uint64_t seed = 0;
+  struct Object {
+    int id = 0;
+    Eigen::Vector2d start_offset_mm{0, 0};
+    int start_attempts = 0;
+    bool start_kept_nominal = false;
+    std::optional<double> friction, mass_scale;
+  };
+  struct Grasp {
+    int action = 0;
+    Eigen::Vector2d offset_mm{0, 0};  // the cup's miss: cup axis - where the robot aimed
+  };
+  struct BaseStop {
+    int action = 0;
+    Eigen::Vector2d error_mm{0, 0};  // where the base stopped - where it believes it stopped
+  };
+  std::vector<Object> objects;
+  std::vector<Grasp> grasps;
+  std::vector<BaseStop> base_stops;  // mobile, each stop the base drove to
 };
 
 struct SimReport {
@@ -103,6 +136,7 @@ struct SimReport {
   double world_scale = 0.4;
   double time_step_s = 0;
   std::vector<Failure> failures;
+  std::optional<PerturbationRecord> perturbation;  // with SimConfig::perturbation
 };
 
 SimReport simulatePlan(const tabletop::Instance& instance, const tabletop::Plan& plan,

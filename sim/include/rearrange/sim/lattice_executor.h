@@ -22,6 +22,7 @@
 #include "rearrange/robots/presets.h"
 #include "rearrange/sim/executor.h"
 #include "rearrange/sim/lattice_tool.h"
+#include "rearrange/sim/perturbation.h"
 #include "rearrange/sim/world.h"
 
 namespace rearrange::sim {
@@ -50,6 +51,11 @@ struct LatticeSimConfig {
   // operation's index) and at the end. Observing never changes the physics.
   SimObserver observer;
   double observer_period_s = 0.1;
+  // Perturbations (perturbation.h; the lattice takes grasp_offset_mm and observation_mm, in
+  // world mm like every lattice length), drawn from streams of perturbation_seed. Absent: the
+  // report has no "perturbation" and the bytes of an unperturbed run.
+  std::optional<Perturbation> perturbation;
+  std::uint64_t perturbation_seed = 1;
 };
 
 struct CellResult {
@@ -60,6 +66,8 @@ struct CellResult {
   bool upright = false;           // the found object stands on the floor
   bool at_rest = false;           // and moved less than rest_motion in the final 0.25 s
   bool correct = false;           // found == expected alone in the cell, within tolerance, upright, at rest
+  // with a perturbation: the found object's position error as observed (observation_mm noise)
+  std::optional<double> observed_position_error_mm;
 };
 
 struct OperationResult {
@@ -78,6 +86,18 @@ struct LatticeFailure {
   std::string message;
 };
 
+// What one perturbed lattice episode drew (world mm).
+struct LatticePerturbationRecord {
+  Perturbation definition;
+  std::uint64_t seed = 0;
+  struct Grasp {
+    int operation = 0;
+    int cup = 0;
+    Eigen::Vector2d offset_mm{0, 0};  // the cup's miss: cup axis - the cell centre it aimed at
+  };
+  std::vector<Grasp> grasps;
+};
+
 struct LatticeSimReport {
   std::string model;
   bool success = false;  // every operation done, every cell correct, nothing held
@@ -93,6 +113,7 @@ struct LatticeSimReport {
   double time_step_s = 0;
   std::vector<LatticeFailure> failures;
   bool timed_out = false;  // config.time_limit_s ran out; the report is incomplete
+  std::optional<LatticePerturbationRecord> perturbation;  // with LatticeSimConfig::perturbation
 };
 
 // Throws InputError for plans the tool cannot attempt at all (more than 8 buffers).

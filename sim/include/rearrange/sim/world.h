@@ -44,6 +44,8 @@ struct WorldDef {
 struct DiskDef {
   double radius = 0.02;  // [m]
   Eigen::Vector2d xy{0, 0};
+  double friction = -1;    // negative: WorldDef::disk_friction
+  double mass_scale = 1;   // factor on the mass from WorldDef::disk_density (inertia alike)
 };
 
 // A contact between two bodies of the scene (penetration or touch).
