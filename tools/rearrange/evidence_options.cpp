@@ -49,6 +49,21 @@ std::optional<render::EvidenceDef> evidenceDef(const EvidenceArgs& a) {
   return def;
 }
 
+void addSimulateOptions(CLI::App& c, sim::SimConfig& cfg) {
+  option(c, "--tolerance", cfg.tolerance_mm, "MM", "goal error that still counts as placed")->check(positive());
+  option(c, "--world-scale", cfg.world_scale, "S", "the scale of the simulated world")
+      ->check(closedRange(0.001, 100, "world metres per instance unit"));
+  option(c, "--disk-height", cfg.disk_height, "H", "the disks' height")->check(halfOpenRange(0, 10, "instance units"));
+}
+
+void addLatticeSimulateOptions(CLI::App& c, sim::LatticeSimConfig& cfg, std::optional<double>& cell_size) {
+  option(c, "--tolerance", cfg.tolerance_mm, "MM", "position error (world mm) that still counts as correct")
+      ->check(positive());
+  option(c, "--cell-size", cell_size, "M", "the side of the tray's cells")
+      ->check(halfOpenRange(0, 0.2, "m"))
+      ->default_str("min(0.05, 0.4 / max(R, C))");
+}
+
 void addPerturbOptions(CLI::App& app, PerturbArgs& a, const std::string& seed_help) {
   const char* group = "Perturbations (docs/formats.md, \"Perturbation files\")";
   option(app, "--perturb", a.file, "FILE", "perturb the execution as this JSON file says")->group(group);

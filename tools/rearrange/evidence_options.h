@@ -10,6 +10,8 @@
 #include "cli.h"
 #include "rearrange/render/evidence.h"
 #include "rearrange/render/tabletop_view.h"
+#include "rearrange/sim/executor.h"
+#include "rearrange/sim/lattice_executor.h"
 #include "rearrange/sim/perturbation.h"
 
 namespace rearrange::cli {
@@ -31,6 +33,11 @@ void addEvidenceOptions(CLI::App& app, EvidenceArgs& args);
 
 // Empty without --render. Checks what the options cannot check alone (the image's area).
 std::optional<render::EvidenceDef> evidenceDef(const EvidenceArgs& args);
+
+// The episode options of simulate and rollout: --tolerance, --world-scale, --disk-height.
+void addSimulateOptions(CLI::App& app, sim::SimConfig& cfg);
+// Those of lattice simulate and lattice rollout: --tolerance, --cell-size.
+void addLatticeSimulateOptions(CLI::App& app, sim::LatticeSimConfig& cfg, std::optional<double>& cell_size);
 
 // --perturb FILE and --seed S (perturbation.h): what they were given.
 struct PerturbArgs {

@@ -149,11 +149,7 @@ void declareLatticeSimulateCommand(Commands& cli, CLI::App& lattice) {
   positional(c, "INSTANCE", a->instance, "the instance file");
   positional(c, "PLAN", a->plan, "the plan file");
   option(c, "-o", a->out, "REPORT", "write the report here (default: stdout)");
-  option(c, "--tolerance", a->cfg.tolerance_mm, "MM", "position error (world mm) that still counts as correct")
-      ->check(positive());
-  option(c, "--cell-size", a->cell_size, "M", "the side of the tray's cells")
-      ->check(halfOpenRange(0, 0.2, "m"))
-      ->default_str("min(0.05, 0.4 / max(R, C))");
+  addLatticeSimulateOptions(c, a->cfg, a->cell_size);
   option(c, "--time-limit", a->cfg.time_limit_s, "SEC", "seconds of wall clock for the whole run")
       ->check(positive());
   addEvidenceOptions(c, a->evidence);

@@ -90,18 +90,24 @@ int rollout(const RolloutArgs& a, const std::string& name, const std::string& fa
   return 0;
 }
 
-// The planner's result, re-checked: false (said on stderr) unless solved and valid.
-template <typename PlanT, typename ValidationT>
-bool acceptPlan(const std::string& planner, const PlanT& plan, const ValidationT& v, const std::string& status) {
-  if (status != "solved") {
-    std::cerr << planner << ": " << status << ": no plan to roll out\n";
+// Plans the instance at req once with the family's registry and re-checks the plan with its
+// validator: false (said on stderr) unless solved and valid. `validate` gives the validation.
+template <typename InstanceT, typename PlanT, typename RegistryT, typename ValidateT>
+bool planOnce(const PlanRequest& req, const std::vector<std::string>& options, const RegistryT& registry,
+              const InstanceT& inst, std::optional<PlanT>& plan, const ValidateT& validate) {
+  auto planner = registry.create(req.planner, options);
+  Rng rng(req.seed);
+  plan = planner->solve(inst, req.termination, rng);
+  if (plan->status != SolveStatus::kSolved) {
+    std::cerr << req.planner << ": " << solveStatusName(plan->status) << ": no plan to roll out\n";
     return false;
   }
+  const auto v = validate(inst, *plan);
   if (!v.valid) {
-    std::cerr << planner << ": the validator rejects the plan: " << v.reason << "\n";
+    std::cerr << req.planner << ": the validator rejects the plan: " << v.reason << "\n";
     return false;
   }
-  std::cerr << planner << ": solved, cost " << plan.cost.total << ", re-checked by the validator\n";
+  std::cerr << req.planner << ": solved, cost " << plan->cost.total << ", re-checked by the validator\n";
   return true;
 }
 
@@ -153,19 +159,13 @@ void declareRolloutCommand(Commands& cli) {
             *a, "rollout", "tabletop", "max_goal_error_mm",
             [&](const PlanRequest& req) {
               inst = tt::readInstanceFile(req.instance_path);
-              auto planner = tt::tabletopPlanners().create(req.planner, a->plan.options);
-              Rng rng(req.seed);
-              plan = planner->solve(*inst, req.termination, rng);
-              return acceptPlan(req.planner, *plan, tt::validatePlan(*inst, plan->actions), tt::solveStatusName(plan->status));
+              return planOnce(req, a->plan.options, tt::tabletopPlanners(), *inst, plan,
+                              [](const tt::Instance& i, const tt::Plan& p) { return tt::validatePlan(i, p.actions); });
             },
             [&](const sim::RolloutDef& def) { return sim::rolloutTabletop(*inst, *plan, cfg, def); });
       });
   declareCommonOptions(c, *a);
-  option(c, "--tolerance", a->cfg.tolerance_mm, "MM", "goal error that still counts as placed")->check(positive());
-  option(c, "--world-scale", a->cfg.world_scale, "S", "the scale of the simulated world")
-      ->check(closedRange(0.001, 100, "world metres per instance unit"));
-  option(c, "--disk-height", a->cfg.disk_height, "H", "the disks' height")
-      ->check(halfOpenRange(0, 10, "instance units"));
+  addSimulateOptions(c, a->cfg);
   c.group(kTabletopGroup);
 }
 
@@ -188,20 +188,13 @@ void declareLatticeRolloutCommand(Commands& cli, CLI::App& lattice) {
             *a, "lattice rollout", "lattice", "max_position_error_mm",
             [&](const PlanRequest& req) {
               inst = lat::readInstanceFile(req.instance_path);
-              auto planner = lat::latticePlanners().create(req.planner, a->plan.options);
-              Rng rng(req.seed);
-              plan = planner->solve(*inst, req.termination, rng);
-              return acceptPlan(req.planner, *plan, lat::validatePlan(*inst, plan->operations),
-                                lat::solveStatusName(plan->status));
+              return planOnce(req, a->plan.options, lat::latticePlanners(), *inst, plan,
+                              [](const lat::Instance& i, const lat::Plan& p) { return lat::validatePlan(i, p.operations); });
             },
             [&](const sim::RolloutDef& def) { return sim::rolloutLattice(*inst, *plan, cfg, def); });
       });
   declareCommonOptions(c, *a);
-  option(c, "--tolerance", a->lattice_cfg.tolerance_mm, "MM", "position error (world mm) that still counts as correct")
-      ->check(positive());
-  option(c, "--cell-size", a->cell_size, "M", "the side of the tray's cells")
-      ->check(halfOpenRange(0, 0.2, "m"))
-      ->default_str("min(0.05, 0.4 / max(R, C))");
+  addLatticeSimulateOptions(c, a->lattice_cfg, a->cell_size);
   option(c, "--episode-time-limit", a->lattice_cfg.time_limit_s, "SEC", "seconds of wall clock for each episode")
       ->check(positive());
 }

@@ -114,11 +114,7 @@ void declareSimulateCommand(Commands& cli) {
   positional(c, "INSTANCE", a->instance, "the instance file");
   positional(c, "PLAN", a->plan, "the plan file");
   option(c, "-o", a->out, "REPORT", "write the report here (default: stdout)");
-  option(c, "--tolerance", a->cfg.tolerance_mm, "MM", "goal error that still counts as placed")->check(positive());
-  option(c, "--world-scale", a->cfg.world_scale, "S", "the scale of the simulated world")
-      ->check(closedRange(0.001, 100, "world metres per instance unit"));
-  option(c, "--disk-height", a->cfg.disk_height, "H", "the disks' height")
-      ->check(halfOpenRange(0, 10, "instance units"));
+  addSimulateOptions(c, a->cfg);
   addEvidenceOptions(c, a->evidence);
   addPerturbOptions(c, a->perturb, "the seed of the perturbations' draws (with --perturb)");
   c.group(kTabletopGroup);
