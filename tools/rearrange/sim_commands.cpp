@@ -22,10 +22,13 @@ struct SimulateArgs {
   std::string instance, plan, out;
   sim::SimConfig cfg;
   EvidenceArgs evidence;
+  PerturbArgs perturb;
 };
 
 int simulate(const SimulateArgs& a) {
   sim::SimConfig cfg = a.cfg;
+  cfg.perturbation = perturbation(a.perturb, sim::PerturbationFamily::kTabletop);
+  cfg.perturbation_seed = a.perturb.seed;
   const tt::Instance inst = tt::readInstanceFile(a.instance);
   const tt::Plan plan = tt::readPlanFile(a.plan);
 
@@ -59,17 +62,16 @@ void declareSimulateCommand(Commands& cli) {
       "  animation.gif, and adds image_check to the report: every object located from an ID render\n"
       "  (unlit unique colours, orthographic, robot hidden), its goal error and its disagreement with\n"
       "  the physics position (flagged above 1 mm); --id-resolution is in pixels per instance mm.\n"
+      "  --perturb FILE perturbs the episode (start poses, grasp misses, base stops, observation\n"
+      "  noise, friction, mass), drawn from --seed; the report's perturbation says what was drawn.\n"
       "  Exit 0 success, 1 execution failed, 2 bad input.",
       [a] { return simulate(*a); });
   positional(c, "INSTANCE", a->instance, "the instance file");
   positional(c, "PLAN", a->plan, "the plan file");
   option(c, "-o", a->out, "REPORT", "write the report here (default: stdout)");
-  option(c, "--tolerance", a->cfg.tolerance_mm, "MM", "goal error that still counts as placed")->check(positive());
-  option(c, "--world-scale", a->cfg.world_scale, "S", "the scale of the simulated world")
-      ->check(closedRange(0.001, 100, "world metres per instance unit"));
-  option(c, "--disk-height", a->cfg.disk_height, "H", "the disks' height")
-      ->check(halfOpenRange(0, 10, "instance units"));
+  addSimulateOptions(c, a->cfg);
   addEvidenceOptions(c, a->evidence);
+  addPerturbOptions(c, a->perturb, "the seed of the perturbations' draws (with --perturb)");
   c.group(kTabletopGroup);
 }
 
