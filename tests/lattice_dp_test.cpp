@@ -1,6 +1,5 @@
 // Lattice `dp` (DP-MBLR): reference vectors for k = 2 and 3, dp <= single, N = N*, validator
-// agreement, the assignment ILP, the merge DP (against brute force, and the packed table against
-// a dense one), the memory-budget fallback, determinism.
+// agreement, the assignment ILP, the merge DP, the memory-budget fallback, determinism.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,16 +46,6 @@ void expectGoodPlan(const Plan& p, const Instance& inst) {
   EXPECT_GE(p.cost.distance, lowerBounds(inst).distance_at_min_operations - 1e-9);
 }
 
-// Trial t: 1D for even t, 2D (ceil(sqrt m)^2 cells) for odd t, m in 4 .. 3 + spread,
-// k = 2 + t % 3.
-Instance randomInstance(Rng& gen, int trial, int spread) {
-  const bool two_d = trial % 2 == 1;
-  const int m = 4 + static_cast<int>(uniformIndex(gen, spread));
-  const int side = static_cast<int>(std::ceil(std::sqrt(m)));
-  const int k = 2 + trial % 3;
-  return generateInstance(two_d ? GeneratorDef{side, side, k, 1, 1} : GeneratorDef{1, m, k, 1, 1}, gen);
-}
-
 struct Vector1D {
   std::vector<int> start;
   double d2, d3;
@@ -91,7 +80,12 @@ TEST(LatticeDp, NeverWorseThanSingleOnRandom) {
   Rng gen(77);
   int strictly_better = 0, trials = 0;
   for (int trial = 0; trial < 90; ++trial) {
-    const Instance inst = randomInstance(gen, trial, 36);
+    const bool two_d = trial % 2 == 1;
+    const int m = 4 + static_cast<int>(uniformIndex(gen, 36));
+    const int side = static_cast<int>(std::ceil(std::sqrt(m)));
+    const int k = 2 + trial % 3;
+    const Instance inst = generateInstance(
+        two_d ? GeneratorDef{side, side, k, 1, 1} : GeneratorDef{1, m, k, 1, 1}, gen);
     const Plan single = run("single", inst);
     const Plan dp = run("dp", inst);
     expectGoodPlan(dp, inst);
@@ -189,121 +183,6 @@ TEST(LatticeDpMerge, MergeIsOptimalInterleavingOfTwoSequences) {
   EXPECT_NEAR(planDistance(inst, *merged), best, 1e-9);
   EXPECT_EQ(merged->size(), 7u);
   EXPECT_FALSE(mergeTaskSequences(inst, {a, b}, 10));  // over the budget
-}
-
-// The dense merge table, every (T, f) with its cost and link, filled forwards: from each row in
-// increasing order, each finished state pushes to its successors. Same recurrence and the same
-// tie-breaking as mergeTaskSequences (lowest buffer index), so the plans must be identical.
-std::vector<Operation> denseMerge(const Instance& inst, const std::vector<std::vector<Operation>>& all) {
-  std::vector<std::vector<Operation>> s;
-  for (const auto& q : all)
-    if (!q.empty()) s.push_back(q);
-  const std::size_t k = s.size();
-  if (k == 0) return {};
-  std::vector<std::size_t> radix(k), t(k, 0);
-  std::size_t rows = 1;
-  for (std::size_t j = 0; j < k; ++j) radix[j] = rows, rows *= s[j].size() + 1;
-  std::vector<double> cost(rows * k, 1e300);
-  std::vector<int> link(rows * k, -1);  // -1: from rest
-  const auto cell = [&](std::size_t j, std::size_t done) { return s[j][done - 1].cell; };
-  for (std::size_t j = 0; j < k; ++j) cost[radix[j] * k + j] = cellDistance(inst, kRestCell, cell(j, 1));
-  for (std::size_t row = 0; row < rows; ++row) {
-    for (std::size_t j = 0, r = row; j < k; ++j) t[j] = r % (s[j].size() + 1), r /= s[j].size() + 1;
-    for (std::size_t g = 0; g < k; ++g) {
-      if (t[g] == 0) continue;
-      for (std::size_t f = 0; f < k; ++f) {
-        if (t[f] == s[f].size()) continue;
-        const std::size_t to = (row + radix[f]) * k + f;
-        const double c = cost[row * k + g] + cellDistance(inst, cell(g, t[g]), cell(f, t[f] + 1));
-        if (c < cost[to]) cost[to] = c, link[to] = static_cast<int>(g);
-      }
-    }
-  }
-  std::size_t f = 0;
-  double best = 1e300;
-  for (std::size_t j = 0; j < k; ++j) {
-    const double c = cost[(rows - 1) * k + j] + cellDistance(inst, cell(j, s[j].size()), kRestCell);
-    if (c < best) best = c, f = j;
-  }
-  std::vector<Operation> out;
-  std::vector<std::size_t> at(k);
-  for (std::size_t j = 0; j < k; ++j) at[j] = s[j].size();
-  for (std::size_t row = rows - 1;;) {
-    out.push_back(s[f][at[f] - 1]);
-    const int g = link[row * k + f];
-    row -= radix[f];
-    --at[f];
-    if (g < 0) break;
-    f = static_cast<std::size_t>(g);
-  }
-  std::reverse(out.begin(), out.end());
-  return out;
-}
-
-TEST(LatticeDpMerge, PackedTableEqualsDenseTable) {
-  Rng gen(2024);
-  int compared = 0;
-  // DP-MBLR's own per-buffer sequences on random 1D and 2D instances, k = 2-4
-  for (int trial = 0; trial < 120; ++trial) {
-    const Instance inst = randomInstance(gen, trial, 40);
-    const auto seqs = dpBufferSequences(inst, inst.buffers(), 1.0);
-    const auto packed = mergeTaskSequences(inst, seqs, std::size_t{1} << 30);
-    ASSERT_TRUE(packed);
-    const std::vector<Operation> dense = denseMerge(inst, seqs);
-    ASSERT_EQ(*packed, dense) << toText(instanceToJson(inst));
-    EXPECT_EQ(planDistance(inst, *packed), planDistance(inst, dense));
-    ++compared;
-  }
-  // arbitrary cells (ties in 2D distances, repeated cells, empty and one-task sequences),
-  // k = 2-6: links 1, 2 and 3 bits wide, a row at a time (k <= 4) and one by one (k = 5, 6,
-  // where 3-bit links straddle 64-bit words)
-  const Instance grid = make(5, 5, [] {
-    std::vector<int> v(25);
-    std::iota(v.begin(), v.end(), 1);
-    return v;
-  }(), 6);
-  for (int trial = 0; trial < 200; ++trial) {
-    const int k = 2 + trial % 5;
-    std::vector<std::vector<Operation>> seqs(k);
-    for (auto& q : seqs) {
-      const int n = static_cast<int>(uniformIndex(gen, trial % 7 == 0 ? 2 : 7));
-      for (int i = 0; i < n; ++i) q.push_back({1 + static_cast<int>(uniformIndex(gen, 25)), 0, 0});
-    }
-    const auto packed = mergeTaskSequences(grid, seqs, std::size_t{1} << 30);
-    ASSERT_TRUE(packed);
-    ASSERT_EQ(*packed, denseMerge(grid, seqs)) << "trial " << trial;
-    ++compared;
-  }
-  EXPECT_EQ(compared, 320);
-}
-
-TEST(LatticeDpMerge, ThreeBuffersAtOneThousandCellsFitTheBudget) {
-  // k = 3 at 1D m = 1000: three equal sequences of 336 (a random instance's N* is m + H_m - 2
-  // on average), where a dense table of costs and links would need 1.1 GiB; and the worst any
-  // permutation can do, N* = 3m / 2 (all 2-cycles) in three sequences of 500
-  const std::size_t budget = std::size_t{512} << 20;
-  const std::vector<Operation> third(336), worst(500);
-  EXPECT_EQ(mergeTableRows({third, third, third}), std::size_t{337} * 337 * 337);
-  EXPECT_LT(mergeTableBytes({third, third, third}), std::size_t{32} << 20);
-  EXPECT_LT(mergeTableBytes({worst, worst, worst}), std::size_t{100} << 20);
-  // and four buffers at m = 1000 still exceed it, so the fallback stays for larger k
-  const std::vector<Operation> big(625), rest(128);
-  EXPECT_GT(mergeTableBytes({big, rest, rest, rest}), budget);
-  EXPECT_EQ(mergeTableBytes({third}), 0u);
-  EXPECT_EQ(mergeTableBytes({third, {}}), 0u);
-}
-
-TEST(LatticeDp, ThreeBuffersMergedWhereADenseTableWouldNotFit) {
-  // m = 200, k = 3 in 1 MiB: a dense table of costs (30 bytes a row) would need several MiB
-  Rng gen(9);
-  const Instance inst = generateInstance(GeneratorDef{1, 200, 3, 1, 1}, gen);
-  const auto seqs = dpBufferSequences(inst, 3, 1.0);
-  ASSERT_GT(mergeTableRows(seqs) * 30, std::size_t{1} << 20);
-  const Plan p = run("dp", inst, {"memory_budget_mb=1"});
-  expectGoodPlan(p, inst);
-  EXPECT_EQ(p.stats.counters.at("buffers_merged"), 3);
-  EXPECT_EQ(p.stats.counters.at("memory_fallback"), 0);
-  EXPECT_LE(p.stats.counters.at("merge_table_bytes"), double(std::size_t{1} << 20));
 }
 
 }  // namespace

@@ -17,9 +17,6 @@
 // Memory budget: when the merge table for k buffers exceeds memory_budget_bytes, the planner
 // falls back to k - 1 buffers (a new assignment and merge), and so on down to one buffer, whose
 // plan is the single-buffer cycle-following plan. DpResult says how many buffers were merged.
-// The table keeps packed links and a window of costs (dp_merge.h): k = 3 at 1D m = 1000 needs
-// about 30 MiB on random instances and at most 96 MiB on any, so the 512 MiB default never
-// falls back there; k = 4 at m = 1000 still does (over 1 GiB).
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -48,7 +45,7 @@ struct DpResult {
   int buffers_requested = 0;
   int buffers_merged = 0;             // min(requested, cycles) unless memory_fallback
   bool memory_fallback = false;       // the k-buffer table exceeded the budget
-  std::size_t table_bytes = 0;        // merge table of the buffers merged (mergeTableBytes)
+  std::size_t table_bytes = 0;        // merge table of the buffers merged
   int groups = 0;
   int cycles = 0;                     // non-trivial cycles of the instance
   bool assignment_optimal = true;     // every group's assignment proved optimal
