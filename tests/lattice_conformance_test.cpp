@@ -19,7 +19,14 @@ namespace rearrange::lattice {
 namespace {
 
 constexpr double kLimit = 0.2;               // small: 5 planners x 6 instances stay near 6 s
+#ifdef REARRANGE_SANITIZE_BUILD
+// The promise is for optimised builds; ASan+UBSan make the few uninterruptible stretches (a 1D
+// splice tree of 10^5 cells, an offer's cost) several times longer, more so beside other tests:
+// here the check is that every planner stops, within 200 ms.
+constexpr double kTerminationSlack = 0.200;
+#else
 constexpr double kTerminationSlack = 0.050;  // the promise: stop within 50 ms of the limit
+#endif
 
 struct Shape {
   int rows, cols;
