@@ -14,6 +14,8 @@ add_library(rearrange_sim
   src/lattice_executor.cpp
   src/perturbation.cpp
   src/rollout.cpp
+  src/replan.cpp
+  src/closed_loop.cpp
 )
 add_library(rearrange::sim ALIAS rearrange_sim)
 target_include_directories(rearrange_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

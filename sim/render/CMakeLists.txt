@@ -18,6 +18,7 @@ add_library(rearrange_render
   src/image_check.cpp
   src/mesh.cpp
   src/osmesa_context.cpp
+  src/pixel_observer.cpp
   src/renderer.cpp
   src/robot_view.cpp
   src/simulation_report.cpp

@@ -14,6 +14,7 @@
 #include "rearrange/sim/motion.h"
 #include "rearrange/sim/trajectory.h"
 #include "rearrange/tabletop/cost.h"
+#include "replan.h"
 
 namespace rearrange::sim {
 namespace {
@@ -52,6 +53,10 @@ class Episode {
     h_ = cfg.disk_height * s_;
     safe_z_ = (2 * cfg.disk_height + cfg.clearance) * s_;
     clearance_ = cfg.mobile.clearance;
+    if (closed_) {
+      report_.observed_by = closed_->observe;
+      correct_m_ = (closed_->correct_mm < 0 ? cfg.tolerance_mm / 2 : closed_->correct_mm) / 1000;
+    }
     if (perturb_) {
       report_.perturbation = PerturbationRecord{};
       report_.perturbation->definition = *perturb_;
@@ -63,14 +68,25 @@ class Episode {
     const auto wall_start = std::chrono::steady_clock::now();
     build();
     observe(SimEvent::kStart);
-    for (std::size_t i = 0; i < plan_.actions.size() && !fatal_; ++i) {
-      action_ = static_cast<int>(i);
+    script_ = plan_.actions;
+    if (!fatal_) pushObjects();  // faults at action -1: the start poses are off
+    if (closed_ && !fatal_) look();
+    // Actions are numbered in the order executed (the plan's indices when open loop); in closed
+    // loop a re-plan replaces script_ from a position on.
+    for (std::size_t i = 0; i < script_.size() && !fatal_;) {
+      action_ = static_cast<int>(report_.actions.size());
+      pushObjects();
+      if (closed_ && blocked(script_[i]) && replan("blocked", i) && i >= script_.size()) break;
+      tt::Action a = script_[i];
+      const int index = inst_.indexOf(a.object);
+      if (closed_ && index >= 0) a.pick = believed_[static_cast<std::size_t>(index)];
       ActionResult ar;
       ar.index = action_;
-      ar.object = plan_.actions[i].object;
+      ar.object = a.object;
       const double t0 = world_->time(), ee0 = ee_path_, base0 = base_path_;
+      const std::size_t failures_before = report_.failures.size();
       try {
-        execute(plan_.actions[i]);
+        execute(a);
         ar.completed = true;
       } catch (const Abort&) {
       }
@@ -78,6 +94,16 @@ class Episode {
       ar.ee_path = (ee_path_ - ee0) / s_;
       ar.base_path = (base_path_ - base0) / s_;
       report_.actions.push_back(ar);
+      ++report_.executed_actions;
+      // a failed action's position gets the re-planned tail, which retries it
+      const bool retry = closed_ && recoverAfterAction(ar.completed, a, index, failures_before, i);
+      if (!retry) ++i;
+    }
+    if (closed_ && !fatal_) {
+      action_ = -1;
+      park();
+      look();
+      correctObjects(true);
     }
     action_ = -1;
     try {
@@ -112,6 +138,7 @@ class Episode {
   SimReport report_;
 
   int action_ = -1;
+  std::vector<tt::Action> script_;  // the plan's actions; closed loop: re-planned tails
   long observe_every_ = static_cast<long>(std::lround(cfg_.observer_period_s / cfg_.world.time_step));
   int handled_ = -1;  // disk index being handled (descent to retreat)
   bool fatal_ = false, diverged_ = false;
@@ -131,6 +158,14 @@ class Episode {
   Vector3d believed_in_tool_ = Vector3d::Zero();
   double ee_path_ = 0, base_path_ = 0;
   Vector2d last_tcp_ = Vector2d::Zero(), last_base_ = Vector2d::Zero();
+  int carrying_ = -1;  // disk the robot believes its cup holds (a vacuum sensor's view)
+  // closed loop (closed_loop.h): null when open loop, and then nothing below is used
+  const ClosedLoopDef* closed_ = cfg_.closed_loop ? &*cfg_.closed_loop : nullptr;
+  double correct_m_ = 0;              // instance units
+  std::vector<tt::Vec2> believed_;    // where the robot last saw each object (instance units)
+  std::vector<bool> at_goal_;         // placed at its goal by the robot (corrections watch it)
+  std::vector<bool> seen_;            // seen in the last look (an unseen object is where it was put)
+  std::vector<int> corrections_, place_adjustments_;
 
   Vector3d toWorld(const tt::Vec2& p, double z) const { return Vector3d(p.x() * s_, p.y() * s_, z); }
 
@@ -189,6 +224,11 @@ class Episode {
     reference_.resize(disks.size());
     disturbed_.assign(disks.size(), false);
     for (std::size_t i = 0; i < disks.size(); ++i) reference_[i] = world_->diskPose(i).translation();
+    believed_ = inst_.startArrangement();
+    at_goal_.assign(disks.size(), false);
+    seen_.assign(disks.size(), false);
+    corrections_.assign(disks.size(), 0);
+    place_adjustments_.assign(disks.size(), 0);
     last_tcp_ = world_->toolPose().translation().head<2>();
     last_base_ = mobile_ ? Vector2d(q0[0], q0[1]) : Vector2d(base_.translation().head<2>());
   }
@@ -338,6 +378,9 @@ class Episode {
       if (static_cast<int>(i) == handled_) continue;
       if (!disturbed_[i] && (p - reference_[i]).head<2>().norm() > disturb) disturbed_[i] = true;
     }
+    if (carrying_ >= 0 && world_->held() < 0)
+      fail("object_dropped", "object " + std::to_string(inst_.disk(static_cast<std::size_t>(carrying_)).id) +
+                                 ": the suction cup lost it", true);
     if (world_->held() >= 0) {
       const std::size_t i = static_cast<std::size_t>(world_->held());
       const Vector3d p = world_->diskPose(i).translation();
@@ -464,15 +507,23 @@ class Episode {
     q_cmd_ = world_->jointPositions();
     world_->setJointTargets(q_cmd_, VectorXd::Zero(q_cmd_.size()));
     world_->attach(static_cast<std::size_t>(index));
+    carrying_ = index;
     const Isometry3d tool_at_grasp = model_.toolPose(base_, q_cmd_);
     const Vector3d centre = world_->diskPose(static_cast<std::size_t>(index)).translation();
     grasp_in_tool_ = tool_at_grasp.inverse() * centre;
     believed_in_tool_ = grasp_in_tool_;
     // the robot takes the disk to be where the instance says and its cup where it aimed
-    if (perturb_)
+    // (closed loop: where it saw the disk, which is where it aimed the cup)
+    if (perturb_ && closed_) {
+      Vector3d aimed = pickAt(0);
+      aimed.z() = centre.z();
+      believed_in_tool_ = tool_at_grasp.inverse() * aimed;
+    } else if (perturb_) {
       believed_in_tool_ = tool_at_grasp.inverse() * (centre - (start_error_[static_cast<std::size_t>(index)] - base_error_ - miss));
+    }
     hold(cfg_.dwell_s);
     follow(cartesian(pickAt(safe_z_), cfg_.slow_tool_speed));
+    dropIfProvoked();
 
     // place: the tool goes where the disk centre must be, less the in-hand offset. The offset
     // turns with the tool about its axis, which IK leaves free (a different shoulder yaw at the
@@ -487,7 +538,15 @@ class Episode {
     follow(cartesian(aim(toWorld(a.place, safe_z_)) - offset, cfg_.tool_speed));
     // the disk's bottom 0.5 mm above the table when released; the offset as it came out
     offset = heldOffset(q_cmd_);
-    const Vector3d release = aim(toWorld(a.place, h_ + 0.0005)) - offset;
+    Vector3d release = aim(toWorld(a.place, h_ + 0.0005)) - offset;
+    if (closed_) {
+      // closed loop: the held object is seen above its place first, so it goes down straight
+      // where it is to be, not beside it by the grasp's miss into a neighbour
+      hold(cfg_.dwell_s / 2);
+      adjustBeforeRelease(index, a.place);
+      const Vector3d above = model_.toolPose(base_, q_cmd_).translation();
+      release = Vector3d(above.x(), above.y(), release.z());
+    }
     follow(cartesian(release, cfg_.slow_tool_speed));
     // the joint motors hold the arm a little off its command (up to 0.3 mm at the stationary
     // arm's tool, measured): shift the command by the measured tool error, as an outer loop on
@@ -499,13 +558,220 @@ class Episode {
       if (error.norm() < 1e-5) break;
       follow(cartesian(model_.toolPose(base_, q_cmd_).translation() + error, cfg_.slow_tool_speed));
     }
+    if (closed_) adjustBeforeRelease(index, a.place);
     hold(cfg_.dwell_s);
     world_->release();
+    carrying_ = -1;
     hold(cfg_.dwell_s);
     observe(SimEvent::kPlaced);
-    follow(cartesian(aim(toWorld(a.place, safe_z_)) - offset, cfg_.slow_tool_speed));
+    // closed loop: straight up from where the adjustments left the tool
+    Vector3d up = aim(toWorld(a.place, safe_z_)) - offset;
+    if (closed_) {
+      up = model_.toolPose(base_, q_cmd_).translation();
+      up.z() = safe_z_;
+    }
+    follow(cartesian(up, cfg_.slow_tool_speed));
     reference_[static_cast<std::size_t>(index)] = world_->diskPose(static_cast<std::size_t>(index)).translation();
     handled_ = -1;
+  }
+
+  // --- provoked faults (SimConfig::faults) ------------------------------------------------
+
+  void pushObjects() {
+    for (const Fault& f : cfg_.faults) {
+      if (f.kind != Fault::kPush || f.action != action_) continue;
+      const int index = inst_.indexOf(f.object);
+      if (index < 0 || index == world_->held()) continue;
+      const std::size_t i = static_cast<std::size_t>(index);
+      world_->moveDisk(i, world_->diskPose(i).translation().head<2>() + f.offset_mm / 1000 * s_);
+      hold(cfg_.dwell_s);
+      // the push is the fault's doing, not the robot's: it does not count as a disturbance; and
+      // it is hidden from what the robot believes, as a start-pose error is
+      reference_[i] = world_->diskPose(i).translation();
+      if (perturb_) start_error_[i].head<2>() += f.offset_mm / 1000 * s_;
+    }
+  }
+
+  void dropIfProvoked() {
+    for (const Fault& f : cfg_.faults)
+      if (f.kind == Fault::kDrop && f.action == action_ && world_->held() >= 0) {
+        world_->release();
+        hold(cfg_.dwell_s);  // the vacuum sensor notices on the next step
+      }
+  }
+
+  // --- closed loop (closed_loop.h) ---------------------------------------------------------
+
+  // What the robot sees now, with the perturbation's observation noise.
+  std::vector<std::optional<Vector2d>> observeTable() {
+    std::vector<std::optional<Vector2d>> seen;
+    if (cfg_.table_observer) {
+      seen = cfg_.table_observer(*world_);
+    } else {
+      for (std::size_t i = 0; i < world_->diskCount(); ++i)
+        seen.emplace_back(Vector2d(world_->diskPose(i).translation().head<2>() / s_));
+    }
+    seen.resize(world_->diskCount());
+    if (perturb_ && perturb_->observation_mm > 0)
+      for (auto& o : seen)
+        if (o) *o += normal2(observation_rng_, perturb_->observation_mm) / 1000;
+    return seen;
+  }
+
+  void look() {
+    const auto seen = observeTable();
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      seen_[i] = seen[i].has_value();
+      if (seen[i]) believed_[i] = *seen[i];
+    }
+  }
+
+  // The arm out of the camera's way before the final look: the stationary arm's tool over its
+  // start point, the mobile arm at its carry posture.
+  void park() {
+    try {
+      follow(cartesian(mobile_ ? carryPoint(q_cmd_) : toWorld(inst_.robot().start, safe_z_), cfg_.tool_speed));
+    } catch (const Abort&) {
+    }
+  }
+
+  // Visual servoing at the place: the held object is seen at release height, and the tool is
+  // shifted by its error until it is within half the correction threshold.
+  void adjustBeforeRelease(int index, const tt::Vec2& target) {
+    const std::size_t i = static_cast<std::size_t>(index);
+    for (int round = 0; round < closed_->place_adjustments; ++round) {
+      const auto seen = observeTable();
+      if (!seen[i]) return;
+      const Vector2d error = *seen[i] - target;
+      if (error.norm() <= correct_m_ / 2) return;
+      const Vector3d shift(-error.x() * s_, -error.y() * s_, 0);
+      follow(cartesian(model_.toolPose(base_, q_cmd_).translation() + shift, cfg_.slow_tool_speed));
+      hold(cfg_.dwell_s / 2);
+      ++place_adjustments_[i];
+    }
+  }
+
+  // An object the robot sees where the action would put its object.
+  bool blocked(const tt::Action& a) const {
+    const int index = inst_.indexOf(a.object);
+    if (index < 0) return false;
+    const double r = inst_.radius(static_cast<std::size_t>(index));
+    for (std::size_t j = 0; j < believed_.size(); ++j)
+      if (static_cast<int>(j) != index && (believed_[j] - a.place).norm() < r + inst_.radius(j) - correct_m_)
+        return true;
+    return false;
+  }
+
+  // Re-plans the rest of the script from what the robot sees (objects within the correction
+  // threshold of their goals count as there). False when no re-plan is left or none was found.
+  bool replan(const std::string& reason, std::size_t from) {
+    if (static_cast<int>(report_.replans.size()) >= closed_->max_replans) return false;
+    std::vector<tt::Vec2> seen = believed_;
+    for (std::size_t j = 0; j < seen.size(); ++j)
+      if ((seen[j] - inst_.disk(j).goal).norm() <= correct_m_) seen[j] = inst_.disk(j).goal;
+    // the cost model starts where the robot is: its tool (stationary) or base (mobile) point
+    const VectorXd q = world_->jointPositions();
+    const Vector2d at = (mobile_ ? Vector2d(q[0], q[1]) : Vector2d(model_.toolPose(base_, q).translation().head<2>())) / s_;
+    ReplanOutcome out = replanFromObserved(inst_, seen, at, *closed_);
+    ReplanRecord rec;
+    rec.action = action_;
+    rec.reason = reason;
+    rec.planner = closed_->replan_planner;
+    rec.status = out.status;
+    rec.planning_time_s = out.planning_time_s;
+    if (out.plan) rec.actions = static_cast<int>(out.plan->actions.size());
+    report_.replans.push_back(rec);
+    if (!out.plan) return false;
+    script_.resize(from);
+    script_.insert(script_.end(), out.plan->actions.begin(), out.plan->actions.end());
+    return true;
+  }
+
+  // After an action failed in a way the robot can see (a missed grasp, a dropped object), it
+  // lets go, lifts the tool, lets the table come to rest and looks.
+  bool recoverFromFailure() {
+    const std::string& kind = report_.failures.back().kind;
+    if (diverged_ || (kind != "grasp_failed" && kind != "object_dropped")) return false;
+    fatal_ = false;
+    try {
+      if (world_->held() >= 0) world_->release();
+      carrying_ = -1;
+      handled_ = -1;
+      Vector3d up = model_.toolPose(base_, q_cmd_).translation();
+      up.z() = safe_z_;
+      follow(cartesian(up, cfg_.slow_tool_speed));
+      hold(0.5);
+    } catch (const Abort&) {
+      return false;
+    }
+    for (std::size_t j = 0; j < world_->diskCount(); ++j) reference_[j] = world_->diskPose(j).translation();
+    look();
+    return true;
+  }
+
+  // True when the script was re-planned from position i (the failed action's), to run next.
+  bool recoverAfterAction(bool completed, const tt::Action& a, int index, std::size_t failures_before,
+                          std::size_t i) {
+    if (!completed) {
+      if (!recoverFromFailure()) return false;
+      const std::string reason = report_.failures.back().kind;
+      if (replan(reason, i)) {
+        for (std::size_t f = failures_before; f < report_.failures.size(); ++f) report_.failures[f].recovered = true;
+        return true;
+      }
+      fatal_ = true;
+      report_.failures.push_back({action_, "replan_failed", "no re-plan after " + reason, false});
+      return false;
+    }
+    if (index >= 0) {
+      believed_[static_cast<std::size_t>(index)] = a.place;
+      if ((a.place - inst_.disk(static_cast<std::size_t>(index)).goal).norm() < 1e-9)
+        at_goal_[static_cast<std::size_t>(index)] = true;
+    }
+    look();
+    bool collided = false;
+    for (std::size_t f = failures_before; f < report_.failures.size(); ++f)
+      collided = collided || report_.failures[f].kind == "collision";
+    if (collided && replan("collision", i + 1))
+      for (std::size_t f = failures_before; f < report_.failures.size(); ++f) report_.failures[f].recovered = true;
+    correctObjects(false);
+    return false;
+  }
+
+  // Re-grasps and re-places every object seen more than the threshold from its goal: those the
+  // robot put at their goals, or (at the end) every object.
+  void correctObjects(bool every_object) {
+    for (;;) {
+      int worst = -1;
+      for (std::size_t j = 0; j < believed_.size() && worst < 0; ++j)
+        if ((every_object || at_goal_[j]) && seen_[j] && corrections_[j] < closed_->max_corrections &&
+            (believed_[j] - inst_.disk(j).goal).norm() > correct_m_)
+          worst = static_cast<int>(j);
+      if (worst < 0 || fatal_) return;
+      const std::size_t j = static_cast<std::size_t>(worst);
+      CorrectionRecord rec;
+      rec.action = action_;
+      rec.object = inst_.disk(j).id;
+      rec.observed_error_mm = (believed_[j] - inst_.disk(j).goal).norm() * 1000;
+      rec.target[0] = inst_.disk(j).goal.x();
+      rec.target[1] = inst_.disk(j).goal.y();
+      ++corrections_[j];
+      const std::size_t failures_before = report_.failures.size();
+      try {
+        execute(tt::Action{inst_.disk(j).id, believed_[j], inst_.disk(j).goal});
+        rec.completed = true;
+        at_goal_[j] = true;
+        believed_[j] = inst_.disk(j).goal;
+      } catch (const Abort&) {
+        if (!recoverFromFailure()) {
+          report_.corrections.push_back(rec);
+          return;
+        }
+        for (std::size_t f = failures_before; f < report_.failures.size(); ++f) report_.failures[f].recovered = true;
+      }
+      report_.corrections.push_back(rec);
+      look();
+    }
   }
 
   void settle() {
@@ -522,7 +788,8 @@ class Episode {
     report_.ee_path = ee_path_ / s_;
     report_.base_path = base_path_ / s_;
     std::vector<double> errors;
-    bool all_ok = report_.failures.empty() && world_->held() < 0;
+    bool all_ok = world_->held() < 0;
+    for (const Failure& f : report_.failures) all_ok = all_ok && f.recovered;
     for (std::size_t i = 0; i < world_->diskCount(); ++i) {
       const Isometry3d pose = world_->diskPose(i);
       ObjectResult o;
@@ -534,6 +801,8 @@ class Episode {
       o.at_rest = world_->diskLinearVelocity(i).norm() < cfg_.rest_speed;
       // upright on the table top, not on another disk or tipped over
       o.on_table = std::abs(pose.translation().z() - h_ / 2) < 0.002 && pose.linear()(2, 2) > 0.999;
+      o.corrections = corrections_[i];
+      o.place_adjustments = place_adjustments_[i];
       if (perturb_) {
         o.observed = Vector2d(xy + normal2(observation_rng_, perturb_->observation_mm) / 1000);
         o.observed_goal_error_mm = (*o.observed - inst_.disk(i).goal).norm() * 1000;
@@ -605,6 +874,10 @@ Json reportToJson(const SimReport& r) {
       objects.back()["observed"] = {o.observed->x(), o.observed->y()};
       objects.back()["observed_goal_error_mm"] = o.observed_goal_error_mm;
     }
+    if (r.observed_by) {
+      objects.back()["corrections"] = o.corrections;
+      objects.back()["place_adjustments"] = o.place_adjustments;
+    }
   }
   Json actions = Json::array();
   for (const ActionResult& a : r.actions)
@@ -615,8 +888,10 @@ Json reportToJson(const SimReport& r) {
                        {"ee_path_m", a.ee_path},
                        {"base_path_m", a.base_path}});
   Json failures = Json::array();
-  for (const Failure& f : r.failures)
+  for (const Failure& f : r.failures) {
     failures.push_back({{"action", f.action < 0 ? Json(nullptr) : Json(f.action)}, {"kind", f.kind}, {"message", f.message}});
+    if (r.observed_by) failures.back()["recovered"] = f.recovered;
+  }
   Json out{{"type", "tabletop-sim-report"},
               {"robot", r.robot},
               {"model", r.model},
@@ -636,6 +911,26 @@ Json reportToJson(const SimReport& r) {
               {"actions", actions},
               {"failures", failures}};
   if (r.perturbation) out["perturbation"] = perturbationRecordToJson(*r.perturbation);
+  if (r.observed_by) {
+    out["closed_loop"] = {{"observe", observeModeName(*r.observed_by)}, {"executed_actions", r.executed_actions}};
+    Json corrections = Json::array();
+    for (const CorrectionRecord& c : r.corrections)
+      corrections.push_back({{"action", c.action < 0 ? Json(nullptr) : Json(c.action)},
+                             {"object", c.object},
+                             {"observed_error_mm", c.observed_error_mm},
+                             {"target", {c.target[0], c.target[1]}},
+                             {"completed", c.completed}});
+    Json replans = Json::array();
+    for (const ReplanRecord& p : r.replans)
+      replans.push_back({{"action", p.action},
+                         {"reason", p.reason},
+                         {"planner", p.planner},
+                         {"status", p.status},
+                         {"planning_time_s", p.planning_time_s},
+                         {"actions", p.actions}});
+    out["corrections"] = corrections;
+    out["replans"] = replans;
+  }
   return out;
 }
 

@@ -183,15 +183,27 @@ Json rolloutSummary(const std::vector<Json>& reports, const std::string& family,
                               : Json{{"p50", percentile(values, 0.5)},
                                      {"p95", percentile(values, 0.95)},
                                      {"max", *std::max_element(values.begin(), values.end())}};
-  return Json{{"type", "rollout-summary"},
-              {"family", family},
-              {"episodes", n},
-              {"successes", successes},
-              {"success_rate", n > 0 ? static_cast<double>(successes) / n : 0.0},
-              {error_key, stats},
-              {"episode_errors", errors},
-              {"sim_time_s", sim_time},
-              {"wall_time_s", wall_time_s}};
+  Json out{{"type", "rollout-summary"},
+           {"family", family},
+           {"episodes", n},
+           {"successes", successes},
+           {"success_rate", n > 0 ? static_cast<double>(successes) / n : 0.0},
+           {error_key, stats},
+           {"episode_errors", errors},
+           {"sim_time_s", sim_time},
+           {"wall_time_s", wall_time_s}};
+  // closed-loop episodes: their corrections and re-plans, in total and per episode
+  for (const char* key : {"corrections", "replans"}) {
+    bool any = false;
+    std::size_t total = 0;
+    for (const Json& r : reports)
+      if (r.contains(key) && r[key].is_array()) {
+        any = true;
+        total += r[key].size();
+      }
+    if (any) out[key] = {{"total", total}, {"per_episode", n > 0 ? static_cast<double>(total) / n : 0.0}};
+  }
+  return out;
 }
 
 }  // namespace rearrange::sim

@@ -410,6 +410,19 @@ int World::heldBy(int link) const {
   return -1;
 }
 
+void World::moveDisk(std::size_t i, const Eigen::Vector2d& xy) {
+  btRigidBody& disk = *impl_->disks.at(i);
+  btTransform t = disk.getWorldTransform();
+  t.setOrigin(btVector3(xy.x(), xy.y(), t.getOrigin().z()));
+  disk.setWorldTransform(t);
+  if (disk.getMotionState()) disk.getMotionState()->setWorldTransform(t);
+  disk.setInterpolationWorldTransform(t);
+  disk.setLinearVelocity(btVector3(0, 0, 0));
+  disk.setAngularVelocity(btVector3(0, 0, 0));
+  disk.forceActivationState(ACTIVE_TAG);
+  disk.activate(true);
+}
+
 void World::release() {
   while (!held_.empty()) release(static_cast<std::size_t>(held_.front().second));
 }

@@ -75,4 +75,43 @@ std::optional<sim::Perturbation> perturbation(const PerturbArgs& a, sim::Perturb
   return sim::readPerturbationFile(*a.file, family);
 }
 
+namespace {
+const char* const kClosedLoopFlags[] = {"--observe", "--correct-mm", "--max-corrections", "--max-replans",
+                                        "--place-adjustments", "--replan-planner", "--replan-time-limit"};
+}
+
+void addClosedLoopOptions(CLI::App& app, ClosedLoopArgs& a) {
+  const char* group = "Closed loop (docs/formats.md, \"Closed-loop execution\")";
+  flag(app, "--closed-loop", a.enabled, "look after every place, pick where objects are seen, correct and re-plan")
+      ->group(group);
+  option(app, "--observe", a.observe, "pixels|physics", "what the robot sees: an ID render with the arm, or the true poses")
+      ->check(oneOf({"pixels", "physics"}))
+      ->group(group);
+  option(app, "--correct-mm", a.correct_mm, "MM", "observed goal error that is corrected")
+      ->check(positive())
+      ->default_str("half the tolerance")
+      ->group(group);
+  option(app, "--max-corrections", a.def.max_corrections, "N", "re-grasps per object")->check(closedRange(0, 1000))->group(group);
+  option(app, "--max-replans", a.def.max_replans, "N", "re-plans per episode")->check(closedRange(0, 1000))->group(group);
+  option(app, "--place-adjustments", a.def.place_adjustments, "N", "looks at the held object before each release")
+      ->check(closedRange(0, 1000))
+      ->group(group);
+  option(app, "--replan-planner", a.def.replan_planner, "NAME", "the planner of re-plans")->group(group);
+  option(app, "--replan-time-limit", a.def.replan_time_limit_s, "SEC", "the most a re-plan may take")
+      ->check(closedRange(0.001, 3600, "s"))
+      ->group(group);
+}
+
+std::optional<sim::ClosedLoopDef> closedLoop(const ClosedLoopArgs& a, const CLI::App& app) {
+  if (!a.enabled) {
+    for (const char* f : kClosedLoopFlags)
+      if (app.count(f) > 0) throw UsageError(std::string(f) + ": needs --closed-loop");
+    return std::nullopt;
+  }
+  sim::ClosedLoopDef d = a.def;
+  d.observe = a.observe == "pixels" ? sim::ObserveMode::kPixels : sim::ObserveMode::kPhysics;
+  if (a.correct_mm) d.correct_mm = *a.correct_mm;
+  return d;
+}
+
 }  // namespace rearrange::cli

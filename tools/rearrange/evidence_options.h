@@ -49,4 +49,15 @@ void addPerturbOptions(CLI::App& app, PerturbArgs& args, const std::string& seed
 // The file read strictly for the family; empty without --perturb.
 std::optional<sim::Perturbation> perturbation(const PerturbArgs& args, sim::PerturbationFamily family);
 
+// --closed-loop and its options (sim/closed_loop.h); def's values are the defaults.
+struct ClosedLoopArgs {
+  bool enabled = false;
+  std::string observe = "pixels";
+  std::optional<double> correct_mm;
+  sim::ClosedLoopDef def;
+};
+void addClosedLoopOptions(CLI::App& app, ClosedLoopArgs& args);
+// Empty without --closed-loop; its options without it are a usage error naming the option.
+std::optional<sim::ClosedLoopDef> closedLoop(const ClosedLoopArgs& args, const CLI::App& app);
+
 }  // namespace rearrange::cli

@@ -19,6 +19,8 @@
 #include "rearrange/lattice/io.h"
 #include "rearrange/lattice/planner.h"
 #include "rearrange/lattice/validator.h"
+#include "rearrange/render/pixel_observer.h"
+#include "rearrange/render/simulation_report.h"
 #include "rearrange/sim/rollout.h"
 #include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/planner.h"
@@ -40,6 +42,8 @@ struct RolloutArgs {
   sim::SimConfig cfg;
   sim::LatticeSimConfig lattice_cfg;
   std::optional<double> cell_size;
+  ClosedLoopArgs closed_loop;
+  const CLI::App* app = nullptr;
 };
 
 // Progress on stderr when it is a terminal: one line, rewritten.
@@ -154,6 +158,8 @@ void declareRolloutCommand(Commands& cli) {
         std::optional<tt::Instance> inst;
         std::optional<tt::Plan> plan;
         sim::SimConfig cfg = a->cfg;
+        cfg.closed_loop = closedLoop(a->closed_loop, *a->app);
+        render::checkSimConfig(cfg);
         if (a->perturb) cfg.perturbation = sim::readPerturbationFile(*a->perturb, sim::PerturbationFamily::kTabletop);
         return rollout(
             *a, "rollout", "tabletop", "max_goal_error_mm",
@@ -162,10 +168,16 @@ void declareRolloutCommand(Commands& cli) {
               return planOnce(req, a->plan.options, tt::tabletopPlanners(), *inst, plan,
                               [](const tt::Instance& i, const tt::Plan& p) { return tt::validatePlan(i, p.actions); });
             },
-            [&](const sim::RolloutDef& def) { return sim::rolloutTabletop(*inst, *plan, cfg, def); });
+            [&](const sim::RolloutDef& def) {
+              // each episode's process makes its own renderer on its first look
+              render::usePixelEyes(cfg, *inst);
+              return sim::rolloutTabletop(*inst, *plan, cfg, def);
+            });
       });
   declareCommonOptions(c, *a);
   addSimulateOptions(c, a->cfg);
+  addClosedLoopOptions(c, a->closed_loop);
+  a->app = &c;
   c.group(kTabletopGroup);
 }
 

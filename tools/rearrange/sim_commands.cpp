@@ -23,10 +23,13 @@ struct SimulateArgs {
   sim::SimConfig cfg;
   EvidenceArgs evidence;
   PerturbArgs perturb;
+  ClosedLoopArgs closed_loop;
+  const CLI::App* app = nullptr;
 };
 
 int simulate(const SimulateArgs& a) {
   sim::SimConfig cfg = a.cfg;
+  cfg.closed_loop = closedLoop(a.closed_loop, *a.app);
   cfg.perturbation = perturbation(a.perturb, sim::PerturbationFamily::kTabletop);
   cfg.perturbation_seed = a.perturb.seed;
   const tt::Instance inst = tt::readInstanceFile(a.instance);
@@ -39,7 +42,10 @@ int simulate(const SimulateArgs& a) {
   emit(tt::toText(simulation.json), a.out);
   std::cerr << "simulate: " << (report.success ? "success" : "FAILED") << ", " << report.actions.size()
             << " actions, max goal error " << report.max_goal_error_mm << " mm, " << report.failures.size()
-            << " failures, " << report.sim_time_s << " s simulated in " << report.wall_time_s << " s";
+            << " failures";
+  if (report.observed_by)
+    std::cerr << ", " << report.corrections.size() << " corrections, " << report.replans.size() << " re-plans";
+  std::cerr << ", " << report.sim_time_s << " s simulated in " << report.wall_time_s << " s";
   if (image_check)
     std::cerr << "; from pixels: " << (image_check->success ? "success" : "FAILED") << ", max goal error "
               << image_check->max_goal_error_mm << " mm, max disagreement with physics "
@@ -64,6 +70,12 @@ void declareSimulateCommand(Commands& cli) {
       "  the physics position (flagged above 1 mm); --id-resolution is in pixels per instance mm.\n"
       "  --perturb FILE perturbs the episode (start poses, grasp misses, base stops, observation\n"
       "  noise, friction, mass), drawn from --seed; the report's perturbation says what was drawn.\n"
+      "  --closed-loop looks at the table before the first action and after every place (--observe\n"
+      "  pixels: an overhead ID render with the arm in it; physics: the true poses), picks objects\n"
+      "  where it sees them, shifts the tool before each release by the held object's observed error,\n"
+      "  re-grasps objects seen more than --correct-mm off their goals, and re-plans with\n"
+      "  --replan-planner when an object blocks a place or an action fails; the report gains\n"
+      "  closed_loop, corrections and replans.\n"
       "  Exit 0 success, 1 execution failed, 2 bad input.",
       [a] { return simulate(*a); });
   positional(c, "INSTANCE", a->instance, "the instance file");
@@ -72,6 +84,8 @@ void declareSimulateCommand(Commands& cli) {
   addSimulateOptions(c, a->cfg);
   addEvidenceOptions(c, a->evidence);
   addPerturbOptions(c, a->perturb, "the seed of the perturbations' draws (with --perturb)");
+  addClosedLoopOptions(c, a->closed_loop);
+  a->app = &c;
   c.group(kTabletopGroup);
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Dense>
 #include <Eigen/Geometry>
 
 namespace rearrange::render {
@@ -46,6 +47,38 @@ Camera Camera::topDown(double x0, double y0, double x1, double y1, int width, in
   p(2, 3) = -(f + n) / (f - n);
   c.projection = p;
   return c;
+}
+
+Camera Camera::obliqueOrthographic(const Eigen::Vector3f& target, double azimuth_deg, double elevation_deg,
+                                   double half_width, double half_height, int width, int height) {
+  Camera c;
+  c.width = width;
+  c.height = height;
+  const double a = azimuth_deg * M_PI / 180, e = elevation_deg * M_PI / 180;
+  const Eigen::Vector3f dir(static_cast<float>(std::cos(e) * std::cos(a)), static_cast<float>(std::cos(e) * std::sin(a)),
+                            static_cast<float>(std::sin(e)));
+  c.eye = target + 10.0f * dir;
+  c.view = lookAt(c.eye, target, Eigen::Vector3f(0, 0, 1));
+  const float n = 0.1f, f = 20.0f;
+  Eigen::Matrix4f p = Eigen::Matrix4f::Identity();
+  p(0, 0) = static_cast<float>(1.0 / half_width);
+  p(1, 1) = static_cast<float>(1.0 / half_height);
+  p(2, 2) = -2.0f / (f - n);
+  p(2, 3) = -(f + n) / (f - n);
+  c.projection = p;
+  return c;
+}
+
+Eigen::Vector3d Camera::unproject(double col, double row, double plane_z) const {
+  const Eigen::Matrix4d inv = (projection.cast<double>() * view.cast<double>()).inverse();
+  const double x = 2 * col / width - 1, y = 1 - 2 * row / height;
+  const auto at = [&](double z) {
+    const Eigen::Vector4d h = inv * Eigen::Vector4d(x, y, z, 1);
+    return Eigen::Vector3d(h.head<3>() / h.w());
+  };
+  const Eigen::Vector3d a = at(-1), b = at(1);
+  const double t = (plane_z - a.z()) / (b.z() - a.z());
+  return a + t * (b - a);
 }
 
 Camera Camera::perspective(const Eigen::Vector3f& eye, const Eigen::Vector3f& target, float fov_y_deg, int width,

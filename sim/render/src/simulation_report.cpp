@@ -1,11 +1,14 @@
 #include "rearrange/render/simulation_report.h"
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "rearrange/common/input_error.h"
 #include "rearrange/render/image_limits.h"
+#include "rearrange/render/pixel_observer.h"
+#include "rearrange/tabletop/planner.h"
 #include "rearrange/sim/lattice_tool.h"
 
 namespace rearrange::render {
@@ -98,6 +101,24 @@ void checkSimConfig(const sim::SimConfig& c) {
   if (!(c.disk_height > 0 && c.disk_height <= 10))
     throw InputError("--disk-height: must be in (0, 10] instance units, got " +
                      Json(c.disk_height).dump());
+  if (!c.closed_loop) return;
+  const sim::ClosedLoopDef& l = *c.closed_loop;
+  if (!(l.correct_mm < 0 || (l.correct_mm > 0 && std::isfinite(l.correct_mm))))
+    throw InputError("--correct-mm: must be positive, got " + Json(l.correct_mm).dump());
+  const auto count = [](int v, const char* flag) {
+    if (v < 0 || v > 1000) throw InputError(std::string(flag) + ": must be in [0, 1000], got " + std::to_string(v));
+  };
+  count(l.max_corrections, "--max-corrections");
+  count(l.max_replans, "--max-replans");
+  count(l.place_adjustments, "--place-adjustments");
+  if (!tabletop::tabletopPlanners().find(l.replan_planner))
+    throw InputError("--replan-planner: unknown planner '" + l.replan_planner + "' (known: " +
+                     [] {
+                       std::string known;
+                       for (const std::string& n : tabletop::tabletopPlanners().names()) known += (known.empty() ? "" : ", ") + n;
+                       return known;
+                     }() + ")");
+  requireIn(l.replan_time_limit_s, 1e-3, 3600, "--replan-time-limit", " s");
 }
 
 void checkLatticeSimConfig(const sim::LatticeSimConfig& c) {
@@ -175,6 +196,7 @@ TabletopSimulation simulateTabletop(const tabletop::Instance& inst, const tablet
                                     const std::optional<EvidenceDef>& evidence) {
   checkSimConfig(cfg);
   if (evidence) checkEvidenceDef(*evidence);
+  usePixelEyes(cfg, inst, evidence ? evidence->id_px_per_mm : 1.0);
   TabletopSimulation out;
   std::unique_ptr<EvidenceRecorder> recorder;
   if (evidence) {

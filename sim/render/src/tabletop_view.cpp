@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include <Eigen/Dense>
+
 #include "rearrange/render/image_limits.h"
 
 namespace rearrange::render {
@@ -31,6 +33,9 @@ Rgb pale(Rgb c) {
   return {static_cast<std::uint8_t>((c.r + 255) / 2), static_cast<std::uint8_t>((c.g + 255) / 2),
           static_cast<std::uint8_t>((c.b + 255) / 2)};
 }
+
+// The robot in ID renders that observe the table: above every object code.
+const Rgb kOccluderId{255, 255, 255};
 
 // Unique ID colour of object index i (index + 1 in 24 bits; 0 is the background).
 Rgb idColour(std::size_t i) {
@@ -228,8 +233,7 @@ std::pair<std::int64_t, std::int64_t> TabletopRenderer::idImageSize(const tablet
   return {side(t.width), side(t.height)};
 }
 
-std::vector<LocatedObject> TabletopRenderer::locate(const TabletopFrame& frame, std::size_t objects, double px_per_mm,
-                                                    Image* id_image) {
+std::pair<Image, Camera> TabletopRenderer::idRender(const TabletopFrame& frame, double px_per_mm, bool with_robot) {
   const tabletop::Table& t = frame.table;
   const auto [w64, h64] = idImageSize(t, px_per_mm);
   if (w64 > kMaxIdImageSide || h64 > kMaxIdImageSide)
@@ -238,22 +242,42 @@ std::vector<LocatedObject> TabletopRenderer::locate(const TabletopFrame& frame, 
   // exactly over the table; the view grows by the rounding so pixels stay square
   const double pixel = t.width / (t.width * 1000.0 * px_per_mm);
   const Camera cam = Camera::topDown(0, 0, w * pixel, h * pixel, w, h);
-  std::vector<DrawItem> disks;
+  return {idImage(frame, cam, with_robot), cam};
+}
+
+Image TabletopRenderer::idImage(const TabletopFrame& frame, const Camera& cam, bool with_robot) {
+  std::vector<DrawItem> drawn;
   for (const DiskPose& d : frame.disks) {
     Eigen::Affine3d tr(d.pose);
     tr.scale(Eigen::Vector3d(d.radius, d.radius, d.height));
-    disks.push_back({disk_, tr.matrix().cast<float>(), idColour(d.index), true});
+    drawn.push_back({disk_, tr.matrix().cast<float>(), idColour(d.index), true});
   }
+  if (with_robot)
+    for (DrawItem item : frame.robot) {
+      item.colour = kOccluderId;
+      item.unlit = true;
+      drawn.push_back(item);
+    }
   RenderOptions o;
   o.shading = Shading::kFlatId;
   o.background = Rgb{0, 0, 0};
-  const Image img = renderer_.render(disks, cam, o);
+  return renderer_.render(drawn, cam, o);
+}
+
+namespace {
+
+std::uint32_t codeAt(const Image& img, int x, int y) {
+  const Rgb c = img.at(x, y);
+  return c.r | (c.g << 8) | (c.b << 16);
+}
+
+// Every object's pixel centroid (LocatedObject::centre still in pixel coordinates).
+std::vector<LocatedObject> centroids(const Image& img, std::size_t objects) {
   std::vector<double> sx(objects, 0), sy(objects, 0);
   std::vector<LocatedObject> out(objects);
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
-      const Rgb c = img.at(x, y);
-      const std::uint32_t code = c.r | (c.g << 8) | (c.b << 16);
+      const std::uint32_t code = codeAt(img, x, y);
       if (code == 0 || code > objects) continue;
       const std::size_t i = code - 1;
       sx[i] += x + 0.5;
@@ -264,9 +288,130 @@ std::vector<LocatedObject> TabletopRenderer::locate(const TabletopFrame& frame, 
     out[i].index = i;
     if (out[i].pixels == 0) continue;
     out[i].seen = true;
-    out[i].centre = cam.pixelToTable(sx[i] / out[i].pixels, sy[i] / out[i].pixels);
+    out[i].centre = Eigen::Vector2d(sx[i] / out[i].pixels, sy[i] / out[i].pixels);
   }
+  return out;
+}
+
+// Centre of a circle of known radius through edge points (pixel coordinates), by Gauss-Newton
+// from `start` on the radial residuals |p - c| - radius.
+Eigen::Vector2d fitCircle(const std::vector<Eigen::Vector2d>& points, double radius, Eigen::Vector2d c) {
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    Eigen::Matrix2d jtj = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d jtr = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& p : points) {
+      const Eigen::Vector2d d = p - c;
+      const double n = d.norm();
+      if (n < 1e-9) continue;
+      const Eigen::Vector2d jac = -d / n;  // d(|p - c|)/dc
+      jtj += jac * jac.transpose();
+      jtr += jac * (n - radius);
+    }
+    if (std::abs(jtj.determinant()) < 1e-12) break;
+    const Eigen::Vector2d step = jtj.ldlt().solve(-jtr);
+    c += step;
+    if (step.norm() < 1e-6) break;
+  }
+  return c;
+}
+
+}  // namespace
+
+std::vector<LocatedObject> TabletopRenderer::locate(const TabletopFrame& frame, std::size_t objects, double px_per_mm,
+                                                    Image* id_image) {
+  const auto [img, cam] = idRender(frame, px_per_mm, false);
+  std::vector<LocatedObject> out = centroids(img, objects);
+  for (LocatedObject& o : out)
+    if (o.seen) o.centre = cam.pixelToTable(o.centre.x(), o.centre.y());
   if (id_image) *id_image = img;
+  return out;
+}
+
+namespace {
+
+// One view's estimates: per object, its centre in table coordinates and how much of its outline
+// was in sight (edge points; unbounded for an object nothing hides in the overhead view).
+struct ViewEstimate {
+  std::vector<Eigen::Vector2d> centre;
+  std::vector<std::size_t> support;
+};
+
+ViewEstimate estimate(const Image& img, const Camera& cam, const TabletopFrame& frame, std::size_t objects,
+                      bool overhead) {
+  const std::uint32_t occluder = kOccluderId.r | (kOccluderId.g << 8) | (kOccluderId.b << 16);
+  std::vector<LocatedObject> found = centroids(img, objects);
+  std::vector<std::vector<Eigen::Vector2d>> edges(objects);
+  std::vector<bool> hidden(objects, false);
+  std::vector<double> top_z(objects, 0);
+  for (const DiskPose& d : frame.disks)
+    if (d.index < objects) top_z[d.index] = d.pose.translation().z() + d.height / 2;
+  // the outline between an object's pixel and a neighbour that is not the robot: the midpoint
+  // of their centres, unbiased to first order; an outline touching the robot is hidden
+  const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint32_t code = codeAt(img, x, y);
+      if (code == 0 || code > objects) continue;
+      for (int k = 0; k < 4; ++k) {
+        const int nx = x + dx[k], ny = y + dy[k];
+        if (nx < 0 || ny < 0 || nx >= img.width || ny >= img.height) continue;
+        const std::uint32_t other = codeAt(img, nx, ny);
+        if (other == code) continue;
+        if (other == occluder) {
+          hidden[code - 1] = true;
+          continue;
+        }
+        edges[code - 1].push_back(
+            cam.unproject(x + 0.5 + 0.5 * dx[k], y + 0.5 + 0.5 * dy[k], top_z[code - 1]).head<2>());
+      }
+    }
+  ViewEstimate out;
+  out.centre.assign(objects, Eigen::Vector2d::Zero());
+  out.support.assign(objects, 0);
+  for (const DiskPose& d : frame.disks) {
+    const std::size_t i = d.index;
+    if (i >= objects || !found[i].seen) continue;
+    const Eigen::Vector2d centroid = cam.unproject(found[i].centre.x(), found[i].centre.y(), top_z[i]).head<2>();
+    if (overhead && !hidden[i]) {
+      out.centre[i] = centroid;
+      out.support[i] = SIZE_MAX;
+    } else if (edges[i].size() >= TabletopRenderer::kMinOutlinePoints) {
+      out.centre[i] = fitCircle(edges[i], d.radius, centroid);
+      out.support[i] = edges[i].size();
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<LocatedObject> TabletopRenderer::observe(const TabletopFrame& frame, std::size_t objects, double px_per_mm,
+                                                     double oblique_azimuth_deg) {
+  const auto [overhead_img, overhead_cam] = idRender(frame, px_per_mm, true);
+  const ViewEstimate overhead = estimate(overhead_img, overhead_cam, frame, objects, true);
+
+  // the slanted view sees the top faces only (thin slabs at each disk's top), so every outline
+  // point lies on the plane it is carried back to
+  TabletopFrame tops = frame;
+  for (DiskPose& d : tops.disks) {
+    d.pose = d.pose * Eigen::Translation3d(0, 0, d.height / 2);
+    d.height = 1e-5;
+  }
+  const tabletop::Table& t = frame.table;
+  const double half = 0.55 * std::hypot(t.width, t.height);
+  const int side = static_cast<int>(std::min<double>(kMaxIdImageSide, std::ceil(2 * half * 1000 * px_per_mm)));
+  const Camera cam = Camera::obliqueOrthographic(Eigen::Vector3f(static_cast<float>(t.width / 2), static_cast<float>(t.height / 2), 0),
+                                                 oblique_azimuth_deg, kObliqueElevationDeg, half, half, side, side);
+  const ViewEstimate slanted = estimate(idImage(tops, cam, true), cam, tops, objects, false);
+
+  std::vector<LocatedObject> out(objects);
+  for (std::size_t i = 0; i < objects; ++i) {
+    out[i].index = i;
+    const ViewEstimate& best = overhead.support[i] >= slanted.support[i] ? overhead : slanted;
+    out[i].pixels = best.support[i];
+    out[i].seen = best.support[i] > 0;
+    if (out[i].seen) out[i].centre = best.centre[i];
+  }
   return out;
 }
 

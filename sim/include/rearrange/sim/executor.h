@@ -24,6 +24,7 @@
 #include "rearrange/robots/presets.h"
 #include "rearrange/tabletop/instance.h"
 #include "rearrange/tabletop/plan.h"
+#include "rearrange/sim/closed_loop.h"
 #include "rearrange/sim/perturbation.h"
 #include "rearrange/sim/world.h"
 
@@ -33,6 +34,18 @@ namespace rearrange::sim {
 enum class SimEvent { kStart, kStep, kPlaced, kEnd };
 // `action` is the plan index being executed (-1 outside actions). The world must not be changed.
 using SimObserver = std::function<void(SimEvent event, int action, const World& world)>;
+
+// A fault provoked on purpose: before action `action` starts (after the robot's last look;
+// -1: before the first look, a start pose that is off), object `object` (id) is pushed by
+// offset_mm (kPush); or during action `action`, the cup lets its object go once it is lifted
+// (kDrop). Actions are numbered in the order executed.
+struct Fault {
+  enum Kind { kPush, kDrop };
+  Kind kind = kPush;
+  int action = 0;
+  int object = 0;                      // kPush
+  Eigen::Vector2d offset_mm{0, 0};     // kPush, instance millimetres
+};
 
 struct SimConfig {
   // world metres per instance unit: 0.4 puts the default 1 m table within the KR5's reach
@@ -64,13 +77,21 @@ struct SimConfig {
   // as before perturbations existed). Present with every field zero: the same physics.
   std::optional<Perturbation> perturbation;
   std::uint64_t perturbation_seed = 1;
+  // Closed-loop execution (closed_loop.h); absent: the plan is replayed open loop, as before.
+  std::optional<ClosedLoopDef> closed_loop;
+  // What the robot sees in closed loop; empty: the true poses. render::simulateTabletop sets
+  // the pixel observer when closed_loop->observe is kPixels and none is given.
+  TableObserver table_observer;
+  // Provoked faults (tests of recovery), applied whatever the loop.
+  std::vector<Fault> faults;
 };
 
 struct Failure {
   int action = -1;   // index into the plan's actions; -1: not tied to one (final settle)
   std::string kind;  // unreachable, ik_failed, grasp_failed, object_dropped, collision,
-                     // physics_diverged, invalid_action
+                     // physics_diverged, invalid_action; closed loop: replan_failed
   std::string message;
+  bool recovered = false;  // closed loop: re-planned or corrected past it
 };
 
 struct ObjectResult {
@@ -83,6 +104,8 @@ struct ObjectResult {
   // with a perturbation: the final position as observed (observation_mm noise), and its error
   std::optional<Eigen::Vector2d> observed;
   double observed_goal_error_mm = 0;
+  int corrections = 0;        // closed loop: re-grasps and re-places of this object
+  int place_adjustments = 0;  // closed loop: tool shifts before its releases
 };
 
 struct ActionResult {
@@ -137,6 +160,11 @@ struct SimReport {
   double time_step_s = 0;
   std::vector<Failure> failures;
   std::optional<PerturbationRecord> perturbation;  // with SimConfig::perturbation
+  // closed loop only (SimConfig::closed_loop); the JSON has them only then
+  std::optional<ObserveMode> observed_by;
+  std::vector<CorrectionRecord> corrections;
+  std::vector<ReplanRecord> replans;
+  int executed_actions = 0;  // plan actions, re-planned ones included, corrections not
 };
 
 SimReport simulatePlan(const tabletop::Instance& instance, const tabletop::Plan& plan,

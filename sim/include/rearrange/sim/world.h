@@ -90,6 +90,9 @@ class World {
   // Bullet put disk i's island to sleep (at rest for 2 s with nothing awake near it): it then
   // costs no collision or solver work until something comes close.
   bool diskSleeping(std::size_t i) const;
+  // Puts disk i, not held, at rest at this horizontal world position (a provoked fault: the
+  // object pushed away between two actions) and wakes it.
+  void moveDisk(std::size_t i, const Eigen::Vector2d& xy);
 
   // Suction: a fixed constraint between the tool link and disk i at their current relative
   // pose; collisions between the two are switched off while held.

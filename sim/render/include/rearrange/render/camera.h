@@ -19,6 +19,10 @@ struct Camera {
   // Looks straight down at [x0, x1] x [y0, y1]; the pixel grid must have the rectangle's aspect
   // (pixels are square to within one pixel).
   static Camera topDown(double x0, double y0, double x1, double y1, int width, int height);
+  // Parallel projection along a slanted direction: from azimuth (about z, from +x) and elevation
+  // (above the table plane) at target, seeing half_width x half_height metres of the image plane.
+  static Camera obliqueOrthographic(const Eigen::Vector3f& target, double azimuth_deg, double elevation_deg,
+                                    double half_width, double half_height, int width, int height);
   // Looks from eye at target, vertical field of view in degrees.
   static Camera perspective(const Eigen::Vector3f& eye, const Eigen::Vector3f& target, float fov_y_deg,
                             int width, int height);
@@ -28,6 +32,8 @@ struct Camera {
   Eigen::Vector2d pixelToTable(double col, double row) const {
     return {x0 + col * (x1 - x0) / width, y1 - row * (y1 - y0) / height};
   }
+  // Any camera: the point at height plane_z seen at a (fractional) pixel position.
+  Eigen::Vector3d unproject(double col, double row, double plane_z) const;
   Eigen::Vector2d tableToPixel(double x, double y) const {
     return {(x - x0) * width / (x1 - x0), (y1 - y) * height / (y1 - y0)};
   }

@@ -100,12 +100,27 @@ class TabletopRenderer {
   // px_per_mm pixels per millimetre, and every disk's pixel centroid in table coordinates.
   std::vector<LocatedObject> locate(const TabletopFrame& frame, std::size_t objects, double px_per_mm = 1.0,
                                     Image* id_image = nullptr);
+  // What two cameras see of the table, the frame's robot drawn over the disks in an occluder
+  // colour: the overhead ID render, and a parallel view slanted at kObliqueElevationDeg from
+  // oblique_azimuth_deg (the side away from the robot, so it sees under a lowered arm) that
+  // shows the disks' top faces. An object nothing hides overhead is its pixel centroid there;
+  // otherwise a circle of its known radius is fitted to the visible part of its top face's
+  // outline, carried back to the table from the view that sees more of it; with fewer than
+  // kMinOutlinePoints outline points in both views it is not seen. Each top face's height is
+  // taken as known (the frame's pose: resting, or at the height the robot holds it at).
+  std::vector<LocatedObject> observe(const TabletopFrame& frame, std::size_t objects, double px_per_mm,
+                                     double oblique_azimuth_deg);
+  static constexpr double kObliqueElevationDeg = 30;
+  static constexpr std::size_t kMinOutlinePoints = 12;
   // The ID render's size in pixels for this table (checked against image_limits.h up front).
   static std::pair<std::int64_t, std::int64_t> idImageSize(const tabletop::Table& table, double px_per_mm);
 
  private:
   // overlays (outlines, arrows) at height overlay_z; none without it
   std::vector<DrawItem> items(const TabletopFrame& frame, bool with_robot, std::optional<double> overlay_z) const;
+  // The ID image exactly over the table (robot drawn as occluder when asked) and its camera.
+  std::pair<Image, Camera> idRender(const TabletopFrame& frame, double px_per_mm, bool with_robot);
+  Image idImage(const TabletopFrame& frame, const Camera& camera, bool with_robot);
   Renderer renderer_;
   MeshId table_, disk_, ring_, ring_dash_, arrow_, buffer_arrow_;
 };
