@@ -336,6 +336,7 @@ TEST(BadInputCatalogue, PlanFlags) {
         {cmd + " --seed -1 -o {d}/out.json", "--seed: must be a non-negative integer"},
         {cmd + " --option no_such_option=1 -o {d}/out.json", "--option no_such_option: unknown option"},
         {cmd + " --option broken -o {d}/out.json", "--option: must be NAME=VALUE"},
+        {cmd + " --option profile=papers -o {d}/out.json", "--option profile: must be paper or default, got 'papers'"},
         {cmd + " {d}/plan.json -o {d}/out.json", "usage"},
         {cmd + " --iterations 1 -o {d}/inst.json/out.json", "cannot write"},
         {cmd + " --time-limit 0x10 -o {d}/out.json", "--time-limit: must be a finite number in decimal notation"},

@@ -126,6 +126,26 @@ TEST(LatticeDp, MemoryBudgetFallsBackToFewerBuffers) {
   EXPECT_LE(full.cost.distance, p.cost.distance);
 }
 
+// profile=paper: the merged plan of Algorithm 1 only, no entry refinement and no sweep or
+// single-buffer plan offered first; the default's refinement and fallbacks never make it worse.
+TEST(LatticeDp, PaperProfileOffersTheMergeAlone) {
+  Rng gen(17);
+  int refinement_helped = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Instance inst = generateInstance(GeneratorDef{1, 30, 2 + trial % 2, 1, 1}, gen);
+    const Plan paper = run("dp", inst, {"profile=paper"}), improved = run("dp", inst);
+    expectGoodPlan(paper, inst);
+    expectGoodPlan(improved, inst);
+    EXPECT_EQ(paper.stats.trace.size(), 1u);
+    EXPECT_EQ(paper.stats.counters.at("refine_rows_used"), 0);
+    EXPECT_DOUBLE_EQ(paper.cost.distance, paper.stats.counters.at("merge_distance"));
+    EXPECT_EQ(paper.stats.counters.count("single_distance"), 0u);
+    EXPECT_LE(improved.cost.distance, paper.cost.distance + 1e-9);
+    refinement_helped += improved.cost.distance < paper.cost.distance - 1e-9 ? 1 : 0;
+  }
+  EXPECT_GT(refinement_helped, 0);
+}
+
 TEST(LatticeDp, BadOptionsAreInvalidInput) {
   const Instance inst = make(1, 5, {4, 2, 5, 1, 3}, 2);
   EXPECT_EQ(run("dp", inst, {"memory_budget_mb=-1"}).status, SolveStatus::kInvalidInput);

@@ -81,6 +81,33 @@ TEST(LatticeMcts, DeterministicForASeed) {
   EXPECT_EQ(a.stats.counters.at("nodes"), b.stats.counters.at("nodes"));
 }
 
+// profile=paper: no warm start, step_iterations rollouts per committed decision, the plan being
+// the committed sequence (one offer); stopped before the goal it has none.
+TEST(LatticeMcts, PaperProfileCommitsOneDecisionPerStep) {
+  Rng gen(12);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Instance inst = generateInstance(GeneratorDef{1, 10, 2 + trial % 2, 1, trial < 3 ? 1.0 : 1e5}, gen);
+    Rng rng(4);
+    const Plan p = latticePlanners()
+                       .create("mcts", {"profile=paper", "step_iterations=30"})
+                       ->solve(inst, Termination::timeLimit(10), rng);
+    expectValid(p, inst);
+    EXPECT_EQ(p.stats.profile, "paper");
+    EXPECT_EQ(p.stats.trace.size(), 1u);
+    const double steps = p.stats.counters.at("committed_steps");
+    EXPECT_EQ(steps, static_cast<double>(p.cost.operations));
+    EXPECT_EQ(p.stats.iterations, static_cast<std::uint64_t>(30 * steps));
+    EXPECT_EQ(p.stats.counters.count("mcts_improvements"), 0u);
+  }
+  const Instance inst = generateInstance(GeneratorDef{1, 12, 2, 1, 1}, gen);
+  Rng rng(4);
+  const Plan cut = latticePlanners()
+                       .create("mcts", {"profile=paper", "step_iterations=30"})
+                       ->solve(inst, Termination::iterations(60), rng);
+  EXPECT_EQ(cut.status, SolveStatus::kTimedOut);
+  EXPECT_TRUE(cut.operations.empty());
+}
+
 TEST(LatticeMcts, TravelDominatedCostUsesExtraOperations) {
   // cycle (1 6 2 7): at N* = 5 the arm travels 20; with two buffers and one extra operation
   // (lift at 1 and 2, deliver at 6 and 7, back) only 12

@@ -1,9 +1,10 @@
 // What every tabletop planner promises, checked over each registered planner: valid plans on
 // seeded random instances of both robot types, the reported cost is the validator's, never
 // below the lower bound, anytime traces never get worse, determinism for a seed, iteration
-// budgets, the time limit within 50 ms, and a sensible status when no plan can be found.
+// budgets, the time limit within 50 ms, and a sensible status when no plan can be found. Every
+// planner is checked in both profiles (profile=default and profile=paper, docs/planners.md).
 //
-// A new planner joins with one line in kPlanners below.
+// A new planner joins with two lines in kPlanners below, one per profile.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,6 +33,8 @@ struct ConformanceEntry {
   double max_density = 0.4;
   // Proves the no-room swap infeasible (rather than timing out).
   bool proves_no_room = false;
+  // The value of its `profile` option.
+  const char* profile = "default";
 };
 
 // clang-format off
@@ -44,6 +47,13 @@ const ConformanceEntry kPlanners[] = {
     // space runs out on seed 1 (the paper runs it at D = 0.2 only)
     {"orla", 20000, 8, 0.3},
     {"mcts", 400, 10},
+    // as their papers have them: TRLB without the repeated-move merge and the fewest-buffer
+    // retries (in trlb and itrlb, and in the goal attempts of strap and orla); mcts is the same
+    {"trlb", 2000, 14, 0.4, true, "paper"},
+    {"itrlb", 40, 14, 0.4, true, "paper"},
+    {"strap", 300, 12, 0.4, true, "paper"},
+    {"orla", 20000, 8, 0.3, false, "paper"},
+    {"mcts", 400, 10, 0.4, false, "paper"},
 };
 // clang-format on
 
@@ -51,7 +61,8 @@ constexpr double kSafetySeconds = 20.0;
 constexpr double kTerminationSlack = 0.050;  // the promise: stop within 50 ms of the limit
 
 std::string entryName(const ::testing::TestParamInfo<ConformanceEntry>& info) {
-  return info.param.planner;
+  const std::string profile = info.param.profile;
+  return std::string(info.param.planner) + (profile == "default" ? "" : "_" + profile);
 }
 
 Instance randomInstance(int n, double density, RobotType robot, std::uint64_t seed) {
@@ -111,7 +122,10 @@ std::string timelessJson(const Plan& plan) {
 
 class PlannerConformance : public ::testing::TestWithParam<ConformanceEntry> {
  protected:
-  std::unique_ptr<Planner> make() const { return tabletopPlanners().create(GetParam().planner); }
+  std::unique_ptr<Planner> make() const {
+    return tabletopPlanners().create(GetParam().planner,
+                                     {std::string("profile=") + GetParam().profile});
+  }
 
   Plan solve(const Instance& inst, const Termination& term, std::uint64_t seed) const {
     Rng rng(seed);
@@ -127,6 +141,7 @@ class PlannerConformance : public ::testing::TestWithParam<ConformanceEntry> {
     SCOPED_TRACE(what);
     ASSERT_EQ(plan.status, SolveStatus::kSolved) << plan.stats.message;
     EXPECT_EQ(plan.planner, GetParam().planner);
+    EXPECT_EQ(plan.stats.profile, GetParam().profile);
     const ValidationResult v = validatePlan(inst, plan.actions);
     ASSERT_TRUE(v.valid) << v.reason;
     const double tol = 1e-9 * (1.0 + v.cost.total);
@@ -287,12 +302,28 @@ TEST_P(PlannerConformance, AnInstanceAlreadyAtItsGoalNeedsNoAction) {
 
 INSTANTIATE_TEST_SUITE_P(Registered, PlannerConformance, ::testing::ValuesIn(kPlanners), entryName);
 
-TEST(PlannerConformanceList, EveryRegisteredPlannerIsChecked) {
+TEST(PlannerConformanceList, EveryRegisteredPlannerIsCheckedInBothProfiles) {
+  for (const std::string& name : tabletopPlanners().names())
+    for (const std::string profile : {"default", "paper"}) {
+      const bool listed =
+          std::any_of(std::begin(kPlanners), std::end(kPlanners), [&](const ConformanceEntry& e) {
+            return name == e.planner && profile == e.profile;
+          });
+      EXPECT_TRUE(listed) << "add {\"" << name << "\", ITERATIONS, MAX_OBJECTS, ...} with profile "
+                          << profile << " to kPlanners in " << __FILE__;
+    }
+}
+
+TEST(PlannerConformanceList, AnUnknownProfileIsAnInputErrorNamingIt) {
   for (const std::string& name : tabletopPlanners().names()) {
-    const bool listed = std::any_of(std::begin(kPlanners), std::end(kPlanners),
-                                    [&](const ConformanceEntry& e) { return name == e.planner; });
-    EXPECT_TRUE(listed) << "add {\"" << name << "\", ITERATIONS, MAX_OBJECTS} to kPlanners in "
-                        << __FILE__;
+    try {
+      tabletopPlanners().create(name, {"profile=papers"});
+      ADD_FAILURE() << name << " took profile=papers";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--option profile: must be paper or default"),
+                std::string::npos)
+          << e.what();
+    }
   }
 }
 

@@ -100,9 +100,11 @@ TEST(PlanIoTest, RoundTripAndOptionalFields) {
   plan.stats.seed = 7;
   plan.stats.trace = {{0.001, 1, 2.5}, {0.003, 7, 1.505}};
   plan.stats.counters["samples"] = 12;
+  plan.stats.profile = "paper";
   const std::string text = toText(planToJson(plan));
   const Plan back = planFromJson(parseJson(text, "plan"));
   EXPECT_EQ(text, toText(planToJson(back)));
+  EXPECT_EQ(back.stats.profile, "paper");
   EXPECT_EQ(back.actions.size(), 5u);
   // a hand-written plan needs only type and actions
   const Plan minimal = planFromJson(parseJson(

@@ -470,6 +470,47 @@ TEST(TrlbPlanners, OptionsAreCheckedAndNamed) {
   EXPECT_NO_THROW(registry.create("itrlb", {"max_runs=3", "dfs_states=0"}));
 }
 
+// profile=paper gives the options with a paper value that value; explicit options win over it,
+// before or after it; the planner records its profile in the plan.
+TEST(TrlbPlanners, PaperProfileSwitchesOffTheMergeAndTheRetries) {
+  const std::vector<OptionSpec> specs = trlbOptionSpecs();
+  const PlannerOptions paper = PlannerOptions::fromText(specs, {"profile=paper"}, "trlb");
+  EXPECT_FALSE(paper.getBool("merge_repeated"));
+  EXPECT_EQ(paper.getInt("dfs_retries"), 0);
+  EXPECT_EQ(paper.getInt("buffer_samples"), 11);  // no paper value: the default
+  const PlannerOptions fallback = PlannerOptions::fromText(specs, {}, "trlb");
+  EXPECT_TRUE(fallback.getBool("merge_repeated"));
+  EXPECT_EQ(fallback.getInt("dfs_retries"), 8);
+  for (const std::vector<std::string>& order :
+       {std::vector<std::string>{"dfs_retries=3", "profile=paper"}, {"profile=paper", "dfs_retries=3"}}) {
+    const PlannerOptions o = PlannerOptions::fromText(specs, order, "trlb");
+    EXPECT_EQ(o.getInt("dfs_retries"), 3);
+    EXPECT_FALSE(o.getBool("merge_repeated"));
+  }
+  const Instance inst = denseInstance(8, 0.3, RobotType::kStationary, 2);
+  Rng rng(1);
+  const Plan plan = tabletopPlanners().create("trlb", {"profile=paper"})->solve(inst, Termination::iterations(2000), rng);
+  EXPECT_EQ(plan.stats.profile, "paper");
+  EXPECT_TRUE(validatePlan(inst, plan.actions).valid);
+}
+
+// The fewest-buffer retries (ours, off under profile=paper) send fewer objects to buffers, each
+// an action: over seeded instances of 30 objects the paper profile's plans have more actions.
+TEST(TrlbPlanners, ThePaperProfileBuffersMoreObjects) {
+  std::size_t paper_actions = 0, default_actions = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Instance inst = denseInstance(30, 0.4, RobotType::kStationary, seed);
+    for (const std::string profile : {"paper", "default"}) {
+      Rng rng(seed);
+      const Plan p = tabletopPlanners().create("trlb", {"profile=" + profile})->solve(inst, Termination::iterations(2000), rng);
+      ASSERT_EQ(p.status, SolveStatus::kSolved);
+      EXPECT_TRUE(validatePlan(inst, p.actions).valid);
+      (profile == "paper" ? paper_actions : default_actions) += p.actions.size();
+    }
+  }
+  EXPECT_LT(default_actions, paper_actions);
+}
+
 TEST(TrlbPlanners, IterativeTrlbNeverDoesWorseThanItsFirstRun) {
   for (RobotType robot : {RobotType::kStationary, RobotType::kMobile}) {
     const Instance inst = denseInstance(12, 0.3, robot, 4);

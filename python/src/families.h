@@ -79,6 +79,11 @@ py::list plannerList() {
           std::visit([](const auto& v) -> py::object { return py::cast(v); },
                      parseOptionValue(o.type, o.default_value, e.name + " option " + o.name));
       d["help"] = o.help;
+      // the value under profile=paper, None where it is the default
+      d["paper"] = o.paper_value.empty()
+                       ? py::object(py::none())
+                       : std::visit([](const auto& v) -> py::object { return py::cast(v); },
+                                    parseOptionValue(o.type, o.paper_value, e.name + " option " + o.name));
       options.append(d);
     }
     py::dict d;

@@ -34,6 +34,17 @@ def test_planners_are_the_lattice_family_s():
     assert "trlb" not in names
 
 
+def test_paper_profile_passes_through(fig3):
+    for name in ("single", "sweep", "dp", "opt", "mcts"):
+        plan = lattice.plan(fig3, name, time_limit=10.0, seed=2, options={"profile": "paper"})
+        assert plan["status"] == "solved" and plan["stats"]["profile"] == "paper"
+        assert lattice.validate(fig3, plan)["valid"]
+    mcts = lattice.plan(fig3, "mcts", time_limit=10.0, seed=2, options={"profile": "paper", "step_iterations": 20})
+    assert mcts["stats"]["counters"]["committed_steps"] == mcts["cost"]["operations"]
+    with pytest.raises(ValueError, match=r"^options\['profile'\]: must be paper or default"):
+        lattice.plan(fig3, "dp", options={"profile": "fast"})
+
+
 def test_plan_validate_and_determinism(fig3):
     for name in ("single", "dp", "opt"):
         plan = lattice.plan(fig3, name, time_limit=5.0, seed=2)

@@ -61,8 +61,22 @@ def test_planners_are_listed_with_typed_options():
     for p in listed:
         assert set(p) == {"name", "summary", "options"}
         for o in p["options"]:
-            assert set(o) == {"name", "type", "default", "help"}
-            assert isinstance(o["default"], {"bool": bool, "int": int, "double": float, "string": str}[o["type"]])
+            assert set(o) == {"name", "type", "default", "help", "paper"}
+            kind = {"bool": bool, "int": int, "double": float, "string": str}[o["type"]]
+            assert isinstance(o["default"], kind)
+            assert o["paper"] is None or isinstance(o["paper"], kind)
+    trlb = next(p for p in listed if p["name"] == "trlb")
+    assert {o["name"]: o["paper"] for o in trlb["options"]}["merge_repeated"] is False
+
+
+def test_every_planner_takes_the_paper_profile_and_records_it(swap4):
+    for name in ("trlb", "itrlb", "orla", "strap", "mcts"):
+        for profile in ("paper", "default"):
+            plan = rearrange.plan(swap4, name, time_limit=10.0, seed=2, iterations=2000, options={"profile": profile})
+            assert plan["status"] == "solved" and plan["stats"]["profile"] == profile
+            assert rearrange.validate(swap4, plan)["valid"]
+    with pytest.raises(ValueError, match=r"^options\['profile'\]: must be paper or default, got 'papers'"):
+        rearrange.plan(swap4, "trlb", options={"profile": "papers"})
 
 
 def test_plan_is_valid_and_deterministic(default_scene):

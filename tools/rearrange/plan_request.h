@@ -38,7 +38,7 @@ void printPlannerList(const Registry<PlannerT>& registry) {
     std::cout << e.name << "  " << e.summary << "\n";
     for (const auto& o : e.options)
       std::cout << "    --option " << o.name << "=" << o.default_value << "  (" << optionTypeName(o.type) << ") "
-                << o.help << "\n";
+                << o.help << (o.paper_value.empty() ? "" : " [profile=paper: " + o.paper_value + "]") << "\n";
   }
 }
 

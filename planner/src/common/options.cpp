@@ -64,6 +64,40 @@ std::string optionValueText(const OptionValue& value) {
   return std::visit(Visitor{}, value);
 }
 
+OptionSpec profileOptionSpec() {
+  return {kProfileOption, OptionType::kString, kDefaultProfile,
+          "paper: the method as its paper describes it; default: with this testbed's improvements "
+          "(docs/planners.md)"};
+}
+
+std::vector<OptionSpec> withProfile(std::vector<OptionSpec> specs) {
+  specs.push_back(profileOptionSpec());
+  return specs;
+}
+
+namespace {
+
+const OptionSpec* findSpec(const std::vector<OptionSpec>& specs, const std::string& name) {
+  for (const auto& s : specs)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+// The profile the overrides ask for (the last one given; "default" without one); throws
+// InputError naming `profile` for any other value.
+std::string requestedProfile(const std::vector<std::string>& overrides) {
+  std::string profile = kDefaultProfile;
+  const std::string prefix = std::string(kProfileOption) + "=";
+  for (const auto& kv : overrides)
+    if (kv.rfind(prefix, 0) == 0) profile = kv.substr(prefix.size());
+  if (profile != kPaperProfile && profile != kDefaultProfile)
+    throw InputError(std::string("--option ") + kProfileOption + ": must be " + kPaperProfile +
+                     " or " + kDefaultProfile + ", got '" + profile + "'");
+  return profile;
+}
+
+}  // namespace
+
 PlannerOptions PlannerOptions::fromText(const std::vector<OptionSpec>& specs,
                                         const std::vector<std::string>& overrides,
                                         const std::string& planner_name) {
@@ -71,14 +105,18 @@ PlannerOptions PlannerOptions::fromText(const std::vector<OptionSpec>& specs,
   for (const auto& spec : specs)
     out.values_[spec.name] = parseOptionValue(spec.type, spec.default_value,
                                               planner_name + " option " + spec.name + " default");
+  // the profile sets the defaults it governs first, so explicit overrides win over it
+  if (findSpec(specs, kProfileOption) && requestedProfile(overrides) == kPaperProfile)
+    for (const auto& spec : specs)
+      if (!spec.paper_value.empty())
+        out.values_[spec.name] = parseOptionValue(
+            spec.type, spec.paper_value, planner_name + " option " + spec.name + " paper value");
   for (const auto& kv : overrides) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0)
       throw InputError("--option: must be NAME=VALUE, got '" + kv + "'");
     const std::string name = kv.substr(0, eq);
-    const OptionSpec* spec = nullptr;
-    for (const auto& s : specs)
-      if (s.name == name) spec = &s;
+    const OptionSpec* spec = findSpec(specs, name);
     if (!spec) {
       std::string known;
       for (const auto& s : specs) known += (known.empty() ? "" : ", ") + s.name;

@@ -65,6 +65,7 @@ PlanStats planStatsFromJson(const Json& j, const std::string& path) {
       s.counters[it.key()] = readFiniteNumber(c.required(it.key().c_str()), c.fieldPath(it.key().c_str()));
   }
   if (const Json* v = r.optional("message")) s.message = readString(*v, r.fieldPath("message"));
+  if (const Json* v = r.optional("profile")) s.profile = readString(*v, r.fieldPath("profile"));
   r.finish();
   return s;
 }
@@ -81,6 +82,7 @@ Json planStatsToJson(const PlanStats& s) {
                 {"trace", std::move(trace)}};
   if (!s.counters.empty()) stats["counters"] = s.counters;
   if (!s.message.empty()) stats["message"] = s.message;
+  if (!s.profile.empty()) stats["profile"] = s.profile;
   return stats;
 }
 

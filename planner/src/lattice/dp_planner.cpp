@@ -207,7 +207,8 @@ namespace {
 
 class DpPlanner final : public Planner {
  public:
-  explicit DpPlanner(const PlannerOptions& o) : budget_mb_(o.getInt("memory_budget_mb")) {
+  explicit DpPlanner(const PlannerOptions& o)
+      : budget_mb_(o.getInt("memory_budget_mb")), fallback_plans_(o.getBool("fallback_plans")) {
     options_.memory_budget_bytes = static_cast<std::size_t>(std::max<std::int64_t>(0, budget_mb_)) << 20;
     options_.ilp_time_limit_s = o.getDouble("ilp_time_limit");
     refine_rows_ = o.getInt("refine_rows");
@@ -226,22 +227,26 @@ class DpPlanner final : public Planner {
   SolveStatus doSolve(SolveContext& ctx) override {
     const Instance& inst = ctx.instance();
     const auto stop = [&] { return ctx.shouldStopNow(); };
-    // the sweep plan first (linear time: a plan in hand), then the single-buffer plan, so dp
-    // is never worse than `single`
     ctx.countIteration();
-    const auto sweep = sweepPlan(inst, stop);
-    if (!sweep) return SolveStatus::kTimedOut;
-    ctx.offer(*sweep);
-    if (sweep->empty()) return SolveStatus::kSolved;
-    const std::vector<Operation> single = singleBufferPlan(inst, stop);
-    if (single.empty()) return SolveStatus::kTimedOut;
-    ctx.offer(single);
-    ctx.setCounter("single_distance", planDistance(inst, single));
-    if (inst.buffers() < 2) {
-      ctx.setCounter("buffers_merged", 1);
-      return SolveStatus::kSolved;
+    if (fallback_plans_) {
+      // the sweep plan first (linear time: a plan in hand), then the single-buffer plan, so dp
+      // is never worse than `single`
+      const auto sweep = sweepPlan(inst, stop);
+      if (!sweep) return SolveStatus::kTimedOut;
+      ctx.offer(*sweep);
+      if (sweep->empty()) return SolveStatus::kSolved;
+      const std::vector<Operation> single = singleBufferPlan(inst, stop);
+      if (single.empty()) return SolveStatus::kTimedOut;
+      ctx.offer(single);
+      ctx.setCounter("single_distance", planDistance(inst, single));
+      if (inst.buffers() < 2) {
+        ctx.setCounter("buffers_merged", 1);
+        return SolveStatus::kSolved;
+      }
+      ctx.countIteration();
     }
-    ctx.countIteration();
+    // without fallbacks (the paper) the plan is the merge's, even where it loses to `single`;
+    // with one buffer the merge of one sequence is the single-buffer plan
     const DpResult r = planDp(inst, options_, stop);
     ctx.setCounter("groups", r.groups);
     if (r.stopped) return SolveStatus::kTimedOut;
@@ -259,6 +264,7 @@ class DpPlanner final : public Planner {
 
  private:
   std::int64_t budget_mb_, refine_rows_ = 0;
+  bool fallback_plans_;
   DpOptions options_;
 };
 
@@ -270,7 +276,12 @@ std::vector<OptionSpec> dpOptionSpecs() {
        "merge table limit in MiB; past it dp merges one buffer fewer (down to one)"},
       {"ilp_time_limit", OptionType::kDouble, "1", "seconds per cycle-assignment ILP (GLPK)"},
       {"refine_rows", OptionType::kInt, "2000000",
-       "merge-table rows the root-entry refinement may spend (0: no refinement)"},
+       "ours: merge-table rows the root-entry refinement may spend (0: no refinement)", "0"},
+      {"fallback_plans", OptionType::kBool, "true",
+       "ours: offer the sweep and single-buffer plans before the merge (a plan in hand early; "
+       "never worse than single)",
+       "false"},
+      profileOptionSpec(),
   };
 }
 

@@ -63,6 +63,7 @@ std::vector<OptionSpec> optOptionSpecs() {
       {"max_cells", OptionType::kInt, "20",
        "instances with more cells get dp's plan, not searched (proved_optimal 0)"},
       {"max_states", OptionType::kInt, "2000000", "A* stops after storing this many states"},
+      profileOptionSpec(),
   };
 }
 

@@ -15,9 +15,9 @@ PlannerRegistry& registryOfLattice() {
     r.add({"single",
            "one buffer, N = N*: 1D cycle following with cycle switching (optimal distance D*_1); "
            "2D cycle following with arborescence splicing",
-           {},
+           withProfile({}),
            makeSinglePlanner});
-    r.add({"sweep", "one buffer, N = N*: cycle following without switching (the baseline)", {},
+    r.add({"sweep", "one buffer, N = N*: cycle following without switching (the baseline)", withProfile({}),
            makeSweepPlanner});
     r.add({"dp", "DP-MBLR, N = N*: cycle assignment ILP (GLPK), per-buffer cycle following, DP merge of the k sequences", dpOptionSpecs(), makeDpPlanner});
     r.add({"opt", "OPT-MBLR, N = N*: exact least travel by A* over entries, interleavings and parking (small m)", optOptionSpecs(), makeOptPlanner});

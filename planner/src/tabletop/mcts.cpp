@@ -338,6 +338,7 @@ std::vector<OptionSpec> mctsOptionSpecs() {
       {"max_depth", OptionType::kInt, "0", "rollout depth limit (0: 2n + 2)"},
       {"max_nodes", OptionType::kInt, "500000", "tree-node budget; beyond it leaves are not expanded"},
       {"buffer_attempts", OptionType::kInt, "20", "samples per free-pose draw"},
+      profileOptionSpec(),
   };
 }
 

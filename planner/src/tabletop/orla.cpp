@@ -21,6 +21,7 @@ enum Status : std::uint8_t { kStart = 0, kGoal = 1, kBuffer = 2 };
 struct OrlaOptions {
   bool goal_attempt = false;
   std::int64_t goal_attempt_iterations = 20;
+  bool goal_attempt_improved = true;  // ours: TrlbOptions{}; false: TrlbOptions::paper()
   int buffer_samples = 64;
   std::size_t max_open = 500000;
   std::size_t max_closed = 2000000;
@@ -282,7 +283,8 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
 
   std::unique_ptr<TrlbSolver> local;
   TrlbResult local_result;
-  if (opt_.goal_attempt) local = std::make_unique<TrlbSolver>(in, TrlbOptions{});
+  if (opt_.goal_attempt)
+    local = std::make_unique<TrlbSolver>(in, opt_.goal_attempt_improved ? TrlbOptions{} : TrlbOptions::paper());
 
   auto live = [&](const OpenEntry& e) {
     const Node& nd = nodes_[e.node];
@@ -459,9 +461,14 @@ std::vector<OptionSpec> orlaOptionSpecs() {
       {"goal_attempt", OptionType::kBool, "false",
        "TRLB goal attempt at every expanded deterministic state (STRAP paper, Fig. 8)"},
       {"goal_attempt_iterations", OptionType::kInt, "20", "TRLB iterations per goal attempt"},
+      {"goal_attempt_improved", OptionType::kBool, "true",
+       "ours: goal attempts run TRLB with its repeated-move merge and fewest-buffer retries "
+       "(false: TRLB as its paper)",
+       "false"},
       {"buffer_samples", OptionType::kInt, "64", "random candidates per buffer pose when fixing"},
       {"max_open", OptionType::kInt, "500000", "open-list budget: beyond it the worst half is pruned"},
       {"max_closed", OptionType::kInt, "2000000", "expanded-state budget: the search ends there"},
+      profileOptionSpec(),
   };
 }
 
@@ -474,6 +481,7 @@ std::unique_ptr<Planner> makeOrlaPlanner(const PlannerOptions& o) {
   };
   opt.goal_attempt = o.getBool("goal_attempt");
   opt.goal_attempt_iterations = positive("goal_attempt_iterations");
+  opt.goal_attempt_improved = o.getBool("goal_attempt_improved");
   opt.buffer_samples = static_cast<int>(std::min<std::int64_t>(positive("buffer_samples"), 1000000));
   opt.max_open = static_cast<std::size_t>(std::max<std::int64_t>(positive("max_open"), 2));
   opt.max_closed = static_cast<std::size_t>(positive("max_closed"));

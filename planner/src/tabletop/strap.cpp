@@ -197,7 +197,8 @@ SolveStatus StrapPlanner::doSolve(SolveContext& ctx) {
 
   std::unique_ptr<TrlbSolver> local;
   TrlbResult local_result;
-  if (p_.goal_attempt) local = std::make_unique<TrlbSolver>(in, TrlbOptions{});
+  if (p_.goal_attempt)
+    local = std::make_unique<TrlbSolver>(in, p_.goal_attempt_improved ? TrlbOptions{} : TrlbOptions::paper());
   auto live = [&](const OpenEntry& e) {
     const Node& nd = nodes_[e.node];
     return !nd.dead && !nd.closed && nd.g == e.g;
@@ -340,6 +341,10 @@ std::vector<OptionSpec> strapOptionSpecs() {
   return {
       {"goal_attempt", OptionType::kBool, "true", "TRLB goal attempt after every expansion"},
       {"goal_attempt_iterations", OptionType::kInt, "20", "TRLB iterations per goal attempt"},
+      {"goal_attempt_improved", OptionType::kBool, "true",
+       "ours: goal attempts run TRLB with its repeated-move merge and fewest-buffer retries "
+       "(false: TRLB as its paper)",
+       "false"},
       {"refine", OptionType::kBool, "true", "plan refinement (Algorithm 1) after termination"},
       {"buffer_samples", OptionType::kInt, "0", "buffer samples per blocked object (0: n)"},
       {"duplicate_tolerance", OptionType::kDouble, "0.001",
@@ -349,6 +354,7 @@ std::vector<OptionSpec> strapOptionSpecs() {
       {"refine_time_s", OptionType::kDouble, "0.01", "refinement time allowed past a time limit [s]"},
       {"max_open", OptionType::kInt, std::to_string(d.max_open), "open-list budget: beyond it the worst half is pruned"},
       {"max_closed", OptionType::kInt, std::to_string(d.max_closed), "expanded-state budget: the search ends there"},
+      profileOptionSpec(),
   };
 }
 
@@ -367,6 +373,7 @@ std::unique_ptr<Planner> makeStrapPlanner(const PlannerOptions& o) {
   };
   p.goal_attempt = o.getBool("goal_attempt");
   p.goal_attempt_iterations = intIn("goal_attempt_iterations", 1, 1000000000);
+  p.goal_attempt_improved = o.getBool("goal_attempt_improved");
   p.refine = o.getBool("refine");
   p.buffer_samples = static_cast<int>(intIn("buffer_samples", 0, 100000));
   p.duplicate_tolerance = o.getDouble("duplicate_tolerance");

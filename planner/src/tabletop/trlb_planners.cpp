@@ -16,11 +16,15 @@ std::vector<OptionSpec> commonSpecs() {
       {"node_tolerance", OptionType::kDouble, "0.001",
        "arrangements closer than this (L2, fraction of the longer table side) are one tree node"},
       {"post_process", OptionType::kBool, "true", "drop null moves, merge consecutive moves"},
+      {"merge_repeated", OptionType::kBool, "true",
+       "ours: two moves of one object with others between become one where valid and no dearer",
+       "false"},
       {"dfs_states", OptionType::kInt, "3000",
        "primitive-plan search states (dead ends met included) per component and buffer limit "
        "(0: exact RBM)"},
       {"dfs_retries", OptionType::kInt, "8",
-       "further primitive-plan searches at the final limit, fewest buffered objects kept"},
+       "ours: further primitive-plan searches at the final limit, fewest buffered objects kept",
+       "0"},
   };
 }
 
@@ -40,6 +44,7 @@ TrlbOptions readOptions(const PlannerOptions& o, const std::string& planner) {
     throw InputError("--option node_tolerance: must be in [0, 1) for " + planner + ", got " +
                      std::to_string(t.node_tolerance));
   t.post_process = o.getBool("post_process");
+  t.merge_repeated = o.getBool("merge_repeated");
   const std::int64_t states = o.getInt("dfs_states");
   if (states < 0)
     throw InputError("--option dfs_states: must be >= 0 for " + planner + ", got " +
@@ -125,13 +130,20 @@ class IterativeTrlbPlanner : public Planner {
 
 }  // namespace
 
-std::vector<OptionSpec> trlbOptionSpecs() { return commonSpecs(); }
+TrlbOptions TrlbOptions::paper() {
+  TrlbOptions t;
+  t.merge_repeated = false;
+  t.dfs_retries = 0;
+  return t;
+}
+
+std::vector<OptionSpec> trlbOptionSpecs() { return withProfile(commonSpecs()); }
 
 std::vector<OptionSpec> iterativeTrlbOptionSpecs() {
   std::vector<OptionSpec> specs = commonSpecs();
   specs.push_back(
       {"max_runs", OptionType::kInt, "0", "stop after this many plans (0: until the limit)"});
-  return specs;
+  return withProfile(std::move(specs));
 }
 
 std::unique_ptr<Planner> makeTrlbPlanner(const PlannerOptions& options) {

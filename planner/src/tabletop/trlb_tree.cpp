@@ -213,7 +213,8 @@ TrlbStatus TrlbSolver::solve(const Arrangement& current, const Vec2& robot,
   if (s.options.post_process) {
     postProcessActions(out.actions);
     // the merge may be stopped midway: each step keeps the plan valid, so it is kept as is
-    if (mergeRepeatedMoves(s.instance, current, robot, out.actions, budget)) postProcessActions(out.actions);
+    if (s.options.merge_repeated && mergeRepeatedMoves(s.instance, current, robot, out.actions, budget))
+      postProcessActions(out.actions);
   }
   out.cost = actionsCost(s.instance, robot, out.actions);
   return finish(TrlbStatus::kSolved);

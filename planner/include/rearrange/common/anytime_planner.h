@@ -104,6 +104,11 @@ class AnytimePlanner {
   Plan solve(const Instance& instance, const Termination& termination, Rng& rng,
              const ImprovementCallback& on_improvement = {});
 
+  // The profile its options were resolved with (paper or default), recorded in every plan's
+  // stats; Registry::create sets it for planners that declare the profile option.
+  void setProfile(std::string profile) { profile_ = std::move(profile); }
+  const std::string& profile() const { return profile_; }
+
  protected:
   // Why this planner cannot take the instance (empty: it can). Gives status invalid_input.
   virtual std::string unsupportedReason(const Instance&) const { return {}; }
@@ -111,6 +116,9 @@ class AnytimePlanner {
   // exists, kSolved when its search finished, kTimedOut when it was stopped. The final status
   // is solved whenever a plan was offered.
   virtual SolveStatus doSolve(Context& ctx) = 0;
+
+ private:
+  std::string profile_;
 };
 
 template <class Family>
@@ -153,6 +161,7 @@ typename Family::Plan AnytimePlanner<Family>::solve(const Instance& instance, co
   Context ctx(instance, termination.restarted(), rng, on_improvement);
   ctx.best_.planner = name();
   ctx.best_.stats.lower_bound = Family::lowerBound(instance);
+  ctx.best_.stats.profile = profile_;
   SolveStatus status;
   const std::string unsupported = unsupportedReason(instance);
   if (!unsupported.empty()) {

@@ -2,6 +2,11 @@
 // Typed planner options: each planner declares its options (name, type, default, help) once;
 // values come from the command line or experiment specs as text and are checked against the
 // declaration, so a typo is an InputError rather than a silently ignored setting.
+//
+// Profiles: a planner that declares the `profile` option (profileOptionSpec()) takes
+// `profile=paper` or `profile=default`. `paper` gives each option with a paper_value that value
+// instead of its default, so the planner runs as its paper describes it; options given
+// explicitly win over the profile, whatever their order.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -18,7 +23,17 @@ struct OptionSpec {
   OptionType type = OptionType::kInt;
   std::string default_value;  // as text, parsed like user input
   std::string help;
+  // The value under profile=paper where the paper's method differs from the default (empty:
+  // the same in both profiles).
+  std::string paper_value = {};
 };
+
+inline constexpr const char* kProfileOption = "profile";
+inline constexpr const char* kPaperProfile = "paper";
+inline constexpr const char* kDefaultProfile = "default";
+// {"profile", string, "default", ...}: appended to a planner's options by withProfile().
+OptionSpec profileOptionSpec();
+std::vector<OptionSpec> withProfile(std::vector<OptionSpec> specs);
 
 using OptionValue = std::variant<bool, std::int64_t, double, std::string>;
 

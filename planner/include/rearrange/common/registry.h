@@ -64,7 +64,10 @@ class Registry {
   std::unique_ptr<PlannerT> create(const std::string& name,
                                    const std::vector<std::string>& overrides = {}) const {
     const Entry& e = get(name);
-    return e.factory(PlannerOptions::fromText(e.options, overrides, name));
+    const PlannerOptions options = PlannerOptions::fromText(e.options, overrides, name);
+    std::unique_ptr<PlannerT> planner = e.factory(options);
+    if (planner && options.has(kProfileOption)) planner->setProfile(options.getString(kProfileOption));
+    return planner;
   }
 
  private:

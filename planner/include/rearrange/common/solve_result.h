@@ -33,6 +33,7 @@ struct PlanStats {
   std::vector<TracePoint> trace;
   std::map<std::string, double> counters;  // planner-specific figures, by name
   std::string message;                     // why there is no plan, when there is none
+  std::string profile;                     // the options' profile (paper, default); empty: none
 };
 
 // Strict reading of a "stats" object (every field optional); errors name the field under `path`.

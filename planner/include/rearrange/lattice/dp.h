@@ -65,9 +65,10 @@ std::vector<std::vector<Operation>> dpBufferSequences(const Instance& inst, int 
                                                       const std::function<bool()>& should_stop = {});
 
 // `dp` planner. Options: memory_budget_mb (int, 512), ilp_time_limit (double, s, 1),
-// refine_rows (int, 2e6).
-// Offers the sweep plan first (so a plan exists when stopped early), then the single-buffer
-// plan (dp never does worse than `single`), then the merged plan. Counters: buffers_merged, memory_fallback,
+// refine_rows (int, 2e6; profile=paper: 0), fallback_plans (bool, true; profile=paper: false).
+// With fallback_plans it offers the sweep plan first (so a plan exists when stopped early), then
+// the single-buffer plan (dp never does worse than `single`), then the merged plan; without,
+// the merged plan only, as the paper. Counters: buffers_merged, memory_fallback,
 // merge_table_bytes, merge_distance, refined_distance, refine_rows_used, single_distance,
 // assignment_optimal, groups, cycles.
 std::vector<OptionSpec> dpOptionSpecs();

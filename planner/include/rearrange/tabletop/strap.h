@@ -35,6 +35,7 @@ namespace rearrange::tabletop {
 struct StrapParams {
   bool goal_attempt = true;                  // TRLB goal attempt after every expansion
   std::int64_t goal_attempt_iterations = 20; // TRLB iterations per goal attempt
+  bool goal_attempt_improved = true;         // ours: TrlbOptions{}; false: TrlbOptions::paper()
   bool refine = true;                        // Algorithm 1 after termination
   int buffer_samples = 0;                    // per blocked object and expansion; 0: n
   double duplicate_tolerance = 1e-3;         // buffer-pose grid, fraction of max(W, H)

@@ -36,6 +36,7 @@ struct TrlbOptions {
   // as a fraction of the longer table side) from every node of that tree: TRLB's 1 unit of 1000.
   double node_tolerance = 1e-3;
   bool post_process = true;  // drop null moves and merge consecutive moves of one object
+  bool merge_repeated = true;  // ours, after post_process: mergeRepeatedMoves below
   // Primitive-plan search states per component and running-buffer limit before the limit is
   // raised (0: exact RBM, exponential on large dense components); dead ends met count too, each
   // time (3000 plans as 2000 did when each dead end was stored once, at 60% of the work).
@@ -43,6 +44,9 @@ struct TrlbOptions {
   // Further primitive-plan searches at the final limit (more on components of 64 objects and
   // more); the order with the fewest buffered objects is kept (each costs an action).
   int dfs_retries = 8;
+
+  // TRLB as its paper has it: no repeated-move merge, no fewest-buffer retries.
+  static TrlbOptions paper();
 };
 
 enum class TrlbStatus {
