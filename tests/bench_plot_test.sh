@@ -16,10 +16,11 @@ for s in strap-fig6 lattice-fig9; do
   [ "$(head -c 8 "$png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { echo "FAIL: $png is no PNG"; exit 1; }
   grep -q "^| " "$md" || { echo "FAIL: $md has no table"; exit 1; }
 done
-# lattice-fig9 smoke: 1 instance x 2 buffer counts x 2 cost ratios x 2 planners = 8 cells of 1 run
+# lattice-fig9 smoke: 1 instance x 2 buffer counts x 2 cost ratios x 3 planners (single, the
+# paper profile's MCTS-MBLR and the improved one) = 12 cells of 1 run
 rows=$(grep -c "^| 1D | 6 |" "$tmp/out/lattice-fig9-smoke.md")
-[ "$rows" -eq 8 ] || { echo "FAIL: lattice-fig9 table has $rows rows, expected 8"; exit 1; }
-# strap-fig6 smoke: a ratio row per robot and non-reference planner
+[ "$rows" -eq 12 ] || { echo "FAIL: lattice-fig9 table has $rows rows, expected 12"; exit 1; }
+# strap-fig6 smoke: a ratio row per robot and non-reference planner (3 paper, 2 improved)
 rows=$(grep -c "^| \(stationary\|mobile\) | 4 |" "$tmp/out/strap-fig6-smoke.md")
-[ "$rows" -eq 6 ] || { echo "FAIL: strap-fig6 table has $rows rows, expected 6"; exit 1; }
+[ "$rows" -eq 10 ] || { echo "FAIL: strap-fig6 table has $rows rows, expected 10"; exit 1; }
 echo PASS

@@ -73,6 +73,7 @@ void markFailed(Json& row, const std::string& status, const std::string& message
   row["valid"] = false;
   row["verdict"] = "no plan";
   row["message"] = message;
+  row["profile"] = nullptr;
   row["peak_rss_mib"] = nullptr;
 }
 
@@ -101,6 +102,7 @@ void addOutcome(Json& row, SolveStatus status, const PlanStats& stats, std::size
   row["trace_iteration"] = iterations;
   row["trace_cost"] = costs;
   row["counters"] = Json(stats.counters);
+  row["profile"] = stats.profile.empty() ? Json(nullptr) : Json(stats.profile);
   row["peak_rss_mib"] = nullptr;
 }
 
