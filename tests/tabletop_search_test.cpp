@@ -239,6 +239,20 @@ TEST(SearchTest, SameSeedSamePlan) {
   }
 }
 
+// buffer_samples_factor k (with buffer_samples 0) is k n samples: the same plan and counters as
+// buffer_samples = k n, and not those of n samples.
+TEST(SearchTest, BufferSamplesFactorIsThatManyTimesN) {
+  const Instance inst = randomInstance(7, 0.3, RobotType::kMobile, 3);
+  const Termination budget = Termination::iterations(60);
+  const Plan factor = run("strap", inst, budget, 5, {"buffer_samples_factor=3"});
+  const Plan fixed = run("strap", inst, budget, 5, {"buffer_samples=21"});
+  const Plan plain = run("strap", inst, budget, 5);
+  expectSound(inst, factor, "factor 3");
+  EXPECT_EQ(factor.cost.total, fixed.cost.total);
+  EXPECT_EQ(factor.stats.counters, fixed.stats.counters);
+  EXPECT_NE(factor.stats.counters, plain.stats.counters);
+}
+
 TEST(SearchTest, IterationBudgetIsHonoured) {
   const Instance inst = randomInstance(9, 0.3, RobotType::kStationary, 8);
   for (const char* name : {"orla", "mcts", "strap"}) {

@@ -170,7 +170,9 @@ SolveStatus StrapPlanner::doSolve(SolveContext& ctx) {
   const Table& table = in.table();
   cell_ = p_.duplicate_tolerance * std::max(table.width, table.height);
   if (!(cell_ > 0)) cell_ = kPoseTolerance;
-  const int samples = p_.buffer_samples > 0 ? p_.buffer_samples : static_cast<int>(std::max<std::size_t>(n, 1));
+  const int samples = p_.buffer_samples > 0
+                          ? p_.buffer_samples
+                          : p_.buffer_samples_factor * static_cast<int>(std::max<std::size_t>(n, 1));
   nodes_.clear();
   free_.clear();
   index_.clear();
@@ -346,7 +348,8 @@ std::vector<OptionSpec> strapOptionSpecs() {
        "(false: TRLB as its paper)",
        "false"},
       {"refine", OptionType::kBool, "true", "plan refinement (Algorithm 1) after termination"},
-      {"buffer_samples", OptionType::kInt, "0", "buffer samples per blocked object (0: n)"},
+      {"buffer_samples", OptionType::kInt, "0", "buffer samples per blocked object (0: buffer_samples_factor * n)"},
+      {"buffer_samples_factor", OptionType::kInt, "1", "with buffer_samples 0: samples per blocked object, per object of the instance"},
       {"duplicate_tolerance", OptionType::kDouble, "0.001",
        "buffer poses in one grid cell of this side (fraction of the longer table side) are equal"},
       {"refine_samples", OptionType::kInt, "64", "candidates per buffer pose in the refinement"},
@@ -376,6 +379,7 @@ std::unique_ptr<Planner> makeStrapPlanner(const PlannerOptions& o) {
   p.goal_attempt_improved = o.getBool("goal_attempt_improved");
   p.refine = o.getBool("refine");
   p.buffer_samples = static_cast<int>(intIn("buffer_samples", 0, 100000));
+  p.buffer_samples_factor = static_cast<int>(intIn("buffer_samples_factor", 1, 1000));
   p.duplicate_tolerance = o.getDouble("duplicate_tolerance");
   if (!(p.duplicate_tolerance > 0 && p.duplicate_tolerance < 1))
     throw InputError("--option duplicate_tolerance: must be in (0, 1) for strap, got " + std::to_string(p.duplicate_tolerance));

@@ -8,7 +8,7 @@
 // inequality of the Euclidean and the perimeter metric). Decision policy per object not at its
 // goal: to the goal when it is free in the current arrangement, else to each of `buffer_samples`
 // uniform samples on the table that is collision-free (n samples by default, as the paper's
-// example). Redundancy rules: (1) the object moved last is not moved again; (2) an object
+// example; buffer_samples_factor k makes it k n). Redundancy rules: (1) the object moved last is not moved again; (2) an object
 // already in a buffer is re-buffered only to samples where it would have collided with the
 // other objects of the ancestor state from which it was moved into its current buffer.
 // Duplicate states: the same object moved last and every object in the same condition, where
@@ -37,7 +37,8 @@ struct StrapParams {
   std::int64_t goal_attempt_iterations = 20; // TRLB iterations per goal attempt
   bool goal_attempt_improved = true;         // ours: TrlbOptions{}; false: TrlbOptions::paper()
   bool refine = true;                        // Algorithm 1 after termination
-  int buffer_samples = 0;                    // per blocked object and expansion; 0: n
+  int buffer_samples = 0;                    // per blocked object and expansion; 0: factor * n
+  int buffer_samples_factor = 1;             // with buffer_samples 0: this many samples per object
   double duplicate_tolerance = 1e-3;         // buffer-pose grid, fraction of max(W, H)
   int refine_samples = 64;                   // candidates per buffer pose in the refinement
   int refine_passes = 10;                    // passes of Algorithm 1 at most
