@@ -170,7 +170,9 @@ SolveStatus StrapPlanner::doSolve(SolveContext& ctx) {
   const Table& table = in.table();
   cell_ = p_.duplicate_tolerance * std::max(table.width, table.height);
   if (!(cell_ > 0)) cell_ = kPoseTolerance;
-  const int samples = p_.buffer_samples > 0 ? p_.buffer_samples : static_cast<int>(std::max<std::size_t>(n, 1));
+  const int samples = p_.buffer_samples > 0
+                          ? p_.buffer_samples
+                          : p_.buffer_samples_factor * static_cast<int>(std::max<std::size_t>(n, 1));
   nodes_.clear();
   free_.clear();
   index_.clear();
@@ -197,7 +199,8 @@ SolveStatus StrapPlanner::doSolve(SolveContext& ctx) {
 
   std::unique_ptr<TrlbSolver> local;
   TrlbResult local_result;
-  if (p_.goal_attempt) local = std::make_unique<TrlbSolver>(in, TrlbOptions{});
+  if (p_.goal_attempt)
+    local = std::make_unique<TrlbSolver>(in, p_.goal_attempt_improved ? TrlbOptions{} : TrlbOptions::paper());
   auto live = [&](const OpenEntry& e) {
     const Node& nd = nodes_[e.node];
     return !nd.dead && !nd.closed && nd.g == e.g;
@@ -340,8 +343,13 @@ std::vector<OptionSpec> strapOptionSpecs() {
   return {
       {"goal_attempt", OptionType::kBool, "true", "TRLB goal attempt after every expansion"},
       {"goal_attempt_iterations", OptionType::kInt, "20", "TRLB iterations per goal attempt"},
+      {"goal_attempt_improved", OptionType::kBool, "true",
+       "ours: goal attempts run TRLB with its repeated-move merge and fewest-buffer retries "
+       "(false: TRLB as its paper)",
+       "false"},
       {"refine", OptionType::kBool, "true", "plan refinement (Algorithm 1) after termination"},
-      {"buffer_samples", OptionType::kInt, "0", "buffer samples per blocked object (0: n)"},
+      {"buffer_samples", OptionType::kInt, "0", "buffer samples per blocked object (0: buffer_samples_factor * n)"},
+      {"buffer_samples_factor", OptionType::kInt, "1", "with buffer_samples 0: samples per blocked object, per object of the instance"},
       {"duplicate_tolerance", OptionType::kDouble, "0.001",
        "buffer poses in one grid cell of this side (fraction of the longer table side) are equal"},
       {"refine_samples", OptionType::kInt, "64", "candidates per buffer pose in the refinement"},
@@ -349,6 +357,7 @@ std::vector<OptionSpec> strapOptionSpecs() {
       {"refine_time_s", OptionType::kDouble, "0.01", "refinement time allowed past a time limit [s]"},
       {"max_open", OptionType::kInt, std::to_string(d.max_open), "open-list budget: beyond it the worst half is pruned"},
       {"max_closed", OptionType::kInt, std::to_string(d.max_closed), "expanded-state budget: the search ends there"},
+      profileOptionSpec(),
   };
 }
 
@@ -367,8 +376,10 @@ std::unique_ptr<Planner> makeStrapPlanner(const PlannerOptions& o) {
   };
   p.goal_attempt = o.getBool("goal_attempt");
   p.goal_attempt_iterations = intIn("goal_attempt_iterations", 1, 1000000000);
+  p.goal_attempt_improved = o.getBool("goal_attempt_improved");
   p.refine = o.getBool("refine");
   p.buffer_samples = static_cast<int>(intIn("buffer_samples", 0, 100000));
+  p.buffer_samples_factor = static_cast<int>(intIn("buffer_samples_factor", 1, 1000));
   p.duplicate_tolerance = o.getDouble("duplicate_tolerance");
   if (!(p.duplicate_tolerance > 0 && p.duplicate_tolerance < 1))
     throw InputError("--option duplicate_tolerance: must be in (0, 1) for strap, got " + std::to_string(p.duplicate_tolerance));
