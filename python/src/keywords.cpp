@@ -1,5 +1,7 @@
 #include "keywords.h"
 
+#include "convert.h"
+
 #include <algorithm>
 
 #include "rearrange/common/input_error.h"
@@ -46,6 +48,14 @@ std::optional<std::string> Keywords::text(const char* name) {
   if (!py::isinstance<py::str>(v))
     throw py::type_error(function_ + "(): " + name + " must be a str, got " + typeName(v));
   return std::string(py::str(v));
+}
+
+std::optional<Json> Keywords::json(const char* name) {
+  const py::handle v = get(name);
+  if (!v) return std::nullopt;
+  if (!py::isinstance<py::dict>(v))
+    throw py::type_error(function_ + "(): " + name + " must be a dict, got " + typeName(v));
+  return toJson(v);
 }
 
 void Keywords::finish() const {

@@ -1,4 +1,5 @@
 // rearrange.generate / planners / plan / validate / simulate / render: the tabletop family.
+#include <chrono>
 #include <cstring>
 #include <optional>
 #include <string>
@@ -13,7 +14,9 @@
 #include "keywords.h"
 #include "module.h"
 #include "rearrange/render/image_limits.h"
+#include "rearrange/render/pixel_observer.h"
 #include "rearrange/render/simulation_report.h"
+#include "rearrange/sim/rollout.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/tabletop/generator.h"
 
@@ -58,13 +61,69 @@ py::object generate(std::int64_t objects, double density, const std::string& rob
   return toPython(tt::instanceToJson(*inst));
 }
 
-py::object simulate(const py::dict& instance, const py::dict& plan, double tolerance_mm,
-                    const std::optional<std::string>& render_dir, const py::kwargs& kwargs) {
-  Keywords kw(kwargs, "simulate");
+// The episode keywords of simulate and rollout: world_scale, disk_height, perturb (a dict of a
+// perturbation file) with seed, closed_loop with observe, correct_mm, max_corrections,
+// max_replans, place_adjustments, replan_planner, replan_time_limit.
+sim::SimConfig episodeConfig(Keywords& kw, double tolerance_mm, bool closed_loop) {
   sim::SimConfig cfg;
   cfg.tolerance_mm = tolerance_mm;
   cfg.world_scale = kw.number("world_scale").value_or(cfg.world_scale);
   cfg.disk_height = kw.number("disk_height").value_or(cfg.disk_height);
+  if (const auto p = kw.json("perturb"))
+    cfg.perturbation = sim::perturbationFromJson(*p, "perturb", sim::PerturbationFamily::kTabletop);
+  if (const auto seed = kw.integer("seed")) cfg.perturbation_seed = static_cast<std::uint64_t>(*seed);
+  const char* loop_keywords[] = {"observe", "correct_mm", "max_corrections", "max_replans", "place_adjustments",
+                                 "replan_planner", "replan_time_limit"};
+  if (!closed_loop) {
+    for (const char* k : loop_keywords)
+      if (kw.has(k)) throw InputError(std::string(k) + ": needs closed_loop=True");
+    return cfg;
+  }
+  sim::ClosedLoopDef d;
+  const std::string observe = kw.text("observe").value_or("pixels");
+  if (observe != "pixels" && observe != "physics")
+    throw InputError("observe: must be pixels or physics, got '" + observe + "'");
+  d.observe = observe == "pixels" ? sim::ObserveMode::kPixels : sim::ObserveMode::kPhysics;
+  d.correct_mm = kw.number("correct_mm").value_or(d.correct_mm);
+  d.max_corrections = static_cast<int>(kw.integer("max_corrections").value_or(d.max_corrections));
+  d.max_replans = static_cast<int>(kw.integer("max_replans").value_or(d.max_replans));
+  d.place_adjustments = static_cast<int>(kw.integer("place_adjustments").value_or(d.place_adjustments));
+  d.replan_planner = kw.text("replan_planner").value_or(d.replan_planner);
+  d.replan_time_limit_s = kw.number("replan_time_limit").value_or(d.replan_time_limit_s);
+  cfg.closed_loop = d;
+  return cfg;
+}
+
+py::object rollout(const py::dict& instance, const py::dict& plan, int episodes, py::handle seed, int jobs,
+                   double tolerance_mm, bool closed_loop, const py::kwargs& kwargs) {
+  Keywords kw(kwargs, "rollout");
+  sim::SimConfig cfg = episodeConfig(kw, tolerance_mm, closed_loop);
+  kw.finish();
+  render::checkSimConfig(cfg);
+  sim::RolloutDef def;
+  def.episodes = episodes;
+  def.jobs = jobs;
+  def.seed = seedArgument(seed);
+  if (episodes < 1) throw InputError("episodes: must be a positive integer, got " + std::to_string(episodes));
+  if (jobs < 1) throw InputError("jobs: must be a positive integer, got " + std::to_string(jobs));
+  const tt::Instance inst = instanceArgument<TabletopIo>(instance);
+  const tt::Plan p = planArgument<TabletopIo>(plan);
+  render::usePixelEyes(cfg, inst);
+  Json out;
+  {
+    const py::gil_scoped_release release;
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<Json> reports = sim::rolloutTabletop(inst, p, cfg, def);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out = Json{{"summary", sim::rolloutSummary(reports, "tabletop", "max_goal_error_mm", wall)}, {"episodes", reports}};
+  }
+  return toPython(out);
+}
+
+py::object simulate(const py::dict& instance, const py::dict& plan, double tolerance_mm,
+                    const std::optional<std::string>& render_dir, bool closed_loop, const py::kwargs& kwargs) {
+  Keywords kw(kwargs, "simulate");
+  const sim::SimConfig cfg = episodeConfig(kw, tolerance_mm, closed_loop);
   const std::optional<render::EvidenceDef> evidence = evidenceArgument(kw, render_dir, {});
   kw.finish();
   const tt::Instance inst = instanceArgument<TabletopIo>(instance);
@@ -132,11 +191,19 @@ void defineTabletop(py::module_& m) {
   defineFamily<TabletopIo>(m, "trlb");
   m.def(
       "simulate", &simulate, py::arg("instance"), py::arg("plan"), py::arg("tolerance_mm") = 5.0,
-      py::arg("render_dir") = py::none(),
+      py::arg("render_dir") = py::none(), py::arg("closed_loop") = false,
       "Executes the plan in Bullet and returns the report of `rearrange simulate`. Options:\n"
-      "world_scale, disk_height; with render_dir the evidence (and report.image_check, evidence):\n"
+      "world_scale, disk_height; perturb (a perturbation file's dict) and seed; closed_loop=True with\n"
+      "observe ('pixels' or 'physics'), correct_mm, max_corrections, max_replans, place_adjustments,\n"
+      "replan_planner, replan_time_limit; with render_dir the evidence (and report.image_check, evidence):\n"
       "width, height, fps, id_resolution, view ('perspective' or 'top'), azimuth, elevation,\n"
       "distance, fov.");
+  m.def("rollout", &rollout, py::arg("instance"), py::arg("plan"), py::arg("episodes") = 10, py::arg("seed") = 1,
+        py::arg("jobs") = 1, py::arg("tolerance_mm") = 5.0, py::arg("closed_loop") = false,
+        "Executes the plan in `episodes` perturbed episodes (as `rearrange rollout`, the plan given),\n"
+        "episode k with perturbation seed deriveSeed(seed, k), each in its own process, `jobs` at a\n"
+        "time; returns {'summary': the rollout summary, 'episodes': every episode's report}. Takes\n"
+        "simulate's keywords (perturb, closed_loop's options) but render_dir.");
   m.def(
       "render", &render, py::arg("instance"), py::arg("plan") = py::none(), py::arg("view") = "top",
       py::arg("width") = 640, py::arg("height") = 480,

@@ -271,3 +271,23 @@ def test_render_sizes_are_limited(swap4):
         rearrange.render(swap4, width=8000, height=8000)
     with pytest.raises(ValueError, match=r"^view: must be top or perspective"):
         rearrange.render(swap4, view="side")
+
+
+def test_closed_loop_simulate_and_rollout(swap4, swap4_plan):
+    perturb = {"grasp_offset_mm": 3}
+    report = rearrange.simulate(swap4, swap4_plan, closed_loop=True, observe="physics", perturb=perturb, seed=2)
+    assert report["closed_loop"]["observe"] == "physics"
+    assert report["success"]
+    assert all("place_adjustments" in o for o in report["objects"])
+    again = rearrange.simulate(swap4, swap4_plan, closed_loop=True, observe="physics", perturb=perturb, seed=2)
+    again.pop("wall_time_s"), report.pop("wall_time_s")
+    assert again == report
+    out = rearrange.rollout(swap4, swap4_plan, episodes=2, seed=3, jobs=2, closed_loop=True, observe="physics",
+                            perturb=perturb)
+    assert out["summary"]["episodes"] == 2 and len(out["episodes"]) == 2
+    assert out["summary"]["corrections"]["total"] >= 0
+    assert [e["episode"] for e in out["episodes"]] == [0, 1]
+    with pytest.raises(ValueError, match="observe: needs closed_loop=True"):
+        rearrange.simulate(swap4, swap4_plan, observe="physics")
+    with pytest.raises(ValueError, match="perturb.grasp_offset_mm"):
+        rearrange.simulate(swap4, swap4_plan, perturb={"grasp_offset_mm": -1})
