@@ -166,6 +166,13 @@ std::vector<BadFile> badTabletopInstances() {
        "robot.start[0]: must be within +-1000000 m, got 1e+308"},
       {tabletop(kDiskA, "[1, 1]", R"({"type": "mobile", "start": [0.5, 0], "start": [0.2, 0]})"),
        "key \"start\" appears twice in one object"},
+      // issue 16: the arm's reach
+      {tabletop(kDiskA, "[1, 1]", R"({"type": "mobile", "start": [0.5, 0], "reach": -0.5})"),
+       "robot.reach: must be positive, got -0.5"},
+      {tabletop(kDiskA, "[1, 1]", R"({"type": "mobile", "start": [0.5, 0], "reach": "arm"})"),
+       "robot.reach: must be a number"},
+      {tabletop(kDiskA, "[1, 1]", R"({"type": "stationary", "start": [0.5, 0], "reach": 0.5})"),
+       "robot.reach: only a mobile robot has a reach"},
   };
 }
 
@@ -183,6 +190,10 @@ std::vector<BadFile> badTabletopPlans() {
       {plan(R"({"object": 1, "pick": [0.7, 0.5], "place": [1e999, 0.2]})"), "bad.json: not valid JSON"},
       {plan(R"({"object": 1, "pick": [0.7, 0.5, 0], "place": [0.8, 0.2]})"), "actions[0].pick: must have 2 elements"},
       {plan(R"({"object": 1, "pick": [0.7, 0.5]})"), "actions[0].place: is missing"},
+      {plan(R"({"object": 1, "pick": [0.7, 0.5], "place": [0.8, 0.2], "pick_stand": [1]})"),
+       "actions[0].pick_stand: must have 2 elements"},
+      {plan(R"({"object": 1, "pick": [0.7, 0.5], "place": [0.8, 0.2], "place_stand": "left"})"),
+       "actions[0].place_stand: must be an array"},
       {R"({"type": "tabletop-plan"})", "actions: is missing"},
       {R"({"type": "tabletop-plan", "status": "done", "actions": []})", "status: must be solved"},
       {R"({"type": "tabletop-plan", "actions": [], "cost": {"travel": "far"}})", "cost.travel: must be a number"},

@@ -110,6 +110,32 @@ TEST(PlanCostTest, MobileByHand) {
   EXPECT_NEAR(c.total, 17.0, 1e-12);
 }
 
+TEST(PlanCostTest, MobileTravelRunsBetweenTheGivenStands) {
+  const Instance inst = makeInstance(RobotType::kMobile, {1, 1}, {0.5, 0.0}, swapDisks(), 1.0);
+  std::vector<Action> plan = swapPlan();
+  // every location served from the start's point (0.5, 0): no travel at all
+  for (Action& a : plan) a.pick_stand = a.place_stand = Vec2(0.5, 0.0);
+  EXPECT_NEAR(planCost(inst, plan).travel, 0.0, 1e-15);
+  EXPECT_NEAR(planCost(inst, plan).total, 5.0, 1e-15);
+  // one stand given: the first pick from (1, 0) (coordinate 1.0) instead of (0.7,0.5)'s 1.5;
+  // the place (0.8, 0.2) projects onto x = 1 (1 - 0.8 rounds below 0.2), coordinate 1.2: legs
+  // 0.5->1.0 = 0.5 and 1.0->1.2 = 0.2 instead of 1.0 and 0.3 (MobileByHand's 12.0 - 0.6)
+  plan = swapPlan();
+  plan[0].pick_stand = Vec2(1.0, 0.0);
+  EXPECT_NEAR(planCost(inst, plan).travel, 11.4, 1e-12);
+  // a stand given as the closest boundary point itself costs what the default costs
+  plan = swapPlan();
+  plan[1].place_stand = Vec2(1.0, 0.5);
+  EXPECT_EQ(planCost(inst, plan).travel, planCost(inst, swapPlan()).travel);
+}
+
+TEST(PlanCostTest, StationaryIgnoresStands) {
+  const Instance inst = makeInstance(RobotType::kStationary, {1, 1}, {0.5, 0.0}, swapDisks());
+  std::vector<Action> plan = swapPlan();
+  for (Action& a : plan) a.pick_stand = a.place_stand = Vec2(0.0, 0.0);
+  EXPECT_EQ(planCost(inst, plan).total, planCost(inst, swapPlan()).total);
+}
+
 TEST(PlanCostTest, EmptyPlanCostsNothing) {
   const Instance inst = makeInstance(RobotType::kStationary, {1, 1}, {0.5, 0.0}, swapDisks());
   const PlanCost c = planCost(inst, {});

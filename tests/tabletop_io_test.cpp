@@ -81,6 +81,16 @@ TEST(InstanceIoTest, MalformedInputNamesTheField) {
       {"overlapping starts", variant("[0.2, 0.3]", "[0.5, 0.42]"), "objects[0] and objects[1] overlap in the start arrangement"},
       {"overlapping goals", variant("[0.7, 0.6]", "[0.3, 0.65]"), "objects[0] and objects[1] overlap in the goal arrangement"},
       {"null field", variant("\"manipulation_cost\": 1.0", "\"manipulation_cost\": null"), "manipulation_cost: must not be null"},
+      {"reach not a number", variant("\"start\": [0.5, 0.0]}", "\"start\": [0.5, 0.0], \"reach\": \"far\"}"),
+       "robot.reach: must be a number"},
+      {"reach of a stationary arm", variant("\"start\": [0.5, 0.0]}", "\"start\": [0.5, 0.0], \"reach\": 0.5}"),
+       "robot.reach: only a mobile robot has a reach"},
+      {"zero reach",
+       variant("\"stationary\", \"start\": [0.5, 0.0]}", "\"mobile\", \"start\": [0.5, 0.0], \"reach\": 0}"),
+       "robot.reach: must be positive, got 0"},
+      {"absurd reach",
+       variant("\"stationary\", \"start\": [0.5, 0.0]}", "\"mobile\", \"start\": [0.5, 0.0], \"reach\": 1e9}"),
+       "robot.reach: must be at most"},
       {"objects not array",
        R"({"type": "tabletop", "table": {"size": [1, 1]}, "robot": {"type": "mobile", "start": [0, 0]},
            "manipulation_cost": 1, "objects": 3})",
@@ -90,6 +100,39 @@ TEST(InstanceIoTest, MalformedInputNamesTheField) {
     const std::string msg = errorOf(c.text);
     EXPECT_NE(msg.find(c.expected), std::string::npos) << c.what << ": got \"" << msg << "\"";
   }
+}
+
+TEST(InstanceIoTest, ReachIsReadAndWrittenOnlyWhenGiven) {
+  const std::string without = toText(instanceToJson(testing::swapScene(RobotType::kMobile)));
+  EXPECT_EQ(without.find("reach"), std::string::npos);
+  const Instance inst = instanceFromJson(parseJson(
+      variant("\"stationary\", \"start\": [0.5, 0.0]}", "\"mobile\", \"start\": [0.5, 0.0], \"reach\": 0.45}"), "x"));
+  ASSERT_TRUE(inst.robot().reach.has_value());
+  EXPECT_EQ(*inst.robot().reach, 0.45);
+  const std::string text = toText(instanceToJson(inst));
+  EXPECT_NE(text.find("\"reach\": 0.45"), std::string::npos) << text;
+  EXPECT_EQ(text, toText(instanceToJson(instanceFromJson(parseJson(text, "x")))));
+}
+
+TEST(PlanIoTest, StandsAreReadAndWrittenOnlyWhenGiven) {
+  const Plan plan = planFromJson(parseJson(R"({"type": "tabletop-plan", "actions": [
+      {"object": 1, "pick": [0.7, 0.5], "place": [0.8, 0.2], "pick_stand": [1.0, 0.5]},
+      {"object": 0, "pick": [0.3, 0.5], "place": [0.7, 0.5], "place_stand": [0.7, 1.0]}]})", "p"));
+  ASSERT_EQ(plan.actions.size(), 2u);
+  EXPECT_EQ(plan.actions[0].pick_stand, Vec2(1.0, 0.5));
+  EXPECT_FALSE(plan.actions[0].place_stand.has_value());
+  EXPECT_FALSE(plan.actions[1].pick_stand.has_value());
+  EXPECT_EQ(plan.actions[1].place_stand, Vec2(0.7, 1.0));
+  const std::string text = toText(planToJson(plan));
+  // written after the action's place, and only where given (one each here)
+  ASSERT_NE(text.find("\"pick_stand\""), std::string::npos) << text;
+  EXPECT_GT(text.find("\"pick_stand\""), text.find("\"place\""));
+  EXPECT_EQ(text.find("\"pick_stand\"", text.find("\"pick_stand\"") + 1), std::string::npos);
+  EXPECT_EQ(text.find("\"place_stand\"", text.find("\"place_stand\"") + 1), std::string::npos);
+  EXPECT_EQ(text, toText(planToJson(planFromJson(parseJson(text, "p")))));
+  Plan bare = plan;
+  for (Action& a : bare.actions) a.pick_stand = a.place_stand = std::nullopt;
+  EXPECT_EQ(toText(planToJson(bare)).find("stand"), std::string::npos);
 }
 
 TEST(PlanIoTest, RoundTripAndOptionalFields) {
@@ -127,6 +170,14 @@ TEST(PlanIoTest, MalformedPlansNameTheField) {
   EXPECT_NE(err(R"({"type": "tabletop-plan", "actions": [], "cost": {"total": 1}})").find("cost.travel: is missing"),
             std::string::npos);
   EXPECT_NE(err(R"({"type": "tabletop-plan", "actions": [], "extra": 1})").find("extra: unknown field"),
+            std::string::npos);
+  EXPECT_NE(err(R"({"type": "tabletop-plan", "actions": [{"object": 1, "pick": [0, 0], "place": [0, 0],
+                                                           "pick_stand": [0]}]})")
+                .find("actions[0].pick_stand: must have 2 elements"),
+            std::string::npos);
+  EXPECT_NE(err(R"({"type": "tabletop-plan", "actions": [{"object": 1, "pick": [0, 0], "place": [0, 0],
+                                                           "place_stand": "left"}]})")
+                .find("actions[0].place_stand: must be an array"),
             std::string::npos);
   EXPECT_NE(err(R"({"type": "tabletop-plan", "actions": [{"object": "a", "pick": [0, 0], "place": [0, 0]}]})")
                 .find("actions[0].object: must be an integer"),

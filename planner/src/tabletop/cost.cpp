@@ -40,11 +40,19 @@ double perimeterDistance(const Table& t, const Vec2& a, const Vec2& b) {
 
 PlanCost planCost(const Instance& instance, const std::vector<Action>& actions) {
   const TravelModel tc(instance);
+  // a mobile base measures travel between where it stands: a stand the plan gives, otherwise
+  // (travel measured from the location's closest boundary point) the location itself
+  const bool mobile = instance.robot().type == RobotType::kMobile;
+  const auto standFor = [mobile](const Vec2& location, const std::optional<Vec2>& stand) -> const Vec2& {
+    return mobile && stand ? *stand : location;
+  };
   PlanCost c;
   Vec2 at = instance.robot().start;
   for (const Action& a : actions) {
-    c.travel += tc(at, a.pick) + tc(a.pick, a.place);
-    at = a.place;
+    const Vec2& pick = standFor(a.pick, a.pick_stand);
+    const Vec2& place = standFor(a.place, a.place_stand);
+    c.travel += tc(at, pick) + tc(pick, place);
+    at = place;
   }
   c.manipulation = instance.manipulationCost() * static_cast<double>(actions.size());
   c.total = c.travel + c.manipulation;

@@ -105,6 +105,15 @@ Instance Instance::create(InstanceDef def) {
       throw InputError(field + ": must be within +-" + num(kMaxCoordinate) + " m, got " +
                        num(def.robot.start[i]));
   }
+  if (const std::optional<double>& reach = def.robot.reach) {
+    if (def.robot.type != RobotType::kMobile)
+      throw InputError("robot.reach: only a mobile robot has a reach (the stationary arm reaches "
+                       "the whole table)");
+    requireFinite(*reach, "robot.reach");
+    if (*reach <= 0) throw InputError("robot.reach: must be positive, got " + num(*reach));
+    if (*reach > kMaxCoordinate)
+      throw InputError("robot.reach: must be at most " + num(kMaxCoordinate) + " m, got " + num(*reach));
+  }
   requireFinite(def.manipulation_cost, "manipulation_cost");
   if (def.manipulation_cost < 0)
     throw InputError("manipulation_cost: must be non-negative, got " + num(def.manipulation_cost));

@@ -56,6 +56,7 @@ Instance instanceFromJson(const Json& j) {
     JsonObjectReader rb(r.required("robot"), "robot");
     def.robot.type = parseRobotType(readString(rb.required("type"), "robot.type"), "robot.type");
     def.robot.start = readPoint(rb.required("start"), "robot.start");
+    if (const Json* v = rb.optional("reach")) def.robot.reach = readFiniteNumber(*v, "robot.reach");
     rb.finish();
   }
   def.manipulation_cost = readFiniteNumber(r.required("manipulation_cost"), "manipulation_cost");
@@ -82,6 +83,7 @@ Json instanceToJson(const Instance& inst) {
   if (!inst.name().empty()) j["name"] = inst.name();
   j["table"] = {{"size", {inst.table().width, inst.table().height}}};
   j["robot"] = {{"type", robotTypeName(inst.robot().type)}, {"start", pointJson(inst.robot().start)}};
+  if (inst.robot().reach) j["robot"]["reach"] = *inst.robot().reach;
   j["manipulation_cost"] = inst.manipulationCost();
   Json objects = Json::array();
   for (const Disk& d : inst.disks())
@@ -113,6 +115,8 @@ Plan planFromJson(const Json& j) {
     act.object = readId(a.required("object"), a.fieldPath("object"));
     act.pick = readPoint(a.required("pick"), a.fieldPath("pick"));
     act.place = readPoint(a.required("place"), a.fieldPath("place"));
+    if (const Json* v = a.optional("pick_stand")) act.pick_stand = readPoint(*v, a.fieldPath("pick_stand"));
+    if (const Json* v = a.optional("place_stand")) act.place_stand = readPoint(*v, a.fieldPath("place_stand"));
     a.finish();
     plan.actions.push_back(act);
   }
@@ -144,8 +148,12 @@ Json planToJson(const Plan& plan) {
   j["planner"] = plan.planner;
   j["status"] = solveStatusName(plan.status);
   Json actions = Json::array();
-  for (const Action& a : plan.actions)
-    actions.push_back({{"object", a.object}, {"pick", pointJson(a.pick)}, {"place", pointJson(a.place)}});
+  for (const Action& a : plan.actions) {
+    Json action{{"object", a.object}, {"pick", pointJson(a.pick)}, {"place", pointJson(a.place)}};
+    if (a.pick_stand) action["pick_stand"] = pointJson(*a.pick_stand);
+    if (a.place_stand) action["place_stand"] = pointJson(*a.place_stand);
+    actions.push_back(std::move(action));
+  }
   j["actions"] = std::move(actions);
   j["cost"] = costToJson(plan.cost);
   j["stats"] = planStatsToJson(plan.stats);

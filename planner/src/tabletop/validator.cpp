@@ -1,19 +1,14 @@
 #include "rearrange/tabletop/validator.h"
 
+#include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <optional>
 
 #include "rearrange/tabletop/cost.h"
+#include "tabletop/point_text.h"
 
 namespace rearrange::tabletop {
 namespace {
-
-std::string pointText(const Vec2& p) {
-  std::ostringstream ss;
-  ss.precision(9);
-  ss << "[" << p.x() << ", " << p.y() << "]";
-  return ss.str();
-}
 
 ValidationResult fail(Violation v, int action, int object, std::string reason, int other = -1) {
   ValidationResult r;
@@ -37,11 +32,48 @@ const char* violationName(Violation v) {
     case Violation::kPlaceOverlaps: return "place_overlaps";
     case Violation::kNonFinite: return "non_finite";
     case Violation::kFinalNotGoal: return "final_not_goal";
+    case Violation::kStandOnStationary: return "stand_on_stationary";
+    case Violation::kStandOffBoundary: return "stand_off_boundary";
+    case Violation::kOutOfReach: return "out_of_reach";
   }
   return "?";
 }
 
 namespace {
+
+// Euclidean distance from p to the rectangle's boundary (inside: to the nearest side).
+double distanceToBoundary(const Table& t, const Vec2& p) {
+  const double out_x = std::max({-p.x(), 0.0, p.x() - t.width});
+  const double out_y = std::max({-p.y(), 0.0, p.y() - t.height});
+  if (out_x > 0 || out_y > 0) return std::hypot(out_x, out_y);
+  return std::min({p.x(), t.width - p.x(), p.y(), t.height - p.y()});
+}
+
+bool finiteStand(const std::optional<Vec2>& stand) { return !stand || stand->allFinite(); }
+
+// The stand of one pick or place: given only to a mobile base, on the boundary, and within reach
+// of the location (a location without a stand is served from its closest boundary point).
+std::optional<ValidationResult> checkStand(const Instance& instance, const Action& a, int ak,
+                                           const char* what, const Vec2& location,
+                                           const std::optional<Vec2>& stand) {
+  const std::string head = "action " + std::to_string(ak) + ": " + what;
+  const Robot& robot = instance.robot();
+  if (stand && robot.type != RobotType::kMobile)
+    return fail(Violation::kStandOnStationary, ak, a.object,
+                head + "_stand " + pointText(*stand) + " is given, but the robot is stationary");
+  if (stand && distanceToBoundary(instance.table(), *stand) > kPoseTolerance)
+    return fail(Violation::kStandOffBoundary, ak, a.object,
+                head + "_stand " + pointText(*stand) + " is not on the table's boundary");
+  if (!robot.reach) return std::nullopt;
+  const double distance =
+      stand ? (location - *stand).norm() : distanceToBoundary(instance.table(), location);
+  if (distance > *robot.reach + kPoseTolerance)
+    return fail(Violation::kOutOfReach, ak, a.object,
+                head + " " + pointText(location) + " is " + numberText(distance) + " from its stand " +
+                    (stand ? pointText(*stand) : std::string("(its closest boundary point)")) +
+                    ", beyond robot.reach " + numberText(*robot.reach));
+  return std::nullopt;
+}
 
 ValidationResult replay(const Instance& instance, const std::vector<Action>& actions) {
   Arrangement at = instance.startArrangement();
@@ -52,6 +84,8 @@ ValidationResult replay(const Instance& instance, const std::vector<Action>& act
     const std::string head = "action " + std::to_string(k) + ": ";
     if (!a.pick.allFinite() || !a.place.allFinite())
       return fail(Violation::kNonFinite, ak, a.object, head + "pick or place is not finite");
+    if (!finiteStand(a.pick_stand) || !finiteStand(a.place_stand))
+      return fail(Violation::kNonFinite, ak, a.object, head + "a stand is not finite");
     const int i = instance.indexOf(a.object);
     if (i < 0)
       return fail(Violation::kUnknownObject, ak, a.object,
@@ -60,6 +94,7 @@ ValidationResult replay(const Instance& instance, const std::vector<Action>& act
       return fail(Violation::kNotAtPick, ak, a.object,
                   head + "object " + std::to_string(a.object) + " is not at its pick point " +
                       pointText(a.pick) + " (it is at " + pointText(at[i]) + ")");
+    if (auto bad = checkStand(instance, a, ak, "pick", a.pick, a.pick_stand)) return *bad;
     const double r = instance.radius(i);
     if (!diskOnTable(instance.table(), a.place, r))
       return fail(Violation::kPlaceOffTable, ak, a.object,
@@ -75,6 +110,7 @@ ValidationResult replay(const Instance& instance, const std::vector<Action>& act
                     other);
       }
     }
+    if (auto bad = checkStand(instance, a, ak, "place", a.place, a.place_stand)) return *bad;
     at[i] = a.place;
   }
   for (std::size_t i = 0; i < n; ++i) {

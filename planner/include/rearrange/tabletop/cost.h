@@ -4,7 +4,7 @@
 // with no return at the end. TC depends on the robot:
 //  - stationary: Euclidean distance of the end effector in the table plane;
 //  - mobile: the base drives along the table perimeter between the boundary points closest to
-//    the two locations, the shorter way round.
+//    the two locations (or the stands an action gives, stands.h), the shorter way round.
 #include <vector>
 
 #include "rearrange/tabletop/instance.h"
@@ -41,7 +41,8 @@ class TravelModel {
 };
 
 // Cost of an action sequence from the robot's start; the actions are not checked for validity
-// (that is the validator's job).
+// (that is the validator's job). A mobile base's travel runs between the actions' stands where
+// they give them (pick_stand, place_stand), else between the locations' closest boundary points.
 PlanCost planCost(const Instance& instance, const std::vector<Action>& actions);
 
 // h(start) = MC * l + sum over the l objects not at their goal of TC(start_i, goal_i).

@@ -4,6 +4,7 @@
 // (finite numbers, unique ids, positive radii, valid start and goal arrangements) and throws
 // InputError naming the offending field.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -20,10 +21,18 @@ const char* robotTypeName(RobotType type);
 RobotType parseRobotType(const std::string& text, const std::string& field);
 
 struct Robot {
+  // (a constructor rather than an aggregate, so that {type, start} needs no reach)
+  Robot() = default;
+  Robot(RobotType robot_type, const Vec2& start_at, std::optional<double> reach_radius = std::nullopt)
+      : type(robot_type), start(start_at), reach(reach_radius) {}
+
   RobotType type = RobotType::kStationary;
   // Stationary: the end effector's start point. Mobile: the base's start point; travel is
   // measured from its projection onto the table boundary.
   Vec2 start{0.5, 0.0};
+  // Mobile only, optional: the radius around a standing point on the boundary within which the
+  // arm picks and places [instance units]. Absent, the arm reaches wherever the base stands.
+  std::optional<double> reach;
 };
 
 struct Disk {

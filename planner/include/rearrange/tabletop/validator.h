@@ -1,7 +1,8 @@
 #pragma once
 // The independent plan validator. It shares nothing with the planners but the geometry
 // predicates: it replays the actions on the start arrangement and reports the first violation
-// with the index of the action that caused it, or the plan's cost.
+// with the index of the action that caused it, or the plan's cost. A mobile robot's stands are
+// checked with its own boundary distance, not the stand optimiser's arcs (stands.h).
 #include <string>
 
 #include "rearrange/tabletop/instance.h"
@@ -17,6 +18,9 @@ enum class Violation {
   kPlaceOverlaps,      // the place point overlaps another object as it is at that moment
   kNonFinite,          // a pick or place coordinate is NaN or infinite
   kFinalNotGoal,       // after the last action an object is not at its goal
+  kStandOnStationary,  // an action gives a stand, but the robot is stationary
+  kStandOffBoundary,   // a stand is farther than kPoseTolerance from the table's boundary
+  kOutOfReach,         // a pick or place is farther than robot.reach from its stand
 };
 const char* violationName(Violation v);
 
