@@ -2,6 +2,7 @@
 rearrange_add_test(tabletop_cost_test tabletop_cost_test.cpp)
 rearrange_add_test(tabletop_validator_test tabletop_validator_test.cpp)
 rearrange_add_test(tabletop_io_test tabletop_io_test.cpp)
+rearrange_add_test(tabletop_stands_test tabletop_stands_test.cpp)
 rearrange_add_test(tabletop_generator_test tabletop_generator_test.cpp)
 rearrange_add_test(cli_test cli_test.cpp)
 # Help generated from the command tree's declarations, for every subcommand (issue 13).

@@ -1,5 +1,6 @@
 # Tabletop family: disks on a table, stationary arm and mobile base.
 set(REARRANGE_TABLETOP_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/boundary_arcs.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cost.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dependency_graph.cpp
   ${CMAKE_CURRENT_LIST_DIR}/generator.cpp
@@ -10,6 +11,7 @@ set(REARRANGE_TABLETOP_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/planner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/registry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sampling.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/stands.cpp
   ${CMAKE_CURRENT_LIST_DIR}/strap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/strap_refine.cpp
   ${CMAKE_CURRENT_LIST_DIR}/trlb_buffers.cpp
