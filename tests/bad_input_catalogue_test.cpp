@@ -257,6 +257,7 @@ TEST(BadInputCatalogue, TabletopInstanceInEveryCommand) {
                                            "plan {f} --planner trlb --iterations 1 -o {d}/out.json",
                                            "render {f} {d}/plan.json -o {d}/out.png",
                                            "simulate {f} {d}/plan.json -o {d}/report.json",
+                                           "stands {f} {d}/plan.json -o {d}/out.json",
                                        });
 }
 
@@ -267,7 +268,25 @@ TEST(BadInputCatalogue, TabletopPlanInEveryCommand) {
                                        "info {d}/inst.json {f}",
                                        "render {d}/inst.json {f} -o {d}/out.png",
                                        "simulate {d}/inst.json {f} -o {d}/report.json --render {d}/evidence",
+                                       "stands {d}/inst.json {f} -o {d}/out.json",
                                    });
+}
+
+TEST(BadInputCatalogue, Stands) {
+  Catalogue c;
+  // swap4 is stationary: it has no stands (bad input); with a mobile robot whose reach is 0.1,
+  // swap4's first pick is out of reach of the whole boundary (an outcome: exit 1)
+  c.check({
+      {"stands {d}/inst.json {d}/plan.json -o {d}/out.json", "inst.json: robot.type: stands are where a mobile base stops"},
+      {"plan {d}/inst.json --planner trlb --optimize-stands -o {d}/out.json", "robot.type: stands are"},
+      {"stands {d}/inst.json {d}/plan.json -o {d}/plan.json", "is also an input"},
+  });
+  const BadFile short_arm{replaceAll(readText(kScenes + "/swap4.json"), R"("type": "stationary", "start": [0.5, 0.0])",
+                                     R"("type": "mobile", "start": [0.5, 0.0], "reach": 0.1)"),
+                          ""};
+  c.check({{"stands {f} {d}/plan.json -o {d}/out.json", "action 0: pick [0.7, 0.5] is farther than robot.reach 0.1", 1},
+           {"plan {f} --planner trlb --optimize-stands -o {d}/out.json", "farther than robot.reach 0.1", 1}},
+          &short_arm);
 }
 
 TEST(BadInputCatalogue, LatticeInstanceInEveryCommand) {

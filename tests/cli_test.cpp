@@ -95,6 +95,67 @@ TEST(CliTest, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   EXPECT_EQ(dir.count(), 1u);
 }
 
+// swap4 with a mobile robot, and a reach when given (issue 16).
+std::string mobileSwap4(const std::string& reach = "") {
+  std::string text = readText(kScenes + "/swap4.json");
+  const std::string from = R"("type": "stationary", "start": [0.5, 0.0])";
+  const std::string to = R"("type": "mobile", "start": [0.5, 0.0])" + (reach.empty() ? "" : ", \"reach\": " + reach);
+  return text.replace(text.find(from), from.size(), to);
+}
+
+// The "total" of a validate line's cost.
+double totalOf(const std::string& validate_line) {
+  const std::size_t at = validate_line.find("\"total\":");
+  return at == std::string::npos ? -1 : std::stod(validate_line.substr(at + 8));
+}
+
+TEST(CliTest, StandsGivesEveryActionItsStandsAndNeverRaisesTheCost) {
+  ScratchDir dir;
+  const std::string plan = kScenes + "/swap4.plan.json";
+  for (const std::string reach : {"", "0.3", "0.45"}) {
+    SCOPED_TRACE("reach " + reach);
+    const std::string inst = dir.write("i" + reach + ".json", mobileSwap4(reach));
+    const CliResult before = runCli("validate " + inst + " " + plan);
+    ASSERT_EQ(before.exit_code, 0) << before.out;
+    const std::string out = dir.file("p" + reach + ".json");
+    const CliResult r = runCli("stands " + inst + " " + plan + " -o " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("stands: travel "), std::string::npos) << r.err;
+    const std::string text = readText(out);
+    EXPECT_NE(text.find("\"pick_stand\""), std::string::npos) << text;
+    EXPECT_NE(text.find("\"place_stand\""), std::string::npos) << text;
+    const CliResult after = runCli("validate " + inst + " " + out);
+    ASSERT_EQ(after.exit_code, 0) << after.out;
+    EXPECT_LE(totalOf(after.out), totalOf(before.out));
+    // the same bytes again, and on stdout without -o
+    EXPECT_EQ(runCli("stands " + inst + " " + plan).out, text);
+  }
+  // without reach one stand, where the base starts, serves everything: only manipulation is left
+  const CliResult none = runCli("validate " + dir.file("i.json") + " " + dir.file("p.json"));
+  EXPECT_NE(none.out.find("\"travel\":0.0"), std::string::npos) << none.out;
+}
+
+TEST(CliTest, PlanOptimizeStands) {
+  ScratchDir dir;
+  const std::string inst = dir.write("i.json", mobileSwap4("0.5"));
+  const CliResult plain = runCli("plan " + inst + " --planner trlb --seed 2");
+  const CliResult with = runCli("plan " + inst + " --planner trlb --seed 2 --optimize-stands");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  // without the flag nothing about stands appears, reach or not
+  EXPECT_EQ(plain.out.find("stand"), std::string::npos);
+  EXPECT_NE(with.out.find("\"pick_stand\""), std::string::npos);
+  EXPECT_NE(with.err.find("stands: travel "), std::string::npos) << with.err;
+  const std::string a = dir.write("a.json", plain.out), b = dir.write("b.json", with.out);
+  const CliResult va = runCli("validate " + inst + " " + a), vb = runCli("validate " + inst + " " + b);
+  ASSERT_EQ(vb.exit_code, 0) << vb.out;
+  EXPECT_LE(totalOf(vb.out), totalOf(va.out));
+  // the same through an external planner: the command's plan gets its stands
+  const CliResult ext = runCli("plan " + inst + " --command \"cat " + a + "\" --optimize-stands");
+  EXPECT_EQ(ext.exit_code, 0) << ext.err;
+  EXPECT_NE(ext.out.find("\"pick_stand\""), std::string::npos) << ext.out;
+}
+
 TEST(CliTest, ImportTrlbFromThePublicSuite) {
   const std::string base = std::string(REARRANGE_SHARED_DATA) + "/trlb-disks/D=0.4/n=30/";
   if (!std::filesystem::exists(base)) GTEST_SKIP() << "public TRLB suite not found";

@@ -7,6 +7,7 @@ add_library(rearrange_cli STATIC
   evidence_options.cpp
   plan_request.cpp
   tabletop_commands.cpp
+  stands_command.cpp
   lattice_commands.cpp
   lattice_sim_command.cpp
   sim_commands.cpp

@@ -11,7 +11,7 @@ namespace rearrange::cli {
 // Every subcommand, in the order `rearrange --help` lists them, and the root's help.
 void declareCommands(Commands& cli);
 
-void declareTabletopCommands(Commands& cli);  // generate, import-trlb, validate, info, plan
+void declareTabletopCommands(Commands& cli);  // generate, import-trlb, validate, info, plan, stands
 void declareRenderCommand(Commands& cli);     // pictures (sim/render)
 void declareSimulateCommand(Commands& cli);   // physics execution (sim/)
 void declareRolloutCommand(Commands& cli);    // plan once, K perturbed episodes (sim/rollout.h)

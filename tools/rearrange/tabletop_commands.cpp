@@ -1,5 +1,6 @@
-// Tabletop subcommands: generate, import-trlb, validate, info, plan.
+// Tabletop subcommands: generate, import-trlb, validate, info, plan (and stands, stands_command.cpp).
 #include <algorithm>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -9,6 +10,7 @@
 #include "commands.h"
 #include "command_plan.h"
 #include "plan_request.h"
+#include "stands_command.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/common/json_reader.h"
 #include "rearrange/tabletop/cost.h"
@@ -147,7 +149,13 @@ int info(const InfoArgs& a) {
   return valid ? 0 : 1;
 }
 
-int plan(const PlanArgs& a) {
+tt::Instance withoutReach(const tt::Instance& inst) {
+  tt::InstanceDef def = inst.definition();
+  def.robot.reach.reset();
+  return tt::Instance::create(std::move(def));
+}
+
+int plan(const PlanArgs& a, bool optimize_stands) {
   const auto& registry = tt::tabletopPlanners();
   if (a.planner == "list") {
     printPlannerList(registry);
@@ -155,27 +163,44 @@ int plan(const PlanArgs& a) {
   }
   const PlanRequest req = readPlanRequest(a);
   const tt::Instance inst = tt::readInstanceFile(req.instance_path);
+  if (optimize_stands) requireStands(inst, req.instance_path);
+  // --optimize-stands: a solved plan gets its stands (a location out of reach is an error)
+  const auto finish = [&](tt::Plan p) {
+    return optimize_stands && p.status == tt::SolveStatus::kSolved ? withOptimalStands(inst, std::move(p)) : p;
+  };
   if (!req.command.empty()) {
     struct Io {
+      std::function<tt::Plan(tt::Plan)> finish;
       std::string instance_text(const tt::Instance& i) const { return tt::toText(tt::instanceToJson(i)); }
-      tt::Plan plan_from_json(const Json& j) const { return tt::planFromJson(j); }
+      // the command's plan as read, with its stands when they are asked for
+      tt::Plan plan_from_json(const Json& j) const { return finish(tt::planFromJson(j)); }
       std::string plan_text(const tt::Plan& p) const { return tt::toText(tt::planToJson(p)); }
       tt::ValidationResult validate(const tt::Instance& i, const tt::Plan& p) const {
         return tt::validatePlan(i, p.actions);
       }
     };
-    return planWithCommand<tt::Instance, tt::Plan>(req, "tabletop", inst, Io{});
+    return planWithCommand<tt::Instance, tt::Plan>(req, "tabletop", inst, Io{finish});
   }
   auto planner = registry.create(req.planner, a.options);
   Rng rng(req.seed);
   tt::Plan plan;
   {
     const InterruptGuard ctrl_c;
-    plan = planner->solve(inst, req.termination, rng);
+    // the registered planners plan under the closest-point model, whose stands may be out of
+    // reach: with --optimize-stands they plan as if the arm reached everything, and the
+    // optimiser then fits the stands to the reach
+    plan = planner->solve(optimize_stands ? withoutReach(inst) : inst, req.termination, rng);
   }
   plan.stats.seed = req.seed;
   const std::string& name = req.planner;
   const std::string& out_path = req.out_path;
+  try {
+    plan = finish(std::move(plan));
+  } catch (const InputError& e) {
+    // a runtime outcome: the planner's plan asks for what the arm cannot reach
+    std::cerr << name << ": the plan's stands: " << e.what() << "; nothing written\n";
+    return 1;
+  }
   emit(tt::toText(tt::planToJson(plan)), out_path);
   std::cerr << name << ": " << tt::solveStatusName(plan.status) << ", " << plan.actions.size()
             << " actions, cost " << plan.cost.total << " (lower bound " << plan.stats.lower_bound << ") in "
@@ -244,7 +269,17 @@ void declareTabletopCommands(Commands& cli) {
     flag(c, "--summary", a->summary, "one line of text instead of JSON");
     c.group(kTabletopGroup);
   }
-  declarePlanCommand(cli, root, "tabletop", plan).group(kTabletopGroup);
+  {
+    auto optimize_stands = std::make_shared<bool>(false);
+    CLI::App& c = declarePlanCommand(cli, root, "tabletop",
+                                     [optimize_stands](const PlanArgs& a) { return plan(a, *optimize_stands); });
+    flag(c, "--optimize-stands", *optimize_stands,
+         "mobile robots: plan as if the arm reached everywhere, then choose where the base stands "
+         "for each pick and place within robot.reach (as `rearrange stands`); an external command "
+         "gets the instance as it is");
+    c.group(kTabletopGroup);
+  }
+  declareStandsCommand(cli);
 }
 
 }  // namespace rearrange::cli
