@@ -23,8 +23,9 @@ from . import _layout, _rearrange
 _rearrange._set_data_directory(
     _os.path.normpath(_os.path.join(_os.path.dirname(_os.path.abspath(__file__)), _layout.DATA_RELATIVE)))
 
-from ._rearrange import (__version__, generate, planners, plan, validate, simulate, render,  # noqa: E402
-                         _time_plan_cpp)
+from ._rearrange import (__version__, generate, planners, plan, validate, optimize_stands,  # noqa: E402
+                         simulate, render, _time_plan_cpp)
 from . import lattice  # noqa: E402
 
-__all__ = ["__version__", "generate", "planners", "plan", "validate", "simulate", "render", "lattice"]
+__all__ = ["__version__", "generate", "planners", "plan", "validate", "optimize_stands", "simulate", "render",
+           "lattice"]

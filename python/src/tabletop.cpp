@@ -1,4 +1,5 @@
-// rearrange.generate / planners / plan / validate / simulate / render: the tabletop family.
+// rearrange.generate / planners / plan / validate / optimize_stands / simulate / render: the
+// tabletop family.
 #include <cstring>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include "rearrange/render/simulation_report.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/tabletop/generator.h"
+#include "rearrange/tabletop/stands.h"
 
 namespace rearrange::python {
 namespace tt = rearrange::tabletop;
@@ -116,6 +118,19 @@ py::array render(const py::dict& instance, const std::optional<py::dict>& plan,
   return std::move(out);
 }
 
+// The plan with the stands that minimise a mobile base's travel (as `rearrange stands`).
+py::object optimizeStands(const py::dict& instance, const py::dict& plan) {
+  const tt::Instance inst = instanceArgument<TabletopIo>(instance);
+  if (inst.robot().type != tt::RobotType::kMobile)
+    throw InputError("instance: robot.type: stands are where a mobile base stops; the robot is stationary");
+  tt::Plan p = planArgument<TabletopIo>(plan);
+  const tt::StandsResult r = tt::optimizeStands(inst, p.actions);
+  if (!r.feasible) throw InputError("plan: " + r.reason);
+  p.actions = r.actions;
+  p.cost = r.cost;
+  return toPython(tt::planToJson(p));
+}
+
 }  // namespace
 
 void defineTabletop(py::module_& m) {
@@ -130,6 +145,11 @@ void defineTabletop(py::module_& m) {
         "none\n"
         "is found within time_limit seconds.");
   defineFamily<TabletopIo>(m, "trlb");
+  m.def("optimize_stands", &optimizeStands, py::arg("instance"), py::arg("plan"),
+        "The plan with pick_stand and place_stand on every action: the boundary points within\n"
+        "robot.reach that minimise the mobile base's travel (as `rearrange stands`; without reach\n"
+        "one stand, the base's start, serves everything). The cost never rises. ValueError for a\n"
+        "stationary robot or a location beyond reach of the whole boundary.");
   m.def(
       "simulate", &simulate, py::arg("instance"), py::arg("plan"), py::arg("tolerance_mm") = 5.0,
       py::arg("render_dir") = py::none(),

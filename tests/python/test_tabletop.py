@@ -257,3 +257,37 @@ def test_render_sizes_are_limited(swap4):
         rearrange.render(swap4, width=8000, height=8000)
     with pytest.raises(ValueError, match=r"^view: must be top or perspective"):
         rearrange.render(swap4, view="side")
+
+
+def _with_reach(instance, reach):
+    robot = dict(instance["robot"], type="mobile")
+    if reach is not None:
+        robot["reach"] = reach
+    return dict(instance, robot=robot)
+
+
+def test_optimize_stands_never_raises_the_cost_and_is_valid(swap4, swap4_plan):
+    for reach in (None, 0.3, 0.5):
+        inst = _with_reach(swap4, reach)
+        before = rearrange.validate(inst, swap4_plan)
+        assert before["valid"], before["reason"]
+        plan = rearrange.optimize_stands(inst, swap4_plan)
+        assert all("pick_stand" in a and "place_stand" in a for a in plan["actions"])
+        after = rearrange.validate(inst, plan)
+        assert after["valid"], after["reason"]
+        assert after["cost"]["total"] == pytest.approx(plan["cost"]["total"])
+        assert after["cost"]["total"] <= before["cost"]["total"]
+    # without reach one stand, where the base starts, serves every action
+    plan = rearrange.optimize_stands(_with_reach(swap4, None), swap4_plan)
+    start = swap4["robot"]["start"]
+    assert {tuple(a[k]) for a in plan["actions"] for k in ("pick_stand", "place_stand")} == {(start[0], 0.0)}
+    assert plan["cost"]["travel"] == 0.0
+
+
+def test_optimize_stands_bad_input(swap4, swap4_plan):
+    with pytest.raises(ValueError, match=r"^instance: robot\.type"):
+        rearrange.optimize_stands(dict(swap4, robot=dict(swap4["robot"], type="stationary")), swap4_plan)
+    with pytest.raises(ValueError, match=r"^plan: action 0: pick .* is farther than robot\.reach"):
+        rearrange.optimize_stands(_with_reach(swap4, 0.1), swap4_plan)
+    with pytest.raises(ValueError, match=r"robot\.reach: must be positive"):
+        rearrange.optimize_stands(_with_reach(swap4, -1.0), swap4_plan)
