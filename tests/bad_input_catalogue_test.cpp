@@ -344,6 +344,9 @@ TEST(BadInputCatalogue, GenerateFlags) {
       {"generate --objects 10 --density 0.3 --table nan,1 -o {d}/out.json", "--table: must be two numbers"},
       {"generate --objects 10 --density 0.3 --manipulation-cost -1 -o {d}/out.json", "--manipulation-cost"},
       {"generate --objects 10 --density 0.3 --seed -1 -o {d}/out.json", "--seed: must be a non-negative integer"},
+      {"generate --objects 10 --density 0.3 --reach 0.5 -o {d}/out.json", "--reach: only a mobile robot has a reach"},
+      {"generate --objects 10 --density 0.3 --robot mobile --reach 0 -o {d}/out.json", "--reach: must be in (0, "},
+      {"generate --objects 10 --density 0.3 --robot mobile --reach nan -o {d}/out.json", "--reach: must be a finite"},
       {"generate --objects 10 --density 0.3 -o {d}/inst.json/out.json", "cannot write"},
       {"generate --objects 10 --density 0.3 -o /nonexistent-dir/out.json", "cannot write"},
   });

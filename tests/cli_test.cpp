@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "rearrange/common/json_reader.h"
 #include "support/cli_process.h"
 #include "support/cli_runner.h"
 
@@ -34,6 +35,19 @@ TEST(CliTest, GenerateWritesAValidInstanceAndIsReproducible) {
   ASSERT_EQ(again.exit_code, 0);
   EXPECT_EQ(readText(dir.file("a.json")), again.out);
   EXPECT_NE(again.out.find("\"mobile\""), std::string::npos);
+}
+
+TEST(CliTest, GenerateWithAReachDrawsTheSameArrangements) {
+  const std::string args = "generate --objects 9 --density 0.25 --robot mobile --table 2,1 --seed 3 --name r";
+  const CliResult plain = runCli(args);
+  const CliResult reach = runCli(args + " --reach 0.6");
+  ASSERT_EQ(reach.exit_code, 0) << reach.err;
+  EXPECT_EQ(plain.out.find("reach"), std::string::npos);
+  // the same instance with robot.reach after robot.start
+  Json with = parseJson(reach.out, "with");
+  EXPECT_EQ(with["robot"]["reach"], 0.6);
+  with["robot"].erase("reach");
+  EXPECT_EQ(with.dump(2) + "\n", plain.out);
 }
 
 TEST(CliTest, ValidateTheScriptedScene) {

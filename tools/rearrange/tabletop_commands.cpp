@@ -49,6 +49,8 @@ int generate(const GenerateArgs& a) {
   def.density = a.density;
   def.table = tt::Table{a.table.first, a.table.second};
   def.robot = tt::parseRobotType(a.robot, "--robot");
+  if (def.reach && def.robot != tt::RobotType::kMobile)
+    throw InputError("--reach: only a mobile robot has a reach (--robot mobile)");
   const std::uint64_t seed = a.seed;
   def.name = a.name.value_or("generated n=" + std::to_string(def.objects) + " D=" + a.density_text +
                              " seed=" + std::to_string(seed));
@@ -226,6 +228,10 @@ void declareTabletopCommands(Commands& cli) {
         ->each([a](const std::string& text) { a->density_text = text; });
     pairOption(c, "--table", a->table, ',', "W,H", "the table's sides in m");
     option(c, "--robot", a->robot, "TYPE", "the robot")->check(oneOf({"stationary", "mobile"}));
+    option(c, "--reach", a->def.reach, "R",
+           "mobile robots: robot.reach, how far from its stand on the boundary the arm picks and places")
+        ->check(halfOpenRange(0, 1e6, "m"))
+        ->default_str("none");
     option(c, "--manipulation-cost", a->def.manipulation_cost, "MC",
            "cost of one pick and place (the papers' 1 unit on a 1000-unit table)");
     option(c, "--separation", a->def.separation, "K",

@@ -198,6 +198,7 @@ std::optional<Instance> generateInstanceWithin(const GeneratorDef& def, Rng& rng
   inst.table = def.table;
   inst.robot.type = def.robot;
   inst.robot.start = def.robot_start.value_or(Vec2(def.table.width / 2, 0.0));
+  inst.robot.reach = def.reach;
   inst.manipulation_cost = def.manipulation_cost;
   for (int i = 0; i < n; ++i) inst.disks.push_back(Disk{i, r, (*start)[i], (*goal)[i]});
   return Instance::create(std::move(inst));

@@ -19,6 +19,8 @@ struct GeneratorDef {
   Table table;                        // [m]
   RobotType robot = RobotType::kStationary;
   std::optional<Vec2> robot_start;    // default: the middle of the side y = 0
+  // robot.reach of a mobile robot [m]; it draws nothing, so the arrangements are those without
+  std::optional<double> reach;
   double manipulation_cost = 0.001;   // the papers' MC = 1 unit on a 1000-unit table
   // Centres are kept at least separation * (r_i + r_j) apart and separation * r from the
   // edges, like the public TRLB suite (1.04); 1.0 allows touching.
