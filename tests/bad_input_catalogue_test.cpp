@@ -166,6 +166,13 @@ std::vector<BadFile> badTabletopInstances() {
        "robot.start[0]: must be within +-1000000 m, got 1e+308"},
       {tabletop(kDiskA, "[1, 1]", R"({"type": "mobile", "start": [0.5, 0], "start": [0.2, 0]})"),
        "key \"start\" appears twice in one object"},
+      // issue 16: the arm's reach
+      {tabletop(kDiskA, "[1, 1]", R"({"type": "mobile", "start": [0.5, 0], "reach": -0.5})"),
+       "robot.reach: must be positive, got -0.5"},
+      {tabletop(kDiskA, "[1, 1]", R"({"type": "mobile", "start": [0.5, 0], "reach": "arm"})"),
+       "robot.reach: must be a number"},
+      {tabletop(kDiskA, "[1, 1]", R"({"type": "stationary", "start": [0.5, 0], "reach": 0.5})"),
+       "robot.reach: only a mobile robot has a reach"},
   };
 }
 
@@ -183,6 +190,10 @@ std::vector<BadFile> badTabletopPlans() {
       {plan(R"({"object": 1, "pick": [0.7, 0.5], "place": [1e999, 0.2]})"), "bad.json: not valid JSON"},
       {plan(R"({"object": 1, "pick": [0.7, 0.5, 0], "place": [0.8, 0.2]})"), "actions[0].pick: must have 2 elements"},
       {plan(R"({"object": 1, "pick": [0.7, 0.5]})"), "actions[0].place: is missing"},
+      {plan(R"({"object": 1, "pick": [0.7, 0.5], "place": [0.8, 0.2], "pick_stand": [1]})"),
+       "actions[0].pick_stand: must have 2 elements"},
+      {plan(R"({"object": 1, "pick": [0.7, 0.5], "place": [0.8, 0.2], "place_stand": "left"})"),
+       "actions[0].place_stand: must be an array"},
       {R"({"type": "tabletop-plan"})", "actions: is missing"},
       {R"({"type": "tabletop-plan", "status": "done", "actions": []})", "status: must be solved"},
       {R"({"type": "tabletop-plan", "actions": [], "cost": {"travel": "far"}})", "cost.travel: must be a number"},
@@ -246,6 +257,7 @@ TEST(BadInputCatalogue, TabletopInstanceInEveryCommand) {
                                            "plan {f} --planner trlb --iterations 1 -o {d}/out.json",
                                            "render {f} {d}/plan.json -o {d}/out.png",
                                            "simulate {f} {d}/plan.json -o {d}/report.json",
+                                           "stands {f} {d}/plan.json -o {d}/out.json",
                                        });
 }
 
@@ -256,7 +268,25 @@ TEST(BadInputCatalogue, TabletopPlanInEveryCommand) {
                                        "info {d}/inst.json {f}",
                                        "render {d}/inst.json {f} -o {d}/out.png",
                                        "simulate {d}/inst.json {f} -o {d}/report.json --render {d}/evidence",
+                                       "stands {d}/inst.json {f} -o {d}/out.json",
                                    });
+}
+
+TEST(BadInputCatalogue, Stands) {
+  Catalogue c;
+  // swap4 is stationary: it has no stands (bad input); with a mobile robot whose reach is 0.1,
+  // swap4's first pick is out of reach of the whole boundary (an outcome: exit 1)
+  c.check({
+      {"stands {d}/inst.json {d}/plan.json -o {d}/out.json", "inst.json: robot.type: stands are where a mobile base stops"},
+      {"plan {d}/inst.json --planner trlb --optimize-stands -o {d}/out.json", "robot.type: stands are"},
+      {"stands {d}/inst.json {d}/plan.json -o {d}/plan.json", "is also an input"},
+  });
+  const BadFile short_arm{replaceAll(readText(kScenes + "/swap4.json"), R"("type": "stationary", "start": [0.5, 0.0])",
+                                     R"("type": "mobile", "start": [0.5, 0.0], "reach": 0.1)"),
+                          ""};
+  c.check({{"stands {f} {d}/plan.json -o {d}/out.json", "action 0: pick [0.7, 0.5] is farther than robot.reach 0.1", 1},
+           {"plan {f} --planner trlb --optimize-stands -o {d}/out.json", "farther than robot.reach 0.1", 1}},
+          &short_arm);
 }
 
 TEST(BadInputCatalogue, LatticeInstanceInEveryCommand) {
@@ -314,6 +344,9 @@ TEST(BadInputCatalogue, GenerateFlags) {
       {"generate --objects 10 --density 0.3 --table nan,1 -o {d}/out.json", "--table: must be two numbers"},
       {"generate --objects 10 --density 0.3 --manipulation-cost -1 -o {d}/out.json", "--manipulation-cost"},
       {"generate --objects 10 --density 0.3 --seed -1 -o {d}/out.json", "--seed: must be a non-negative integer"},
+      {"generate --objects 10 --density 0.3 --reach 0.5 -o {d}/out.json", "--reach: only a mobile robot has a reach"},
+      {"generate --objects 10 --density 0.3 --robot mobile --reach 0 -o {d}/out.json", "--reach: must be in (0, "},
+      {"generate --objects 10 --density 0.3 --robot mobile --reach nan -o {d}/out.json", "--reach: must be a finite"},
       {"generate --objects 10 --density 0.3 -o {d}/inst.json/out.json", "cannot write"},
       {"generate --objects 10 --density 0.3 -o /nonexistent-dir/out.json", "cannot write"},
   });
