@@ -12,6 +12,11 @@ if(REARRANGE_BASH)
            COMMAND ${REARRANGE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/bench_plot_test.sh
                    $<TARGET_FILE:rearrange> ${CMAKE_SOURCE_DIR})
   set_tests_properties(BenchPlotSmoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  # tools/plot on a spec of one's own: groups by every varying axis; the Planner Arena export.
+  add_test(NAME BenchPlotGroups
+           COMMAND ${REARRANGE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/bench_plot_groups_test.sh
+                   $<TARGET_FILE:rearrange> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(BenchPlotGroups PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   # The Slurm job array on a single-node cluster started for the test (label "slurm", ~15 s).
   # It installs slurm-wlm and munge through apt when they are missing, and skips (exit 77)
   # where it cannot install or start them; bounded by its timeout.
