@@ -10,6 +10,7 @@ pybind11_add_module(_rearrange MODULE NO_EXTRAS
   src/module.cpp
   src/convert.cpp
   src/keywords.cpp
+  src/picture.cpp
   src/tabletop.cpp
   src/lattice.cpp
 )

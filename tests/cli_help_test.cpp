@@ -99,6 +99,8 @@ TEST(CliHelp, DefaultsTheDocsPromiseAreShown) {
   EXPECT_NE(line("lattice simulate", "--time-limit").find("default 600)"), std::string::npos);
   EXPECT_NE(line("simulate", "--tolerance").find("default 5)"), std::string::npos);
   EXPECT_NE(line("render", "--width").find("default 800)"), std::string::npos);
+  EXPECT_NE(line("lattice render", "--width").find("default 800)"), std::string::npos);
+  EXPECT_NE(line("lattice render", "--azimuth").find("default 70)"), std::string::npos);  // the lattice camera
   // a spec's sizes, when the spec is given
   const std::string spec = std::string(REARRANGE_SCENES) + "/experiments/strap-fig5.json";
   if (fs::exists(spec)) {

@@ -7,7 +7,9 @@
 #include <set>
 
 #include "rearrange/common/input_error.h"
+#include "rearrange/lattice/instance.h"
 #include "rearrange/render/animation.h"
+#include "rearrange/render/lattice_view.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/tabletop/generator.h"
 #include "support/cli_runner.h"
@@ -183,6 +185,119 @@ TEST(RenderCliTest, DrawsInstancesAndPlanDiagrams) {
   EXPECT_NE(r.err.find("--view"), std::string::npos);
   r = testing::runCli("render " + scenes + "/default.json");
   EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
+}
+
+// A 1 x 3 lattice whose objects 1 and 2 start in each other's cells, and the plan that swaps
+// them with one buffer.
+lattice::Instance swapLattice() {
+  lattice::InstanceDef d;
+  d.cols = 3;
+  d.start = {2, 1, 3};
+  d.goal = {1, 2, 3};
+  return lattice::Instance::create(d);
+}
+
+lattice::Plan swapPlan() {
+  lattice::Plan p;
+  p.operations = {{1, 2, lattice::kNoObject}, {2, 1, 2}, {1, lattice::kNoObject, 1}};
+  return p;
+}
+
+// The index of the object colour closest in hue (direction in RGB) to a shaded pixel.
+std::size_t closestObjectColour(Rgb c, std::size_t objects) {
+  const Eigen::Vector3d v = Eigen::Vector3d(c.r, c.g, c.b).normalized();
+  std::size_t best = 0;
+  double best_cos = -1;
+  for (std::size_t i = 0; i < objects; ++i) {
+    const Rgb o = objectColour(i);
+    const double cos = v.dot(Eigen::Vector3d(o.r, o.g, o.b).normalized());
+    if (cos > best_cos) best_cos = cos, best = i;
+  }
+  return best;
+}
+
+TEST(LatticeRenderTest, ObjectsStandInTheirStartCellsAndArrowsShowTheMoves) {
+  const lattice::Instance inst = swapLattice();
+  LatticePictureDef def;
+  def.width = 400;
+  def.plain = true;
+  const Image still = renderLattice(inst, nullptr, def).image;
+  const LatticeScene scene = latticeScene(inst, sim::LatticeTray::sized(1, 3));
+  const Camera cam = TabletopRenderer::topDownCamera(tt::Table{scene.cols * scene.cell, scene.rows * scene.cell}, 400, 0.04);
+  ASSERT_EQ(still.width, 400);
+  ASSERT_EQ(still.height, cam.height);
+  const auto pixel = [&](const Image& img, const Eigen::Vector2d& p) {
+    const Eigen::Vector2d px = cam.tableToPixel(p.x(), p.y());
+    return img.at(static_cast<int>(px.x()), static_cast<int>(px.y()));
+  };
+  for (int c = 1; c <= 3; ++c)
+    EXPECT_EQ(closestObjectColour(pixel(still, scene.cell_centres[c - 1]), 3), static_cast<std::size_t>(inst.startObject(c) - 1))
+        << "cell " << c;
+  // with the plan: object 2's arrow from cell 1 to cell 2 runs above the line between them (to
+  // the left of +x), object 1's way back below it, each in the object's colour
+  const lattice::Plan plan = swapPlan();
+  const LatticePicture diagram = renderLattice(inst, &plan, def);
+  EXPECT_TRUE(diagram.plan_valid) << diagram.plan_reason;
+  const Eigen::Vector2d middle = (scene.cell_centres[0] + scene.cell_centres[1]) / 2;
+  const Eigen::Vector2d lane(0, kArrowLane * scene.cell);
+  for (const auto& [at, object] : {std::pair<Eigen::Vector2d, int>{middle + lane, 2}, std::pair<Eigen::Vector2d, int>{middle - lane, 1}}) {
+    const Rgb got = pixel(diagram.image, at), want = objectColour(static_cast<std::size_t>(object - 1));
+    EXPECT_EQ(got.r | (got.g << 8) | (got.b << 16), want.r | (want.g << 8) | (want.b << 16)) << "object " << object;
+    EXPECT_NE(pixel(still, at).r | (pixel(still, at).g << 8), want.r | (want.g << 8)) << "object " << object;
+  }
+  // annotated: the legend and title make it larger; an invalid plan is said so
+  def.plain = false;
+  lattice::Plan broken = plan;
+  broken.operations.pop_back();
+  const LatticePicture annotated = renderLattice(inst, &broken, def);
+  EXPECT_GT(annotated.image.width, 400);
+  EXPECT_FALSE(annotated.plan_valid);
+}
+
+TEST(LatticeRenderTest, LatticesTooLargeToDrawAreRefusedNamingTheInstance) {
+  LatticePictureDef def;
+  lattice::InstanceDef d;
+  d.cols = 1000;  // 0.7 pixels per cell at 800 pixels
+  for (int c = 1; c <= d.cols; ++c) d.start.push_back(c);
+  d.goal = d.start;
+  try {
+    renderLattice(lattice::Instance::create(d), nullptr, def);
+    ADD_FAILURE() << "a 1 x 1000 lattice was drawn at 800 pixels";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("instance: a 1 x 1000 lattice leaves"), std::string::npos) << e.what();
+  }
+  d.rows = d.cols = 201;
+  d.start.clear();
+  for (int c = 1; c <= 201 * 201; ++c) d.start.push_back(c);
+  d.goal = d.start;
+  def.width = 8000;
+  EXPECT_THROW(renderLattice(lattice::Instance::create(d), nullptr, def), InputError);
+}
+
+TEST(RenderCliTest, DrawsLatticeInstancesAndPlanDiagrams) {
+  testing::ScratchDir dir;
+  const std::string lat = std::string(REARRANGE_SCENES) + "/lattice/";
+  auto r = testing::runCli("lattice render " + lat + "fig3-1x8.json " + lat + "fig3-1x8.plan.json -o " + dir.file("p.png") +
+                           " --width 400");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(readPng(dir.file("p.png")).width, 400);  // view plus legend
+  r = testing::runCli("lattice render " + lat + "ref-4x4.json -o " + dir.file("q.png") +
+                      " --view perspective --width 200 --height 150 --plain --azimuth 30");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Image q = readPng(dir.file("q.png"));
+  EXPECT_EQ(q.width, 200);
+  EXPECT_EQ(q.height, 150);
+  r = testing::runCli("lattice render " + lat + "fig3-1x8.json " + lat + "fig3-1x8.plan.json -o " + dir.file("x.png") +
+                      " --view sideways");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--view"), std::string::npos) << r.err;
+  r = testing::runCli("lattice render " + lat + "fig3-1x8.json -o " + dir.file("x.png") +
+                      " --view perspective --width 8192 --height 8192");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--width"), std::string::npos) << r.err;
+  r = testing::runCli("lattice render " + std::string(REARRANGE_SCENES) + "/default.json -o " + dir.file("x.png"));
+  EXPECT_EQ(r.exit_code, 2);  // a tabletop instance
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
 }
 

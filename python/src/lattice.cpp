@@ -1,4 +1,4 @@
-// rearrange.lattice.generate / planners / plan / validate / simulate.
+// rearrange.lattice.generate / planners / plan / validate / simulate / render.
 #include <optional>
 #include <string>
 #include <utility>
@@ -10,7 +10,9 @@
 #include "families.h"
 #include "keywords.h"
 #include "module.h"
+#include "picture.h"
 #include "rearrange/lattice/generator.h"
+#include "rearrange/render/lattice_view.h"
 #include "rearrange/render/simulation_report.h"
 
 namespace rearrange::python {
@@ -60,6 +62,35 @@ py::object simulate(const py::dict& instance, const py::dict& plan, double toler
   return toPython(simulation.json);
 }
 
+py::array render(const py::dict& instance, const std::optional<py::dict>& plan,
+                 const std::string& view, std::int64_t width, std::int64_t height, bool plain,
+                 const py::kwargs& kwargs) {
+  Keywords kw(kwargs, "lattice.render");
+  render::LatticePictureDef def;
+  def.camera = orbitArgument(kw, def.camera);
+  kw.finish();
+  checkPictureArguments(view, width, height);
+  if (view == "perspective") render::checkOrbitView(def.camera);
+  def.top = view == "top";
+  def.fitted = true;
+  def.width = static_cast<int>(width);
+  def.height = static_cast<int>(height);
+  def.plain = plain;
+  const lat::Instance inst = instanceArgument<LatticeIo>(instance);
+  std::optional<lat::Plan> p;
+  if (plan) p = planArgument<LatticeIo>(*plan);
+  def.title = inst.name();
+  render::LatticePicture picture;
+  {
+    const py::gil_scoped_release release;
+    picture = render::renderLattice(inst, p ? &*p : nullptr, def);
+  }
+  if (!picture.plan_valid &&
+      PyErr_WarnEx(PyExc_UserWarning, ("the plan is invalid: " + picture.plan_reason).c_str(), 1) != 0)
+    throw py::error_already_set();
+  return imageArray(picture.image);
+}
+
 }  // namespace
 
 void defineLattice(py::module_& m) {
@@ -76,6 +107,13 @@ void defineLattice(py::module_& m) {
         "lattice simulate`. Options: cell_size (m), time_limit (s of wall clock, default 600;\n"
         "TimeoutError when it runs out); with render_dir the evidence options of "
         "rearrange.simulate.");
+  m.def("render", &render, py::arg("instance"), py::arg("plan") = py::none(),
+        py::arg("view") = "top", py::arg("width") = 640, py::arg("height") = 480,
+        py::arg("plain") = true,
+        "The tray with every object in its start cell and each cell's goal object as a ring (and\n"
+        "the plan's diagram) as a (height, width, 3) uint8 array, as `rearrange lattice render`;\n"
+        "view 'top' (the tray fitted in) or 'perspective' (camera: azimuth, elevation, distance,\n"
+        "fov); plain=False adds the title, legend and numbers (the image then grows by them).");
 }
 
 }  // namespace rearrange::python

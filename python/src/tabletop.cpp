@@ -1,10 +1,8 @@
 // rearrange.generate / planners / plan / validate / simulate / render: the tabletop family.
-#include <cstring>
 #include <optional>
 #include <string>
 #include <utility>
 
-#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -12,7 +10,7 @@
 #include "families.h"
 #include "keywords.h"
 #include "module.h"
-#include "rearrange/render/image_limits.h"
+#include "picture.h"
 #include "rearrange/render/simulation_report.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/tabletop/generator.h"
@@ -83,14 +81,7 @@ py::array render(const py::dict& instance, const std::optional<py::dict>& plan,
   Keywords kw(kwargs, "render");
   const render::OrbitView camera = orbitArgument(kw, {});
   kw.finish();
-  if (view != "top" && view != "perspective")
-    throw InputError("view: must be top or perspective, got '" + view + "'");
-  for (const auto& [side, name] : {std::pair{width, "width"}, std::pair{height, "height"}})
-    if (side < 16 || side > render::kMaxImageSide)
-      throw InputError(std::string(name) + ": must be between 16 and " +
-                       std::to_string(render::kMaxImageSide) +
-                       " pixels (the limit per side), got " + std::to_string(side));
-  render::requireImageSize(width, height, "width/height");
+  checkPictureArguments(view, width, height);
   if (view == "perspective") render::checkOrbitView(camera);
   const tt::Instance inst = instanceArgument<TabletopIo>(instance);
   std::optional<tt::Plan> p;
@@ -110,10 +101,7 @@ py::array render(const py::dict& instance, const std::optional<py::dict>& plan,
     img = view == "top" ? renderer.topDownFitted(frame, w, h)
                         : renderer.perspective(frame, w, h, 2, camera);
   }
-  py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(img.height),
-                                 static_cast<py::ssize_t>(img.width), static_cast<py::ssize_t>(3)});
-  std::memcpy(out.mutable_data(), img.rgb.data(), img.rgb.size());
-  return std::move(out);
+  return imageArray(img);
 }
 
 }  // namespace

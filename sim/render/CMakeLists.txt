@@ -15,6 +15,7 @@ add_library(rearrange_render
   src/image.cpp
   src/image_limits.cpp
   src/lattice_evidence.cpp
+  src/lattice_view.cpp
   src/image_check.cpp
   src/mesh.cpp
   src/osmesa_context.cpp

@@ -92,3 +92,39 @@ def test_simulate_options_and_evidence(tmp_path, fig3, fig3_plan):
         lattice.simulate(fig3, fig3_plan, time_limit=1e-3)
     with pytest.raises(TypeError, match="unexpected keyword argument 'world_scale'"):
         lattice.simulate(fig3, fig3_plan, world_scale=1.0)
+
+
+def test_render_draws_the_start_cells_and_the_plan(fig3, fig3_plan):
+    import numpy as np
+    still = lattice.render(fig3)
+    assert still.shape == (480, 640, 3) and still.dtype == np.uint8 and still.std() > 0
+    # swapping the objects of cells 1 and 2 swaps what is seen there: the tray (1 x 8 cells,
+    # margins of 4% of its length) fills the width, centred in the height
+    swapped = lattice.render(dict(fig3, start=[3, 2] + fig3["start"][2:]))
+    px_per_cell = 640 / 8.64
+    col = [int((0.32 + k + 0.5) * px_per_cell) for k in (0, 1)]
+
+    def close(a, b):
+        return np.abs(a.astype(int) - b.astype(int)).max() <= 6
+
+    assert close(still[240, col[0]], swapped[240, col[1]]) and close(still[240, col[1]], swapped[240, col[0]])
+    assert not close(still[240, col[0]], still[240, col[1]])
+    diagram = lattice.render(fig3, fig3_plan)
+    assert diagram.shape == still.shape and (diagram != still).any()
+    side = lattice.render(fig3, fig3_plan, view="perspective", width=96, height=64, azimuth=30)
+    assert side.shape == (64, 96, 3)
+    annotated = lattice.render(fig3, fig3_plan, plain=False)
+    assert annotated.shape[1] > 640
+    with pytest.warns(UserWarning, match="the plan is invalid"):
+        lattice.render(fig3, dict(fig3_plan, operations=fig3_plan["operations"][:-1]), width=64, height=32)
+
+
+def test_render_bad_input(fig3):
+    with pytest.raises(ValueError, match=r"^view: must be top or perspective"):
+        lattice.render(fig3, view="side")
+    with pytest.raises(ValueError, match=r"^width: must be between 16 and 8192"):
+        lattice.render(fig3, width=8193)
+    with pytest.raises(ValueError, match=r"^instance: a 1 x 2000 lattice leaves"):
+        lattice.render(lattice.generate((1, 2000), seed=1))
+    with pytest.raises(TypeError, match="unexpected keyword argument 'colour'"):
+        lattice.render(fig3, colour="red")

@@ -12,6 +12,7 @@ add_library(rearrange_cli STATIC
   sim_commands.cpp
   rollout_commands.cpp
   render_commands.cpp
+  lattice_render_command.cpp
   bench_commands.cpp
 )
 target_include_directories(rearrange_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -15,9 +15,10 @@ void declareTabletopCommands(Commands& cli);  // generate, import-trlb, validate
 void declareRenderCommand(Commands& cli);     // pictures (sim/render)
 void declareSimulateCommand(Commands& cli);   // physics execution (sim/)
 void declareRolloutCommand(Commands& cli);    // plan once, K perturbed episodes (sim/rollout.h)
-void declareLatticeCommands(Commands& cli);   // lattice generate | validate | plan | analyze | simulate
+void declareLatticeCommands(Commands& cli);   // lattice generate | validate | plan | analyze | simulate | render
 void declareLatticeSimulateCommand(Commands& cli, CLI::App& lattice);  // lattice simulate (sim/)
 void declareLatticeRolloutCommand(Commands& cli, CLI::App& lattice);   // lattice rollout
+void declareLatticeRenderCommand(Commands& cli, CLI::App& lattice);    // lattice render (sim/render)
 void declareBenchCommands(Commands& cli);     // experiment specs -> JSON Lines logs; bench merge
 
 // The groups of subcommands in `rearrange --help`.

@@ -10,6 +10,14 @@ CLI::Validator imageSide() {
                      [](double v) { return v >= 16 && v <= render::kMaxImageSide; });
 }
 
+void addPictureOptions(CLI::App& c, PictureArgs& a) {
+  option(c, "-o", a.out, "FILE.png", "write the picture here")->required();
+  option(c, "--view", a.view, "VIEW", "from above, or the three-quarter camera")->check(oneOf({"top", "perspective"}));
+  option(c, "--width", a.width, "PX", "image width")->check(imageSide());
+  option(c, "--height", a.height, "PX", "image height (perspective)")->check(imageSide());
+  flag(c, "--plain", a.plain, "the picture alone: no title, legend or labels");
+}
+
 void addCameraOptions(CLI::App& app, render::OrbitView& view) {
   const char* group = "Three-quarter camera (the defaults look from above the far side at the robot)";
   option(app, "--azimuth", view.azimuth_deg, "DEG", "about z from +x")->check(closedRange(-360, 360))->group(group);

@@ -2,8 +2,8 @@
 // The evidence options shared by `simulate` and `lattice simulate`:
 //   --render DIR [--width PX] [--height PX] [--fps F] [--id-resolution PX_PER_MM]
 //   [--view perspective|top] [--azimuth DEG] [--elevation DEG] [--distance D] [--fov DEG]
-// and the three-quarter camera's options alone, which `render` takes too; and the perturbation
-// options, --perturb FILE [--seed S].
+// and the three-quarter camera's options alone, which `render` takes too; the options of the
+// picture commands; and the perturbation options, --perturb FILE [--seed S].
 #include <optional>
 #include <string>
 
@@ -25,6 +25,16 @@ struct EvidenceArgs {
 
 // Image sides: 16 to render::kMaxImageSide pixels.
 CLI::Validator imageSide();
+
+// What the picture commands (render, lattice render) were given: -o FILE.png, --view top or
+// perspective, --width, --height (perspective), --plain.
+struct PictureArgs {
+  std::string out;
+  std::string view = "top";
+  std::int64_t width = 800, height = 600;
+  bool plain = false;
+};
+void addPictureOptions(CLI::App& app, PictureArgs& args);
 
 // The camera's options, into `view` (whose values are the defaults help shows).
 void addCameraOptions(CLI::App& app, render::OrbitView& view);

@@ -1,4 +1,5 @@
-// Lattice subcommands: generate, validate, plan, analyze.
+// Lattice subcommands: generate, validate, plan, analyze (and, declared elsewhere, simulate,
+// rollout, render).
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -143,7 +144,7 @@ int analyze(const std::string& instance) {
 }  // namespace
 
 void declareLatticeCommands(Commands& cli) {
-  CLI::App& lattice = cli.add(cli.root(), "lattice", "lattice rearrangement: generate, validate, plan, analyze, simulate, rollout",
+  CLI::App& lattice = cli.add(cli.root(), "lattice", "lattice rearrangement: generate, validate, plan, analyze, simulate, rollout, render",
                               "  Exit codes: 0 success, 1 invalid plan or no plan within the limit, 2 bad input or usage.");
   lattice.group(kLatticeGroup);
   {
@@ -181,6 +182,7 @@ void declareLatticeCommands(Commands& cli) {
   }
   declareLatticeSimulateCommand(cli, lattice);
   declareLatticeRolloutCommand(cli, lattice);
+  declareLatticeRenderCommand(cli, lattice);
 }
 
 }  // namespace rearrange::cli

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli.h"
@@ -21,17 +22,14 @@ namespace {
 
 struct RenderArgs {
   std::string instance, plan;
-  std::string out;
-  std::string view = "top";
-  std::int64_t width = 800, height = 600;
+  PictureArgs picture;
   render::OrbitView camera;
-  bool plain = false;
 };
 
 int renderPicture(const RenderArgs& a) {
-  const std::string& out = a.out;
-  const std::string& view = a.view;
-  const std::int64_t width = a.width, height = a.height;
+  const std::string& out = a.picture.out;
+  const std::string& view = a.picture.view;
+  const std::int64_t width = a.picture.width, height = a.picture.height;
   const render::OrbitView& camera = a.camera;
   const tt::Instance inst = tt::readInstanceFile(a.instance);
   // the top view's height follows the table's aspect
@@ -40,19 +38,15 @@ int renderPicture(const RenderArgs& a) {
                              "--width (the height follows the table)");
   else
     render::requireImageSize(width, height, "--width/--height");
-  render::TabletopFrame frame;
-  frame.table = inst.table();
-  frame.disks = render::restingDisks(inst, inst.startArrangement());
-  frame.outlines = render::goalOutlines(inst);
   std::string title = inst.name().empty() ? a.instance : inst.name();
   std::vector<int> moves(inst.size(), 0), buffered(inst.size(), 0);
   const bool with_plan = !a.plan.empty();
+  std::optional<tt::Plan> plan;
   if (with_plan) {
-    const tt::Plan plan = tt::readPlanFile(a.plan);
-    const tt::ValidationResult v = tt::validatePlan(inst, plan.actions);
+    plan = tt::readPlanFile(a.plan);
+    const tt::ValidationResult v = tt::validatePlan(inst, plan->actions);
     if (!v.valid) std::cerr << "rearrange render: warning: the plan is invalid: " << v.reason << "\n";
-    render::addPlanDiagram(inst, plan.actions, frame);
-    for (const tt::Action& act : plan.actions) {
+    for (const tt::Action& act : plan->actions) {
       const int i = inst.indexOf(act.object);
       if (i < 0) continue;
       ++moves[i];
@@ -60,14 +54,15 @@ int renderPicture(const RenderArgs& a) {
     }
     std::ostringstream t;
     t.precision(4);
-    t << " | " << (plan.planner.empty() ? "plan" : plan.planner) << ": " << plan.actions.size() << " actions";
+    t << " | " << (plan->planner.empty() ? "plan" : plan->planner) << ": " << plan->actions.size() << " actions";
     if (v.valid) t << ", cost " << v.cost.total;
     else t << ", INVALID";
     title += t.str();
   }
+  const render::TabletopFrame frame = render::sceneFrame(inst, plan ? &plan->actions : nullptr);
   render::TabletopRenderer renderer;
   render::Image img;
-  const bool plain = a.plain;
+  const bool plain = a.picture.plain;
   if (view == "top") {
     img = renderer.topDown(frame, static_cast<int>(width));
   } else {
@@ -110,11 +105,7 @@ void declareRenderCommand(Commands& cli) {
       [a] { return renderPicture(*a); });
   positional(c, "INSTANCE", a->instance, "the instance file");
   positional(c, "PLAN", a->plan, "a plan file", true);
-  option(c, "-o", a->out, "FILE.png", "write the picture here")->required();
-  option(c, "--view", a->view, "VIEW", "from above, or the three-quarter camera")->check(oneOf({"top", "perspective"}));
-  option(c, "--width", a->width, "PX", "image width")->check(imageSide());
-  option(c, "--height", a->height, "PX", "image height (perspective)")->check(imageSide());
-  flag(c, "--plain", a->plain, "the picture alone: no title, legend or labels");
+  addPictureOptions(c, a->picture);
   addCameraOptions(c, a->camera);
   c.group(kTabletopGroup);
 }

@@ -26,27 +26,6 @@ int cellOf(const LatticeScene& scene, const Eigen::Vector2d& p) {
   return 0;
 }
 
-// Three-quarter view from the far side of the tray, towards the arm: the cups and the objects
-// they hold are seen in front of the arm rather than behind it.
-}  // namespace
-
-OrbitView latticeDefaultView() {
-  OrbitView v;
-  v.azimuth_deg = 70;
-  v.elevation_deg = 14;
-  v.distance = 2.6;
-  return v;
-}
-
-namespace {
-
-Eigen::Matrix4f boxMatrix(const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {
-  Eigen::Affine3d t = Eigen::Affine3d::Identity();
-  t.translate(centre);
-  t.scale(size);
-  return t.matrix().cast<float>();
-}
-
 }  // namespace
 
 LatticeImageCheck checkCells(const LatticeScene& scene, const std::vector<LocatedObject>& located,
@@ -85,29 +64,19 @@ LatticeEvidenceRecorder::LatticeEvidenceRecorder(LatticeScene scene, const robot
     : scene_(std::move(scene)),
       def_(std::move(def)),
       robot_(renderer_.renderer(), robot),
-      box_(renderer_.renderer().upload(boxMesh(Eigen::Vector3f(1, 1, 1)))),
+      tray_(renderer_.renderer()),
       files_(def_, tabletop::Table{scene_.cols * scene_.cell, scene_.rows * scene_.cell}, def_.id_px_per_mm) {}
 
 TabletopFrame LatticeEvidenceRecorder::frameOf(const EvidenceSnapshot& s, bool with_robot) const {
-  TabletopFrame f;
-  f.table = tabletop::Table{scene_.cols * scene_.cell, scene_.rows * scene_.cell};
-  for (std::size_t i = 0; i < s.disks.size(); ++i) {
-    DiskPose d;
-    d.index = i;
-    d.radius = scene_.object_radius;
-    d.height = scene_.object_height;
-    d.pose = s.disks[i];
-    f.disks.push_back(d);
-  }
-  for (const LatticeScene::Box& w : scene_.walls) f.robot.push_back({box_, boxMatrix(w.centre, w.size), Rgb{150, 120, 90}, false});
+  TabletopFrame f = tray_.frame(scene_, s.disks);
   if (with_robot) {
     const std::vector<DrawItem> arm = robot_.items(s.links);
     f.robot.insert(f.robot.end(), arm.begin(), arm.end());
     if (s.pedestal_top) {
       // a 10 cm square column from the base plate down to 0.6 m below the tray floor
       const Eigen::Vector3d& p = *s.pedestal_top;
-      f.robot.push_back({box_, boxMatrix(Eigen::Vector3d(p.x(), p.y(), (p.z() - 0.6) / 2), Eigen::Vector3d(0.1, 0.1, p.z() + 0.6)),
-                         Rgb{120, 124, 130}, false});
+      f.robot.push_back(tray_.box(Eigen::Vector3d(p.x(), p.y(), (p.z() - 0.6) / 2), Eigen::Vector3d(0.1, 0.1, p.z() + 0.6),
+                                  Rgb{120, 124, 130}));
     }
   }
   return f;
@@ -129,20 +98,11 @@ Image LatticeEvidenceRecorder::view(const EvidenceSnapshot& s, const std::string
 
 Image LatticeEvidenceRecorder::topView(const EvidenceSnapshot& s, bool goal_outlines) {
   TabletopFrame f = frameOf(s, false);
-  if (goal_outlines)
-    for (std::size_t c = 0; c < scene_.goal.size(); ++c)
-      f.outlines.push_back({scene_.cell_centres[c], scene_.object_radius * 1.2,
-                            objectColour(static_cast<std::size_t>(scene_.goal[c] - 1)), false});
+  if (goal_outlines) addGoalRings(scene_, f);
   Image top = renderer_.topDown(f, def_.top_width);
-  const Camera cam = TabletopRenderer::topDownCamera(f.table, def_.top_width, 0.04);
-  const double px_per_m = cam.width / (cam.x1 - cam.x0);
-  // cell numbers in each cell's upper left corner, object numbers on the objects
-  const int small = std::max(8, static_cast<int>(px_per_m * scene_.cell * 0.16));
-  for (std::size_t c = 0; c < scene_.cell_centres.size(); ++c)
-    labelAt(text_, top, cam, scene_.cell_centres[c] + Eigen::Vector2d(-0.36, 0.38) * scene_.cell, "c" + std::to_string(c + 1), small);
-  const int size = std::max(9, static_cast<int>(px_per_m * scene_.object_radius * 0.8));
-  for (std::size_t i = 0; i < s.disks.size(); ++i)
-    labelAt(text_, top, cam, s.disks[i].translation().head<2>(), std::to_string(i + 1), size);
+  std::vector<Eigen::Vector2d> xy;
+  for (const Eigen::Isometry3d& p : s.disks) xy.push_back(p.translation().head<2>());
+  labelLatticeTop(text_, top, TabletopRenderer::topDownCamera(f.table, def_.top_width, 0.04), scene_, xy);
   return top;
 }
 

@@ -75,21 +75,6 @@ void addEvidence(Json& report, const std::optional<Check>& check,
   report["evidence"] = recorder ? recorder->written() : std::vector<std::string>{};
 }
 
-LatticeScene sceneOf(const lattice::Instance& inst, const sim::LatticeTray& tray) {
-  LatticeScene s;
-  s.rows = tray.rows;
-  s.cols = tray.cols;
-  s.cell = tray.cell;
-  s.object_radius = tray.object_radius;
-  s.object_height = tray.object_height;
-  for (int c = 1; c <= inst.cells(); ++c) {
-    s.cell_centres.push_back(tray.cellCentre(c));
-    s.goal.push_back(inst.goalObject(c));
-  }
-  for (const sim::StaticBox& w : tray.walls()) s.walls.push_back({w.centre, w.size});
-  return s;
-}
-
 }  // namespace
 
 void checkSimConfig(const sim::SimConfig& c) {
@@ -203,7 +188,7 @@ LatticeSimulation simulateLattice(const lattice::Instance& inst, const lattice::
   std::unique_ptr<LatticeEvidenceRecorder> recorder;
   if (evidence) {
     const auto make = [&](const sim::World& world) {
-      return std::make_unique<LatticeEvidenceRecorder>(sceneOf(inst, tray), world.robot(),
+      return std::make_unique<LatticeEvidenceRecorder>(latticeScene(inst, tray), world.robot(),
                                                        *evidence);
     };
     cfg.observer_period_s = 1.0 / evidence->fps;

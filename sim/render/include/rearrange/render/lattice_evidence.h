@@ -16,21 +16,9 @@
 #include <Eigen/Core>
 
 #include "rearrange/render/evidence.h"
+#include "rearrange/render/lattice_view.h"
 
 namespace rearrange::render {
-
-// The tray as the renderer sees it (world metres); the simulation fills it in.
-struct LatticeScene {
-  int rows = 1, cols = 1;
-  double cell = 0.05;
-  double object_radius = 0.015, object_height = 0.02;
-  std::vector<Eigen::Vector2d> cell_centres;  // by cell - 1
-  std::vector<int> goal;                      // goal object of each cell, by cell - 1
-  struct Box {
-    Eigen::Vector3d centre, size;
-  };
-  std::vector<Box> walls;
-};
 
 struct LatticeCellImageCheck {
   int cell = 0;
@@ -53,9 +41,6 @@ struct LatticeImageCheck {
 // Located objects by pixels -> the cell verdicts (separate from rendering so tests can feed it).
 LatticeImageCheck checkCells(const LatticeScene& scene, const std::vector<LocatedObject>& located,
                              const std::vector<Eigen::Vector2d>& physics_xy, double tolerance_mm, double flag_mm);
-
-// The default three-quarter camera of lattice evidence: low, from the tray's far side.
-OrbitView latticeDefaultView();
 
 class LatticeEvidenceRecorder {
  public:
@@ -82,7 +67,7 @@ class LatticeEvidenceRecorder {
   EvidenceDef def_;
   TabletopRenderer renderer_;
   RobotDrawer robot_;
-  MeshId box_;
+  LatticeTrayDrawer tray_;
   TextPainter text_;
   EvidenceFiles files_;
 };
