@@ -141,6 +141,16 @@ TEST(RenderTest, ObjectColoursAreDistinct) {
     seen.insert(c.r | (c.g << 8) | (c.b << 16));
   }
   EXPECT_EQ(seen.size(), 64u);
+  // the first 40 (issue 17) are told apart at a glance: every pair, and each from the table, the
+  // tray walls and the background, differ by more than 20 CIE76 units (2.3 is just noticeable)
+  static_assert(kDistinctColours >= 40);
+  for (std::size_t i = 0; i < 40; ++i) {
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_GT(colourDifference(objectColour(i), objectColour(j)), 20.0) << i << " and " << j;
+    for (const Rgb scenery : {Rgb{222, 206, 178}, Rgb{150, 120, 90}, Rgb{236, 240, 245}})
+      EXPECT_GT(colourDifference(objectColour(i), scenery), 20.0) << i;
+  }
+  EXPECT_NEAR(colourDifference(Rgb{255, 255, 255}, Rgb{0, 0, 0}), 100.0, 0.1);  // L* from 0 to 100
 }
 
 TEST(ImageFilesTest, PngAndGifRoundTrip) {

@@ -19,6 +19,7 @@ add_library(rearrange_render
   src/image_check.cpp
   src/mesh.cpp
   src/osmesa_context.cpp
+  src/palette.cpp
   src/renderer.cpp
   src/robot_view.cpp
   src/simulation_report.cpp

@@ -52,11 +52,6 @@ std::vector<Move> movesOf(const lattice::Instance& inst, const std::vector<latti
   return moves;
 }
 
-Rgb paler(Rgb c) {
-  return {static_cast<std::uint8_t>((c.r + 255) / 2), static_cast<std::uint8_t>((c.g + 255) / 2),
-          static_cast<std::uint8_t>((c.b + 255) / 2)};
-}
-
 // v to `digits` significant digits
 std::string significant(double v, int digits) {
   std::ostringstream s;
@@ -141,7 +136,7 @@ void LatticeTrayDrawer::addPlanDiagram(const LatticeScene& scene, const lattice:
     const bool to_goal = inst.goalCell(m.object) == m.to;
     const double head = std::min(0.3 * cell, 0.5 * len), shaft = (to_goal ? 0.06 : 0.03) * cell;
     const Rgb colour = to_goal ? objectColour(static_cast<std::size_t>(m.object - 1))
-                               : paler(objectColour(static_cast<std::size_t>(m.object - 1)));
+                               : pale(objectColour(static_cast<std::size_t>(m.object - 1)));
     const Eigen::Vector2d mid = from + dir * (len - head) / 2, neck = from + dir * (len - head);
     f.robot.push_back({box_, boxMatrix(Eigen::Vector3d(mid.x(), mid.y(), z), Eigen::Vector3d(len - head, shaft, 1e-4), yaw),
                        colour, true});

@@ -13,25 +13,6 @@ namespace {
 
 constexpr double kTableThickness = 0.03;
 
-Rgb hsv(double h, double s, double v) {
-  const double c = v * s, hp = h * 6.0, x = c * (1 - std::fabs(std::fmod(hp, 2.0) - 1));
-  double r = 0, g = 0, b = 0;
-  if (hp < 1) r = c, g = x;
-  else if (hp < 2) r = x, g = c;
-  else if (hp < 3) g = c, b = x;
-  else if (hp < 4) g = x, b = c;
-  else if (hp < 5) r = x, b = c;
-  else r = c, b = x;
-  const double m = v - c;
-  const auto q = [&](double u) { return static_cast<std::uint8_t>(std::lround(255 * (u + m))); };
-  return {q(r), q(g), q(b)};
-}
-
-Rgb pale(Rgb c) {
-  return {static_cast<std::uint8_t>((c.r + 255) / 2), static_cast<std::uint8_t>((c.g + 255) / 2),
-          static_cast<std::uint8_t>((c.b + 255) / 2)};
-}
-
 // Unique ID colour of object index i (index + 1 in 24 bits; 0 is the background).
 Rgb idColour(std::size_t i) {
   const std::uint32_t code = static_cast<std::uint32_t>(i + 1);
@@ -77,12 +58,6 @@ double overlayHeight(const TabletopFrame& f) {
 }
 
 }  // namespace
-
-Rgb objectColour(std::size_t index) {
-  const double h = std::fmod(0.02 + 0.61803398875 * static_cast<double>(index), 1.0);
-  const double s = index % 3 == 1 ? 0.55 : 0.75, v = index % 2 == 0 ? 0.90 : 0.72;
-  return hsv(h, s, v);
-}
 
 std::vector<DiskPose> restingDisks(const tabletop::Instance& inst, const tabletop::Arrangement& at, double height) {
   std::vector<DiskPose> out;

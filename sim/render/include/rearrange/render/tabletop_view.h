@@ -10,14 +10,12 @@
 
 #include <Eigen/Geometry>
 
+#include "rearrange/render/palette.h"
 #include "rearrange/render/renderer.h"
 #include "rearrange/tabletop/instance.h"
 #include "rearrange/tabletop/plan.h"
 
 namespace rearrange::render {
-
-// Colour of the object at this index of the instance (golden-ratio hues, stable forever).
-Rgb objectColour(std::size_t index);
 
 struct DiskPose {
   std::size_t index = 0;  // index in the instance (colour and ID)
