@@ -9,6 +9,7 @@
 #include "rearrange/common/input_error.h"
 #include "rearrange/lattice/instance.h"
 #include "rearrange/render/animation.h"
+#include "rearrange/render/canvas.h"
 #include "rearrange/render/lattice_view.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/tabletop/generator.h"
@@ -174,6 +175,26 @@ TEST(ImageFilesTest, PngAndGifRoundTrip) {
   EXPECT_EQ(info.frames, 2);
   EXPECT_EQ(dir.count(), 2u);
   EXPECT_THROW(readPng(dir.file("a.gif")), rearrange::InputError);
+}
+
+TEST(ImageFilesTest, FitIntoCentresSmallerImagesAndShrinksLargerOnes) {
+  const Rgb red{200, 0, 0}, blue{0, 0, 100}, white{255, 255, 255};
+  const Image padded = fitInto(Image(10, 6, red), 20, 10);
+  ASSERT_EQ(padded.width, 20);
+  ASSERT_EQ(padded.height, 10);
+  EXPECT_EQ(padded.at(5, 2), red);  // the image spans x 5..14, y 2..7
+  EXPECT_EQ(padded.at(14, 7), red);
+  EXPECT_EQ(padded.at(4, 2), white);
+  EXPECT_EQ(padded.at(15, 7), white);
+  Image wide(40, 10, blue);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 20; ++x) wide.set(x, y, red);
+  const Image shrunk = fitInto(wide, 20, 20);  // half size: 20 x 5, rows 7..11
+  ASSERT_EQ(shrunk.width, 20);
+  EXPECT_EQ(shrunk.at(2, 9), red);
+  EXPECT_EQ(shrunk.at(17, 9), blue);
+  EXPECT_EQ(shrunk.at(10, 6), white);
+  EXPECT_EQ(shrunk.at(10, 12), white);
 }
 
 TEST(RenderCliTest, DrawsInstancesAndPlanDiagrams) {

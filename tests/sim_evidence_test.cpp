@@ -7,6 +7,7 @@
 #include "rearrange/common/json_reader.h"
 #include "rearrange/render/image.h"
 #include "support/cli_runner.h"
+#include "support/evidence_folder.h"
 
 namespace rearrange::testing {
 namespace {
@@ -39,15 +40,10 @@ TEST_P(EvidenceTest, SimulateWritesDecodableEvidenceAndTheImageVerdictAgreesWith
   for (const Json& o : ic["objects"]) EXPECT_TRUE(o["seen"].get<bool>());
 
   const std::string ev = dir.file("evidence");
-  for (const char* name : {"start.png", "goal.png", "final.png", "place_000.png", "place_004.png"}) {
-    const render::Image img = render::readPng(ev + "/" + name);
-    EXPECT_GT(img.width, 100) << name;
-    // not blank: the first row differs from some pixel in the middle
-    bool varied = false;
-    for (int y = 0; y < img.height && !varied; y += 5)
-      for (int x = 0; x < img.width && !varied; x += 5) varied = img.at(x, y) != img.at(0, 0);
-    EXPECT_TRUE(varied) << name;
-  }
+  for (const char* name : {"start.png", "goal.png", "final.png", "place_000.png", "place_004.png"})
+    EXPECT_TRUE(std::filesystem::exists(ev + "/" + name)) << name;
+  // every still image at one size (so they tile) and none blank
+  expectEvidenceFramesOfOneSizeNotBlank(ev, 8);
   EXPECT_FALSE(std::filesystem::exists(ev + "/place_005.png"));
   const render::GifInfo gif = render::readGifInfo(ev + "/animation.gif");
   EXPECT_EQ(gif.width, 160);

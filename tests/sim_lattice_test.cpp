@@ -17,6 +17,7 @@
 #include "rearrange/render/image.h"
 #include "rearrange/sim/lattice_executor.h"
 #include "support/cli_runner.h"
+#include "support/evidence_folder.h"
 
 namespace rearrange::sim {
 namespace {
@@ -213,14 +214,10 @@ TEST(SimLattice, EvidenceDecodesAndThePixelVerdictAgreesWithPhysics) {
     EXPECT_TRUE(ic["cells"][c]["agrees"].get<bool>());
   }
   const std::string ev = dir.file("ev");
-  for (const char* name : {"start.png", "goal.png", "final.png", "op_000.png", "op_003.png"}) {
-    const render::Image img = render::readPng(ev + "/" + name);
-    EXPECT_GT(img.width, 100) << name;
-    bool varied = false;
-    for (int y = 0; y < img.height && !varied; y += 5)
-      for (int x = 0; x < img.width && !varied; x += 5) varied = img.at(x, y) != img.at(0, 0);
-    EXPECT_TRUE(varied) << name;
-  }
+  for (const char* name : {"start.png", "goal.png", "final.png", "op_000.png", "op_003.png"})
+    EXPECT_TRUE(std::filesystem::exists(ev + "/" + name)) << name;
+  // every still image at one size (so they tile) and none blank
+  testing::expectEvidenceFramesOfOneSizeNotBlank(ev, 7);
   EXPECT_FALSE(std::filesystem::exists(ev + "/op_004.png"));
   const render::GifInfo gif = render::readGifInfo(ev + "/animation.gif");
   EXPECT_EQ(gif.width, 160);

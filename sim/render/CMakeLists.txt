@@ -10,6 +10,7 @@ add_library(rearrange_render
   src/animation.cpp
   src/annotate.cpp
   src/camera.cpp
+  src/canvas.cpp
   src/evidence.cpp
   src/evidence_files.cpp
   src/image.cpp

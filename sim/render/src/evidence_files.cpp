@@ -1,8 +1,12 @@
 #include "rearrange/render/evidence_files.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <tuple>
 
 #include "rearrange/common/input_error.h"
+#include "rearrange/render/canvas.h"
 #include "rearrange/render/evidence.h"
 #include "rearrange/render/image_limits.h"
 
@@ -27,6 +31,18 @@ void checkSizes(const EvidenceDef& def, const tabletop::Table& table, double id_
   requireIdImageSize(w, h, "--id-resolution");
 }
 
+// The one size of every still image: the larger of the frames and the top-down images, with room
+// for the title bar (withLegend's) and for a legend about a third as wide; within the limits on
+// drawn images (then the canvas shrinks, and the images with it).
+std::pair<int, int> canvasSize(const EvidenceDef& def, const tabletop::Table& table) {
+  const int frame_h = def.top_frames ? TabletopRenderer::topDownCamera(table, def.width, 0.04).height : def.height;
+  const Camera top = TabletopRenderer::topDownCamera(table, def.top_width, 0.04);
+  const double w = std::max(def.width, top.width), h = std::max(frame_h, top.height);
+  const double cw = w * 1.35, ch = h + 2 * std::clamp(static_cast<int>(h) / 40, 11, 22);
+  const double s = std::min({1.0, kMaxImageSide / cw, kMaxImageSide / ch, std::sqrt(kMaxImagePixels / (cw * ch))});
+  return {static_cast<int>(cw * s), static_cast<int>(ch * s)};
+}
+
 }  // namespace
 
 EvidenceFiles::EvidenceFiles(const EvidenceDef& def, const tabletop::Table& world_table, double id_px_per_mm)
@@ -40,6 +56,7 @@ EvidenceFiles::EvidenceFiles(const EvidenceDef& def, const tabletop::Table& worl
     throw InputError("--width/--height: must be at least 16 pixels");
   if (!(def.fps > 0 && def.fps <= 60)) throw InputError("--fps: must be in (0, 60]");
   checkSizes(def, world_table, id_px_per_mm);
+  std::tie(canvas_width_, canvas_height_) = canvasSize(def, world_table);
   std::error_code ec;
   std::filesystem::create_directories(directory_, ec);
   if (ec || !std::filesystem::is_directory(directory_))
@@ -48,7 +65,7 @@ EvidenceFiles::EvidenceFiles(const EvidenceDef& def, const tabletop::Table& worl
 
 void EvidenceFiles::png(const std::string& name, const Image& image) {
   const std::string path = inDirectory(directory_, name.c_str());
-  writePng(path, image);
+  writePng(path, fitInto(image, canvas_width_, canvas_height_));
   written_.push_back(path);
 }
 

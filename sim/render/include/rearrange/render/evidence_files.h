@@ -1,8 +1,9 @@
 #pragma once
 // The directory of one episode's evidence, shared by the tabletop and lattice recorders: it
-// checks the definition and every image size, creates the directory, writes the still images,
-// paces the animation (fps frames per simulated second) and encodes each frame as it comes
-// (animation.gif, and animation.mp4 when ffmpeg is installed), and lists every file written.
+// checks the definition and every image size, creates the directory, writes the still images
+// (all at one size), paces the animation (fps frames per simulated second) and encodes each
+// frame as it comes (animation.gif, and animation.mp4 when ffmpeg is installed), and lists every
+// file written.
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ class EvidenceFiles {
   // is created then.
   EvidenceFiles(const EvidenceDef& def, const tabletop::Table& world_table, double id_px_per_mm);
 
+  // Every still image is written at one size (canvas.h), so the frames of a folder tile.
   void png(const std::string& name, const Image& image);
   // True (and the next frame scheduled) when an animation frame is due at this simulated time.
   bool frameDue(double time);
@@ -34,6 +36,7 @@ class EvidenceFiles {
  private:
   std::string directory_;
   double fps_;
+  int canvas_width_ = 0, canvas_height_ = 0;
   GifStreamWriter gif_;
   Mp4StreamWriter mp4_;
   double next_frame_time_ = 0;

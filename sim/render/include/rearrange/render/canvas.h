@@ -1,0 +1,10 @@
+#pragma once
+// One size for the still images of an evidence folder, so that its frames tile: each image is
+// centred on a canvas of that size, scaled down (by area averaging) only where it is larger.
+#include "rearrange/render/image.h"
+
+namespace rearrange::render {
+
+Image fitInto(const Image& image, int width, int height, Rgb background = Rgb{255, 255, 255});
+
+}  // namespace rearrange::render
