@@ -10,14 +10,17 @@ add_library(rearrange_render
   src/animation.cpp
   src/annotate.cpp
   src/camera.cpp
+  src/canvas.cpp
   src/evidence.cpp
   src/evidence_files.cpp
   src/image.cpp
   src/image_limits.cpp
   src/lattice_evidence.cpp
+  src/lattice_view.cpp
   src/image_check.cpp
   src/mesh.cpp
   src/osmesa_context.cpp
+  src/palette.cpp
   src/pixel_observer.cpp
   src/renderer.cpp
   src/robot_view.cpp
