@@ -375,17 +375,24 @@ std::vector<LocatedObject> TabletopRenderer::observe(const TabletopFrame& frame,
   const tabletop::Table& t = frame.table;
   const double half = 0.55 * std::hypot(t.width, t.height);
   const int side = static_cast<int>(std::min<double>(kMaxIdImageSide, std::ceil(2 * half * 1000 * px_per_mm)));
-  const Camera cam = Camera::obliqueOrthographic(Eigen::Vector3f(static_cast<float>(t.width / 2), static_cast<float>(t.height / 2), 0),
-                                                 oblique_azimuth_deg, kObliqueElevationDeg, half, half, side, side);
-  const ViewEstimate slanted = estimate(idImage(tops, cam, true), cam, tops, objects, false);
-
+  std::vector<ViewEstimate> views{overhead};
+  // from the side away from the robot, then from either side of it: an arm folded over a place
+  // near the robot's edge hides it from the far side
+  for (const double turn : {0.0, 90.0, -90.0}) {
+    const Camera cam = Camera::obliqueOrthographic(
+        Eigen::Vector3f(static_cast<float>(t.width / 2), static_cast<float>(t.height / 2), 0),
+        oblique_azimuth_deg + turn, kObliqueElevationDeg, half, half, side, side);
+    views.push_back(estimate(idImage(tops, cam, true), cam, tops, objects, false));
+  }
   std::vector<LocatedObject> out(objects);
   for (std::size_t i = 0; i < objects; ++i) {
     out[i].index = i;
-    const ViewEstimate& best = overhead.support[i] >= slanted.support[i] ? overhead : slanted;
-    out[i].pixels = best.support[i];
-    out[i].seen = best.support[i] > 0;
-    if (out[i].seen) out[i].centre = best.centre[i];
+    const ViewEstimate* best = &views.front();
+    for (const ViewEstimate& v : views)
+      if (v.support[i] > best->support[i]) best = &v;
+    out[i].pixels = best->support[i];
+    out[i].seen = best->support[i] > 0;
+    if (out[i].seen) out[i].centre = best->centre[i];
   }
   return out;
 }

@@ -98,13 +98,14 @@ class TabletopRenderer {
   // px_per_mm pixels per millimetre, and every disk's pixel centroid in table coordinates.
   std::vector<LocatedObject> locate(const TabletopFrame& frame, std::size_t objects, double px_per_mm = 1.0,
                                     Image* id_image = nullptr);
-  // What two cameras see of the table, the frame's robot drawn over the disks in an occluder
-  // colour: the overhead ID render, and a parallel view slanted at kObliqueElevationDeg from
-  // oblique_azimuth_deg (the side away from the robot, so it sees under a lowered arm) that
-  // shows the disks' top faces. An object nothing hides overhead is its pixel centroid there;
-  // otherwise a circle of its known radius is fitted to the visible part of its top face's
-  // outline, carried back to the table from the view that sees more of it; with fewer than
-  // kMinOutlinePoints outline points in both views it is not seen. Each top face's height is
+  // What four cameras see of the table, the frame's robot drawn over the disks in an occluder
+  // colour: the overhead ID render, and three parallel views slanted at kObliqueElevationDeg
+  // from oblique_azimuth_deg (the side away from the robot, so they see under a lowered arm)
+  // and 90 degrees to either side of it, which show the disks' top faces. An object nothing
+  // hides overhead is its pixel centroid there; otherwise a circle of its known radius is fitted
+  // to the visible part of its top face's outline, carried back to the table from the view that
+  // sees most of it; with fewer than kMinOutlinePoints outline points in every view it is not
+  // seen. Each top face's height is
   // taken as known (the frame's pose: resting, or at the height the robot holds it at).
   std::vector<LocatedObject> observe(const TabletopFrame& frame, std::size_t objects, double px_per_mm,
                                      double oblique_azimuth_deg);
