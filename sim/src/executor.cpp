@@ -728,11 +728,15 @@ class Episode {
       if ((a.place - inst_.disk(static_cast<std::size_t>(index)).goal).norm() < 1e-9)
         at_goal_[static_cast<std::size_t>(index)] = true;
     }
+    const std::vector<tt::Vec2> before = believed_;
     look();
-    bool collided = false;
+    bool collided = false, moved = false;
     for (std::size_t f = failures_before; f < report_.failures.size(); ++f)
       collided = collided || report_.failures[f].kind == "collision";
-    if (collided && replan("collision", i + 1))
+    for (std::size_t j = 0; j < before.size(); ++j)
+      moved = moved || (static_cast<int>(j) != index && seen_[j] && (believed_[j] - before[j]).norm() > correct_m_);
+    // a touch that moved nothing the robot can see needs no new plan
+    if (collided && (!moved || replan("collision", i + 1)))
       for (std::size_t f = failures_before; f < report_.failures.size(); ++f) report_.failures[f].recovered = true;
     correctObjects(false);
     return false;
