@@ -10,6 +10,7 @@ add_library(rearrange_robots
   src/mesh.cpp
   src/ik.cpp
   src/presets.cpp
+  src/rig.cpp
   src/data_directory.cpp
 )
 add_library(rearrange::robots ALIAS rearrange_robots)

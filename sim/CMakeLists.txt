@@ -8,6 +8,8 @@ add_library(rearrange_sim
   src/world.cpp
   src/trajectory.cpp
   src/base_path.cpp
+  src/episode_core.cpp
+  src/failure.cpp
   src/executor.cpp
   src/motion.cpp
   src/lattice_tool.cpp

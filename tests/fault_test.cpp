@@ -137,7 +137,7 @@ void expectDivergenceReported(const sim::SimConfig& cfg) {
   const sim::SimReport r = sim::simulatePlan(inst, plan, cfg);
   EXPECT_FALSE(r.success);
   bool diverged = false;
-  for (const sim::Failure& f : r.failures) diverged = diverged || f.kind == "physics_diverged";
+  for (const sim::Failure& f : r.failures) diverged = diverged || f.kind == sim::FailureKind::kPhysicsDiverged;
   EXPECT_TRUE(diverged) << sim::reportToJson(r).dump(2);
   const Json j = sim::reportToJson(r);
   expectNoNonFiniteNumbers(j, "");

@@ -118,7 +118,7 @@ TEST(SimClosedLoop, ADroppedObjectIsReplanned) {
   const Json j = reportToJson(r);
   EXPECT_TRUE(r.success) << j.dump(2);
   ASSERT_FALSE(r.failures.empty());
-  EXPECT_EQ(r.failures[0].kind, "object_dropped");
+  EXPECT_EQ(r.failures[0].kind, sim::FailureKind::kObjectDropped);
   EXPECT_TRUE(r.failures[0].recovered);
   ASSERT_FALSE(r.replans.empty());
   EXPECT_EQ(r.replans[0].reason, "object_dropped");
@@ -131,7 +131,7 @@ TEST(SimClosedLoop, ADroppedObjectIsReplanned) {
   const SimReport o = simulatePlan(s.inst, s.plan, open);
   EXPECT_FALSE(o.success);
   ASSERT_FALSE(o.failures.empty());
-  EXPECT_EQ(o.failures[0].kind, "object_dropped");
+  EXPECT_EQ(o.failures[0].kind, sim::FailureKind::kObjectDropped);
 }
 
 TEST(SimClosedLoop, AStartPoseTenMillimetresOffIsPickedWhereItIsSeen) {

@@ -79,7 +79,7 @@ TEST(SimExecution, PickOutOfReachOnABigTableIsAFailureOfThatAction) {
   EXPECT_FALSE(r.success);
   ASSERT_EQ(r.failures.size(), 1u);
   EXPECT_EQ(r.failures[0].action, 1);
-  EXPECT_EQ(r.failures[0].kind, "unreachable");
+  EXPECT_EQ(r.failures[0].kind, sim::FailureKind::kUnreachable);
   // the first action was executed
   ASSERT_EQ(r.actions.size(), 2u);
   EXPECT_TRUE(r.actions[0].completed);
@@ -95,7 +95,7 @@ TEST(SimExecution, UnknownObjectIsAnInvalidAction) {
   EXPECT_FALSE(r.success);
   ASSERT_EQ(r.failures.size(), 1u);
   EXPECT_EQ(r.failures[0].action, 1);
-  EXPECT_EQ(r.failures[0].kind, "invalid_action");
+  EXPECT_EQ(r.failures[0].kind, sim::FailureKind::kInvalidAction);
 }
 
 TEST(SimExecution, PickWhereThereIsNoObjectIsAFailedGrasp) {
@@ -103,7 +103,7 @@ TEST(SimExecution, PickWhereThereIsNoObjectIsAFailedGrasp) {
   const SimReport r = simulatePlan(inst, planOf({{1, {0.7, 0.2}, {0.8, 0.2}}}));
   ASSERT_FALSE(r.failures.empty());
   EXPECT_EQ(r.failures[0].action, 0);
-  EXPECT_EQ(r.failures[0].kind, "grasp_failed");
+  EXPECT_EQ(r.failures[0].kind, sim::FailureKind::kGraspFailed);
   EXPECT_FALSE(r.success);
 }
 
@@ -114,7 +114,7 @@ TEST(SimExecution, PlaceOntoAnotherObjectIsACollision) {
   EXPECT_FALSE(r.success);
   ASSERT_FALSE(r.failures.empty());
   EXPECT_EQ(r.failures[0].action, 0);
-  EXPECT_EQ(r.failures[0].kind, "collision");
+  EXPECT_EQ(r.failures[0].kind, sim::FailureKind::kCollision);
   EXPECT_TRUE(r.objects[2].disturbed);
 }
 

@@ -49,7 +49,7 @@ lat::Plan threeCyclePlan() { return planOf({{1, 2, 0}, {2, 3, 2}, {3, 1, 3}, {1,
 
 void expectAllCorrect(const LatticeSimReport& r, const lat::Instance& inst) {
   EXPECT_TRUE(r.success);
-  for (const LatticeFailure& f : r.failures) ADD_FAILURE() << "operation " << f.operation << " " << f.kind << ": " << f.message;
+  for (const LatticeFailure& f : r.failures) ADD_FAILURE() << "operation " << f.action << " " << f.kind << ": " << f.message;
   ASSERT_EQ(r.cells.size(), static_cast<std::size_t>(inst.cells()));
   for (const CellResult& c : r.cells) {
     EXPECT_TRUE(c.correct) << "cell " << c.cell << " holds " << c.found << ", expected " << c.expected;
@@ -163,8 +163,8 @@ TEST(SimLattice, CorruptedPlansAreReportedWithTheirOperationIndex) {
     const LatticeSimReport r = simulateLatticePlan(inst, planOf(c.ops));
     EXPECT_FALSE(r.success);
     ASSERT_EQ(r.failures.size(), 1u) << c.kind;
-    EXPECT_EQ(r.failures[0].operation, c.index) << c.kind << ": " << r.failures[0].message;
-    EXPECT_EQ(r.failures[0].kind, c.kind) << r.failures[0].message;
+    EXPECT_EQ(r.failures[0].action, c.index) << c.kind << ": " << r.failures[0].message;
+    EXPECT_STREQ(failureKindName(r.failures[0].kind), c.kind) << r.failures[0].message;
     // operations before the faulty one were executed
     for (int i = 0; i < c.index; ++i) EXPECT_TRUE(r.operations[static_cast<std::size_t>(i)].completed);
   }
@@ -192,7 +192,7 @@ TEST(SimLattice, ATrayBeyondTheArmsReachIsAnUnreachableFailure) {
       simulateLatticePlan(make(1, 8, {8, 2, 3, 4, 5, 6, 7, 1}, 1), planOf({{8, 1, 0}, {1, 8, 1}, {8, 0, 8}}), cfg);
   EXPECT_FALSE(r.success);
   ASSERT_FALSE(r.failures.empty());
-  EXPECT_EQ(r.failures[0].kind, "unreachable") << r.failures[0].message;
+  EXPECT_EQ(r.failures[0].kind, sim::FailureKind::kUnreachable) << r.failures[0].message;
 }
 
 TEST(SimLattice, EvidenceDecodesAndThePixelVerdictAgreesWithPhysics) {

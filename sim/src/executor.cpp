@@ -9,10 +9,9 @@
 #include <sstream>
 #include <utility>
 
-#include "rearrange/robots/ik.h"
+#include "episode_core.h"
+#include "rearrange/robots/rig.h"
 #include "rearrange/sim/base_path.h"
-#include "rearrange/sim/motion.h"
-#include "rearrange/sim/trajectory.h"
 #include "rearrange/tabletop/cost.h"
 #include "replan.h"
 
@@ -25,25 +24,30 @@ using Eigen::Vector3d;
 using Eigen::VectorXd;
 namespace tt = rearrange::tabletop;
 
-const Vector3d kDown(0, 0, -1);
-
-std::string fmt(double v, int precision = 4) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
+using detail::Abort;
+using detail::fmt;
 
 std::string point(const tt::Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
 
-// Thrown inside an episode to end the current action; the failure is already recorded.
-struct Abort {};
+bool isMobile(const tt::Instance& inst) { return inst.robot().type == tt::RobotType::kMobile; }
+
+robots::Rig rigFor(const tt::Instance& inst, const SimConfig& cfg) {
+  if (isMobile(inst)) return robots::mobileKr5Rig(cfg.mobile, cfg.cup);
+  return robots::stationaryKr5Rig(inst.table().width * cfg.world_scale, cfg.mount, cfg.cup);
+}
 
 class Episode {
  public:
   Episode(const tt::Instance& inst, const tt::Plan& plan, const SimConfig& cfg)
-      : inst_(inst), plan_(plan), cfg_(cfg), s_(cfg.world_scale) {
-    mobile_ = inst.robot().type == tt::RobotType::kMobile;
+      : inst_(inst), plan_(plan), cfg_(cfg), s_(cfg.world_scale), core_(cfg, rigFor(inst, cfg), report_.failures) {
+    mobile_ = isMobile(inst);
+    core_.object_name = [this](int disk) { return "object " + std::to_string(inst_.disk(static_cast<std::size_t>(disk)).id); };
+    core_.on_step = [this](const VectorXd& q) { track(q); };
+    chain_.model = &model_;
+    chain_.unit = s_;
+    chain_.name = [this](const Vector3d& p) {
+      return "tool point (" + fmt(p.x() / s_) + ", " + fmt(p.y() / s_) + ") at height " + fmt(p.z() / s_);
+    };
     report_.robot = tt::robotTypeName(inst.robot().type);
     report_.tolerance_mm = cfg.tolerance_mm;
     report_.world_scale = s_;
@@ -109,7 +113,8 @@ class Episode {
     try {
       if (!diverged_) {
         if (world_->held() >= 0) world_->release();
-        handled_ = -1;
+        core_.releasedAll();
+        handle(-1);
         settle();
       }
     } catch (const Abort&) {
@@ -126,22 +131,29 @@ class Episode {
   const tt::Plan& plan_;
   const SimConfig& cfg_;
   const double s_;
+  SimReport report_;
+  detail::EpisodeCore core_;
+  // the core's world, posture and state under the names the script uses
+  const robots::RobotModel& model_ = core_.model();
+  const Isometry3d& base_ = core_.rig().base;
+  World* world_ = nullptr;
+  VectorXd& q_cmd_ = core_.q_cmd;
+  int& action_ = core_.action;
+  bool& fatal_ = core_.fatal;
+  bool& diverged_ = core_.diverged;
+  detail::IkChain chain_;
   bool mobile_ = false;
   tt::Table table_;
   double h_ = 0, safe_z_ = 0, clearance_ = 0;
-  robots::RobotModel model_;
-  Isometry3d base_ = Isometry3d::Identity();
-  int first_arm_ = 0;  // joints before it belong to the mobile base
-  std::unique_ptr<World> world_;
-  TrajectoryLimits limits_, base_limits_;
-  VectorXd q_cmd_;  // last commanded joint positions
-  SimReport report_;
+  TrajectoryLimits base_limits_;
 
-  int action_ = -1;
   std::vector<tt::Action> script_;  // the plan's actions; closed loop: re-planned tails
-  long observe_every_ = static_cast<long>(std::lround(cfg_.observer_period_s / cfg_.world.time_step));
   int handled_ = -1;  // disk index being handled (descent to retreat)
-  bool fatal_ = false, diverged_ = false;
+  void handle(int disk) {
+    handled_ = disk;
+    core_.handled.clear();
+    if (disk >= 0) core_.handled.insert(disk);
+  }
   // perturbations (perturbation.h): null without one, and then nothing below is used
   const Perturbation* perturb_ = cfg_.perturbation ? &*cfg_.perturbation : nullptr;
   Rng grasp_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kGraspOffset);
@@ -151,14 +163,11 @@ class Episode {
   Vector3d base_error_ = Vector3d::Zero();  // [m] mobile: real base position - believed
   std::vector<Vector3d> reference_;  // disturbance reference positions (world)
   std::vector<bool> disturbed_;
-  std::set<std::pair<int, int>> touched_;  // (action, disk) collisions already reported
-  Vector3d grasp_in_tool_ = Vector3d::Zero();  // held disk's centre in the tool frame
-  // where the robot believes the held disk's centre is in the tool frame: grasp_in_tool_ less
+  // where the robot believes the held disk's centre is in the tool frame: where it is, less
   // what a perturbation hides from it (start pose, grasp miss, base error at the pick)
   Vector3d believed_in_tool_ = Vector3d::Zero();
   double ee_path_ = 0, base_path_ = 0;
   Vector2d last_tcp_ = Vector2d::Zero(), last_base_ = Vector2d::Zero();
-  int carrying_ = -1;  // disk the robot believes its cup holds (a vacuum sensor's view)
   // closed loop (closed_loop.h): null when open loop, and then nothing below is used
   const ClosedLoopDef* closed_ = cfg_.closed_loop ? &*cfg_.closed_loop : nullptr;
   double correct_m_ = 0;              // instance units
@@ -173,13 +182,7 @@ class Episode {
   // thinks it stopped), where the tool really goes: shifted by the base's localisation error.
   Vector3d aim(const Vector3d& believed) const { return perturb_ ? Vector3d(believed + base_error_) : believed; }
 
-  void fail(const std::string& kind, const std::string& message, bool fatal) {
-    report_.failures.push_back({action_, kind, message});
-    if (fatal) {
-      fatal_ = true;
-      throw Abort{};
-    }
-  }
+  void fail(FailureKind kind, const std::string& message, bool fatal) { core_.fail(kind, message, fatal); }
 
   // --- set-up ---------------------------------------------------------------------------
 
@@ -192,35 +195,21 @@ class Episode {
     for (const tt::Disk& d : inst_.disks()) disks.push_back({d.radius * s_, d.start * s_});
     if (perturb_) perturbObjects(disks);
 
-    VectorXd q0;
+    VectorXd q0 = core_.rig().home;
     if (mobile_) {
-      model_ = robots::mobileManipulator(cfg_.mobile, cfg_.cup);
-      first_arm_ = robots::kMobileBaseJoints;
       const BasePose stop = baseStop(table_, inst_.robot().start * s_, clearance_);
-      q0 = VectorXd::Zero(model_.dof());
       q0.head(3) << stop.x, stop.y, stop.yaw;
-      q0.tail(6) = robots::kr5Home(0.0);
       q0 = solveOrThrow(carryPoint(q0), q0, "start posture");
     } else {
-      model_ = robots::kr5Arm(cfg_.cup);
-      base_ = robots::stationaryBasePose(table_.width, cfg_.mount);
-      q0 = robots::kr5Home(0.0);
       q0 = solveOrThrow(toWorld(inst_.robot().start, safe_z_), q0, "start posture");
     }
-    limits_.max_velocity = VectorXd(model_.dof());
-    limits_.max_acceleration = VectorXd::Constant(model_.dof(), cfg_.joint_acceleration);
-    for (int j = 0; j < model_.dof(); ++j)
-      limits_.max_velocity[j] = model_.joints[static_cast<std::size_t>(j)].max_velocity *
-                                (j < first_arm_ ? 1.0 : cfg_.joint_speed_fraction);
-    limits_.max_tool_acceleration = 2.0;
-    // the base drives gently: a carried disk hangs on the cup's constraint
-    for (int j = 0; j < first_arm_; ++j) limits_.max_acceleration[j] = cfg_.base_acceleration;
-    base_limits_ = limits_;
+    core_.limits = core_.jointLimits(cfg_.base_acceleration);
+    base_limits_ = core_.limits;
     base_limits_.max_tool_speed = 0;
     base_limits_.max_tool_acceleration = 0;
 
-    world_ = std::make_unique<World>(wd, disks, model_, base_, q0);
-    q_cmd_ = q0;
+    core_.buildWorld(wd, disks, q0);
+    world_ = &core_.world();
     reference_.resize(disks.size());
     disturbed_.assign(disks.size(), false);
     for (std::size_t i = 0; i < disks.size(); ++i) reference_[i] = world_->diskPose(i).translation();
@@ -264,7 +253,8 @@ class Episode {
   // IK for the start posture; the start must be reachable or the instance is not executable.
   VectorXd solveOrThrow(const Vector3d& p, const VectorXd& seed, const char* what) {
     VectorXd q;
-    std::string kind, message;
+    FailureKind kind;
+    std::string message;
     if (!solve(p, seed, q, kind, message)) {
       report_.failures.push_back({-1, kind, std::string(what) + ": " + message});
       fatal_ = true;
@@ -275,52 +265,13 @@ class Episode {
 
   // --- kinematics -------------------------------------------------------------------------
 
-  // Frame of the arm's first joint at q = 0 (its z axis is the shoulder's yaw axis).
-  Isometry3d armFrame(const VectorXd& q) const {
-    return model_.linkPoses(base_, q)[static_cast<std::size_t>(first_arm_)] *
-           model_.joints[static_cast<std::size_t>(first_arm_)].origin;
-  }
-
-  bool solve(const Vector3d& p, const VectorXd& seed, VectorXd& q, std::string& kind, std::string& message) {
-    const Vector3d local = armFrame(seed).inverse() * p;
-    robots::IkOptions o;
-    o.first_joint = first_arm_;
-    for (const VectorXd& arm : robots::kr5IkStarts(std::atan2(local.y(), local.x()))) {
-      VectorXd start = seed;
-      start.tail(6) = arm;
-      o.restarts.push_back(start);
-    }
-    const robots::IkResult r = robots::solveIk(model_, base_, p, kDown, seed, o);
-    q = r.q;
-    if (r.ok) return true;
-    // far from every start: outside the workspace
-    kind = r.position_error > 0.005 ? "unreachable" : "ik_failed";
-    message = "tool point (" + fmt(p.x() / s_) + ", " + fmt(p.y() / s_) + ") at height " + fmt(p.z() / s_) +
-              ": best IK error " + fmt(r.position_error / s_ * 1000, 3) + " mm after " +
-              std::to_string(r.starts) + " starts";
-    return false;
+  bool solve(const Vector3d& p, const VectorXd& seed, VectorXd& q, FailureKind& kind, std::string& message) const {
+    return core_.solve(chain_, p, seed, q, kind, message);
   }
 
   // Joint waypoints of a straight tool path from the commanded posture to `to`.
   JointTrajectory cartesian(const Vector3d& to, double speed, bool fatal_on_failure = true) {
-    const Vector3d from = model_.toolPose(base_, q_cmd_).translation();
-    const int n = std::max(1, static_cast<int>(std::ceil((to - from).norm() / cfg_.waypoint_spacing)));
-    std::vector<VectorXd> qs{q_cmd_};
-    std::vector<Vector3d> xs{from};
-    VectorXd q = q_cmd_;
-    for (int k = 1; k <= n; ++k) {
-      const Vector3d p = from + (to - from) * (static_cast<double>(k) / n);
-      std::string kind, message;
-      if (!solve(p, q, q, kind, message)) {
-        if (fatal_on_failure) fail(kind, message, true);
-        return {};
-      }
-      qs.push_back(q);
-      xs.push_back(p);
-    }
-    TrajectoryLimits lim = limits_;
-    lim.max_tool_speed = speed;
-    return JointTrajectory(qs, lim, xs);
+    return core_.straightLine(chain_, to, speed, fatal_on_failure);
   }
 
   // Tool point the mobile arm carries things at while the base drives: ahead of the base, over
@@ -333,32 +284,12 @@ class Episode {
 
   // --- stepping ---------------------------------------------------------------------------
 
-  // Runs a trajectory; `stop` (checked after each step) ends it early. Returns true if stopped.
-  bool follow(const JointTrajectory& traj, const std::function<bool()>& stop = {}) {
-    return followTrajectory(*world_, traj, q_cmd_, [this] { stepOnce(); }, stop);
-  }
+  bool follow(const JointTrajectory& traj, const std::function<bool()>& stop = {}) { return core_.follow(traj, stop); }
+  void hold(double seconds) { core_.hold(seconds); }
+  void observe(SimEvent event) { core_.observe(event); }
 
-  void hold(double seconds) { holdPosture(*world_, q_cmd_, seconds, [this] { stepOnce(); }); }
-
-  void stepOnce() {
-    world_->step();
-    monitor();
-    if (cfg_.observer && observe_every_ > 0 && world_->steps() % observe_every_ == 0) observe(SimEvent::kStep);
-  }
-
-  void observe(SimEvent event) {
-    if (cfg_.observer) cfg_.observer(event, action_, *world_);
-  }
-
-  bool finite(const Vector3d& v) const { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
-
-  void monitor() {
-    const VectorXd q = world_->jointPositions();
-    if (!q.allFinite()) {
-      diverged_ = true;
-      fail("physics_diverged", "joint positions are not finite at t = " + fmt(world_->time()) + " s", true);
-    }
-    // executed planar paths
+  // Per step: the executed planar paths, and objects not handled that moved (disturbed).
+  void track(const VectorXd& q) {
     const Vector2d tcp = model_.toolPose(base_, q).translation().head<2>();
     ee_path_ += (tcp - last_tcp_).norm();
     last_tcp_ = tcp;
@@ -369,44 +300,8 @@ class Episode {
     }
     const double disturb = cfg_.disturb_mm / 1000 * s_;
     for (std::size_t i = 0; i < world_->diskCount(); ++i) {
-      const Vector3d p = world_->diskPose(i).translation();
-      if (!finite(p) || world_->diskLinearVelocity(i).norm() > 20.0) {
-        diverged_ = true;
-        fail("physics_diverged", "object " + std::to_string(inst_.disk(i).id) + " state blew up at t = " +
-                                     fmt(world_->time()) + " s", true);
-      }
-      if (static_cast<int>(i) == handled_) continue;
-      if (!disturbed_[i] && (p - reference_[i]).head<2>().norm() > disturb) disturbed_[i] = true;
-    }
-    if (carrying_ >= 0 && world_->held() < 0)
-      fail("object_dropped", "object " + std::to_string(inst_.disk(static_cast<std::size_t>(carrying_)).id) +
-                                 ": the suction cup lost it", true);
-    if (world_->held() >= 0) {
-      const std::size_t i = static_cast<std::size_t>(world_->held());
-      const Vector3d p = world_->diskPose(i).translation();
-      const Vector3d expected = model_.toolPose(base_, q) * grasp_in_tool_;
-      if ((p - expected).norm() > 0.005)
-        fail("object_dropped", "object " + std::to_string(inst_.disk(i).id) + " left the suction cup", true);
-    }
-    // the robot, or what it carries, touching an object it does not handle
-    for (const Contact& c : world_->contacts(-cfg_.contact_depth)) {
-      int other = -1;
-      std::string who;
-      if (c.a_kind == Contact::kRobot && c.b_kind == Contact::kDisk) {
-        other = c.b;
-        who = "the robot (" + model_.links[static_cast<std::size_t>(c.a)].name + ")";
-      } else if (c.b_kind == Contact::kRobot && c.a_kind == Contact::kDisk) {
-        other = c.a;
-        who = "the robot (" + model_.links[static_cast<std::size_t>(c.b)].name + ")";
-      } else if (c.a_kind == Contact::kDisk && c.b_kind == Contact::kDisk && world_->held() >= 0 &&
-                 (c.a == world_->held() || c.b == world_->held())) {
-        other = c.a == world_->held() ? c.b : c.a;
-        who = "carried object " + std::to_string(inst_.disk(static_cast<std::size_t>(world_->held())).id);
-      }
-      if (other < 0 || other == handled_) continue;
-      if (!touched_.insert({action_, other}).second) continue;
-      fail("collision", who + " touched object " + std::to_string(inst_.disk(static_cast<std::size_t>(other)).id),
-           false);
+      if (static_cast<int>(i) == handled_ || disturbed_[i]) continue;
+      if ((world_->diskPose(i).translation() - reference_[i]).head<2>().norm() > disturb) disturbed_[i] = true;
     }
   }
 
@@ -417,14 +312,7 @@ class Episode {
     return o;
   }
 
-  bool toolTouches(int disk) const {
-    const int tool_link = static_cast<int>(model_.links.size()) - 1;
-    for (const Contact& c : world_->contacts(0.0)) {
-      if (c.a_kind == Contact::kRobot && c.b_kind == Contact::kDisk && c.a == tool_link && c.b == disk) return true;
-      if (c.b_kind == Contact::kRobot && c.a_kind == Contact::kDisk && c.b == tool_link && c.a == disk) return true;
-    }
-    return false;
-  }
+  bool toolTouches(int disk) const { return core_.touches(core_.rig().tool_link, disk); }
 
   // --- the action sequence ----------------------------------------------------------------
 
@@ -464,11 +352,11 @@ class Episode {
 
   void execute(const tt::Action& a) {
     const int index = inst_.indexOf(a.object);
-    if (index < 0) fail("invalid_action", "unknown object id " + std::to_string(a.object), true);
+    if (index < 0) fail(FailureKind::kInvalidAction, "unknown object id " + std::to_string(a.object), true);
     const std::string obj = "object " + std::to_string(a.object);
     for (const tt::Vec2* p : {&a.pick, &a.place})
       if (!std::isfinite(p->x()) || !std::isfinite(p->y()))
-        fail("invalid_action", obj + ": pick or place is not a finite point", true);
+        fail(FailureKind::kInvalidAction, obj + ": pick or place is not a finite point", true);
 
     // the pick and place poses first, from where the base will stand: out of reach is
     // "unreachable" and nothing moves; a failure on the way there is "ik_failed"
@@ -480,9 +368,10 @@ class Episode {
       }
       for (double z : {safe_z_, h_}) {
         VectorXd q;
-        std::string kind, message;
+        FailureKind kind;
+        std::string message;
         if (!solve(toWorld(*p, z), seed, q, kind, message))
-          fail("unreachable", obj + (p == &a.pick ? " pick " : " place ") + point(*p) + ": " + message, true);
+          fail(FailureKind::kUnreachable, obj + (p == &a.pick ? " pick " : " place ") + point(*p) + ": " + message, true);
       }
     }
 
@@ -496,22 +385,21 @@ class Episode {
     }
     const auto pickAt = [&](double z) { return perturb_ ? Vector3d(aim(toWorld(a.pick, z)) + miss) : toWorld(a.pick, z); };
     follow(cartesian(pickAt(safe_z_), cfg_.tool_speed));
-    handled_ = index;
+    handle(index);
     // descend until the cup touches the disk top; 3 mm further is the end of the search
     const bool touched = follow(cartesian(pickAt(h_ - 0.003), cfg_.slow_tool_speed),
                                 [&] { return toolTouches(index); });
-    if (!touched) fail("grasp_failed", obj + ": no contact with it below the cup at " + point(a.pick), true);
+    if (!touched) fail(FailureKind::kGraspFailed, obj + ": no contact with it below the cup at " + point(a.pick), true);
     // hold the posture measured at contact: the commanded one leads it by the motors' tracking
     // lag (a few tenths of a millimetre at descent speed), and holding that would go on pressing
     // the cup into the disk and the disk into the table while it is attached
     q_cmd_ = world_->jointPositions();
     world_->setJointTargets(q_cmd_, VectorXd::Zero(q_cmd_.size()));
     world_->attach(static_cast<std::size_t>(index));
-    carrying_ = index;
+    core_.grasped(index, core_.rig().tool_link);
     const Isometry3d tool_at_grasp = model_.toolPose(base_, q_cmd_);
     const Vector3d centre = world_->diskPose(static_cast<std::size_t>(index)).translation();
-    grasp_in_tool_ = tool_at_grasp.inverse() * centre;
-    believed_in_tool_ = grasp_in_tool_;
+    believed_in_tool_ = tool_at_grasp.inverse() * centre;
     // the robot takes the disk to be where the instance says and its cup where it aimed
     // (closed loop: where it saw the disk, which is where it aimed the cup)
     if (perturb_ && closed_) {
@@ -532,7 +420,8 @@ class Episode {
     Vector3d offset = heldOffset(q_cmd_);
     for (int round = 0; round < 2; ++round) {
       VectorXd q;
-      std::string kind, message;
+      FailureKind kind;
+      std::string message;
       if (solve(aim(toWorld(a.place, safe_z_)) - offset, q_cmd_, q, kind, message)) offset = heldOffset(q);
     }
     follow(cartesian(aim(toWorld(a.place, safe_z_)) - offset, cfg_.tool_speed));
@@ -561,7 +450,7 @@ class Episode {
     if (closed_) adjustBeforeRelease(index, a.place);
     hold(cfg_.dwell_s);
     world_->release();
-    carrying_ = -1;
+    core_.released(index);
     hold(cfg_.dwell_s);
     observe(SimEvent::kPlaced);
     // closed loop: straight up from where the adjustments left the tool
@@ -572,7 +461,7 @@ class Episode {
     }
     follow(cartesian(up, cfg_.slow_tool_speed));
     reference_[static_cast<std::size_t>(index)] = world_->diskPose(static_cast<std::size_t>(index)).translation();
-    handled_ = -1;
+    handle(-1);
   }
 
   // --- provoked faults (SimConfig::faults) ------------------------------------------------
@@ -690,13 +579,13 @@ class Episode {
   // After an action failed in a way the robot can see (a missed grasp, a dropped object), it
   // lets go, lifts the tool, lets the table come to rest and looks.
   bool recoverFromFailure() {
-    const std::string& kind = report_.failures.back().kind;
-    if (diverged_ || (kind != "grasp_failed" && kind != "object_dropped")) return false;
+    const FailureKind kind = report_.failures.back().kind;
+    if (diverged_ || (kind != FailureKind::kGraspFailed && kind != FailureKind::kObjectDropped)) return false;
     fatal_ = false;
     try {
       if (world_->held() >= 0) world_->release();
-      carrying_ = -1;
-      handled_ = -1;
+      core_.releasedAll();
+      handle(-1);
       Vector3d up = model_.toolPose(base_, q_cmd_).translation();
       up.z() = safe_z_;
       follow(cartesian(up, cfg_.slow_tool_speed));
@@ -714,13 +603,13 @@ class Episode {
                           std::size_t i) {
     if (!completed) {
       if (!recoverFromFailure()) return false;
-      const std::string reason = report_.failures.back().kind;
+      const std::string reason = failureKindName(report_.failures.back().kind);
       if (replan(reason, i)) {
         for (std::size_t f = failures_before; f < report_.failures.size(); ++f) report_.failures[f].recovered = true;
         return true;
       }
       fatal_ = true;
-      report_.failures.push_back({action_, "replan_failed", "no re-plan after " + reason, false});
+      report_.failures.push_back({action_, FailureKind::kReplanFailed, "no re-plan after " + reason, false});
       return false;
     }
     if (index >= 0) {
@@ -732,7 +621,7 @@ class Episode {
     look();
     bool collided = false, moved = false;
     for (std::size_t f = failures_before; f < report_.failures.size(); ++f)
-      collided = collided || report_.failures[f].kind == "collision";
+      collided = collided || report_.failures[f].kind == FailureKind::kCollision;
     for (std::size_t j = 0; j < before.size(); ++j)
       moved = moved || (static_cast<int>(j) != index && seen_[j] && (believed_[j] - before[j]).norm() > correct_m_);
     // a touch that moved nothing the robot can see needs no new plan
@@ -780,7 +669,7 @@ class Episode {
 
   void settle() {
     const double rest = cfg_.rest_speed;
-    settleDisks(*world_, q_cmd_, cfg_.settle_max_s, [this] { stepOnce(); }, [&](std::size_t i) {
+    core_.settle([&](std::size_t i) {
       return world_->diskLinearVelocity(i).norm() < rest && world_->diskAngularVelocity(i).norm() < 10 * rest / s_;
     });
   }
@@ -893,7 +782,9 @@ Json reportToJson(const SimReport& r) {
                        {"base_path_m", a.base_path}});
   Json failures = Json::array();
   for (const Failure& f : r.failures) {
-    failures.push_back({{"action", f.action < 0 ? Json(nullptr) : Json(f.action)}, {"kind", f.kind}, {"message", f.message}});
+    failures.push_back({{"action", f.action < 0 ? Json(nullptr) : Json(f.action)},
+                        {"kind", failureKindName(f.kind)},
+                        {"message", f.message}});
     if (r.observed_by) failures.back()["recovered"] = f.recovered;
   }
   Json out{{"type", "tabletop-sim-report"},

@@ -9,11 +9,10 @@
 #include <set>
 #include <sstream>
 
+#include "episode_core.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/lattice/cost.h"
-#include "rearrange/robots/ik.h"
 #include "rearrange/sim/motion.h"
-#include "rearrange/sim/trajectory.h"
 
 namespace rearrange::sim {
 namespace {
@@ -24,27 +23,24 @@ using Eigen::Vector3d;
 using Eigen::VectorXd;
 namespace lat = rearrange::lattice;
 
-const Vector3d kDown(0, 0, -1);
 constexpr int kMaxToolBuffers = 8;  // beyond this the ring of cups outgrows the flange
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
+using detail::Abort;
+using detail::fmt;
 
 std::string objectName(int o) { return "object " + std::to_string(o); }
-
-// Thrown inside an episode to end it; the failure is already recorded.
-struct Abort {};
 
 class LatticeEpisode {
  public:
   LatticeEpisode(const lat::Instance& inst, const lat::Plan& plan, const LatticeSimConfig& cfg)
-      : inst_(inst), plan_(plan), cfg_(cfg) {
-    tray_ = LatticeTray::sized(inst.rows(), inst.cols(), cfg.cell_size);
-    tool_ = CupToolDef::forTray(tray_, inst.buffers());
+      : inst_(inst),
+        plan_(plan),
+        cfg_(cfg),
+        tray_(LatticeTray::sized(inst.rows(), inst.cols(), cfg.cell_size)),
+        tool_(CupToolDef::forTray(tray_, inst.buffers())),
+        core_(cfg, latticeRig(tool_, tray_.width(), cfg.mount), report_.failures) {
+    core_.object_name = [](int disk) { return objectName(disk + 1); };
+    core_.holder_name = [](int link) { return "cup " + std::to_string(link - cupLink(0)); };
     report_.tolerance_mm = cfg.tolerance_mm;
     report_.cups = tool_.cups;
     report_.cell_size_m = tray_.cell;
@@ -57,12 +53,13 @@ class LatticeEpisode {
   }
 
   LatticeSimReport run() {
-    wall_start_ = std::chrono::steady_clock::now();
+    const auto wall_start = std::chrono::steady_clock::now();
+    core_.limitWallTime(cfg_.time_limit_s, wall_start);
     build();
     // a 1000 x 1000 tray builds a million bodies: the limit may already be gone
-    if (overTime()) {
-      report_.timed_out = true;
-      report_.failures.push_back({-1, "time_limit", timeLimitMessage()});
+    if (core_.overTime()) {
+      core_.timed_out = true;
+      report_.failures.push_back({-1, FailureKind::kTimeLimit, timeLimitMessage()});
       fatal_ = diverged_ = true;
     }
     observe(SimEvent::kStart);
@@ -95,10 +92,11 @@ class LatticeEpisode {
       if (!diverged_) watchRest();
     } catch (const Abort&) {
     }
+    report_.timed_out = core_.timed_out;
     finish();
     // out of time: no final evidence either (the caller writes nothing)
     if (!report_.timed_out) observe(SimEvent::kEnd);
-    report_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    report_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return report_;
   }
 
@@ -106,31 +104,31 @@ class LatticeEpisode {
   const lat::Instance& inst_;
   const lat::Plan& plan_;
   const LatticeSimConfig& cfg_;
-  LatticeTray tray_;
-  CupToolDef tool_;
-  robots::RobotModel model_;
+  const LatticeTray tray_;
+  const CupToolDef tool_;
+  LatticeSimReport report_;
+  detail::EpisodeCore core_;
+  // the core's world, posture and state under the names the script uses
+  const robots::RobotModel& model_ = core_.model();
+  const Isometry3d& base_ = core_.rig().base;
+  World* world_ = nullptr;
+  VectorXd& q_cmd_ = core_.q_cmd;
+  int& op_ = core_.action;
+  bool& fatal_ = core_.fatal;
+  bool& diverged_ = core_.diverged;
   std::vector<robots::RobotModel> cup_ik_;  // per cup: the arm with its tool at the cup's tip
-  Isometry3d base_ = Isometry3d::Identity();
-  std::unique_ptr<World> world_;
-  TrajectoryLimits limits_;
-  VectorXd q_cmd_;      // commanded joints
+  std::vector<detail::IkChain> cup_chains_;  // IK of each cup's tip (cup_ik_)
   VectorXd strokes_;    // commanded cup strokes
   double work_z_ = 0;   // [m] retracted cup tips while the arm moves
-  LatticeSimReport report_;
 
-  std::chrono::steady_clock::time_point wall_start_;
-  int op_ = -1;
-  long observe_every_ = static_cast<long>(std::lround(cfg_.observer_period_s / cfg_.world.time_step));
-  bool fatal_ = false, diverged_ = false;
   std::vector<int> cup_holds_;              // object index held by each cup, -1 when free
-  std::vector<Vector3d> grasp_in_link_;     // held object's centre in its cup's link frame
-  // where the robot believes it is: grasp_in_link_ less the grasp miss a perturbation hides
+  // where the robot believes each held object's centre is in its cup's link frame: where it
+  // is, less the grasp miss a perturbation hides
   std::vector<Vector3d> believed_in_link_;
   const Perturbation* perturb_ = cfg_.perturbation ? &*cfg_.perturbation : nullptr;
   Rng grasp_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kGraspOffset);
   Rng observation_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kObservation);
-  std::set<int> handled_;                   // object indices being picked or placed now
-  std::set<std::pair<int, int>> touched_;   // (operation, object) collisions already reported
+  std::set<int>& handled_ = core_.handled;  // object indices being picked or placed now
   std::vector<double> rest_motion_;         // [m] each object's largest motion in the final watch
 
   int cups() const { return tool_.cups; }
@@ -139,20 +137,20 @@ class LatticeEpisode {
     return Vector3d(c.x(), c.y(), work_z_);
   }
 
-  void fail(const std::string& kind, const std::string& message, bool fatal) {
-    report_.failures.push_back({op_, kind, message});
-    if (fatal) {
-      fatal_ = true;
-      throw Abort{};
-    }
-  }
+  void fail(FailureKind kind, const std::string& message, bool fatal) { core_.fail(kind, message, fatal); }
 
   // --- set-up ---------------------------------------------------------------------------
 
   void build() {
-    model_ = latticeArm(tool_);
     for (int j = 0; j < cups(); ++j) cup_ik_.push_back(cupIkModel(tool_, j));
-    base_ = robots::stationaryBasePose(tray_.width(), cfg_.mount);
+    for (int j = 0; j < cups(); ++j) {
+      detail::IkChain c;
+      c.model = &cup_ik_[static_cast<std::size_t>(j)];
+      c.name = [j](const Vector3d& p) {
+        return "cup " + std::to_string(j) + " tip at (" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) + ") m";
+      };
+      cup_chains_.push_back(c);
+    }
     WorldDef wd = cfg_.world;
     wd.table_width = tray_.width();
     wd.table_depth = tray_.depth();
@@ -164,51 +162,37 @@ class LatticeEpisode {
     for (int o = 1; o <= inst_.cells(); ++o) disks.push_back({tray_.object_radius, tray_.cellCentre(inst_.startCell(o))});
     work_z_ = tray_.object_height + tool_.stroke;
 
-    const int n = model_.dof();
-    limits_.max_velocity = VectorXd(n);
-    limits_.max_acceleration = VectorXd(n);
-    for (int j = 0; j < n; ++j) {
-      const bool arm = j < kArmJoints;
-      limits_.max_velocity[j] = arm ? model_.joints[static_cast<std::size_t>(j)].max_velocity * cfg_.joint_speed_fraction
-                                    : cfg_.cup_speed;
-      limits_.max_acceleration[j] = arm ? cfg_.joint_acceleration : cfg_.cup_acceleration;
+    TrajectoryLimits& limits = core_.limits;
+    limits = core_.jointLimits(0.0);
+    // the cups' prismatic joints at the strokes' own limits
+    for (int j = kArmJoints; j < model_.dof(); ++j) {
+      limits.max_velocity[j] = cfg_.cup_speed;
+      limits.max_acceleration[j] = cfg_.cup_acceleration;
     }
-    limits_.max_tool_acceleration = 2.0;
 
     strokes_ = VectorXd::Zero(cups());
-    VectorXd q0 = VectorXd::Zero(n);
-    q0.head(kArmJoints) = robots::kr5Home(0.0);
+    VectorXd q0 = core_.rig().home;
     VectorXd arm;
-    std::string kind, message;
+    FailureKind kind;
+    std::string message;
     if (solve(0, above(lat::kRestCell), q0.head(kArmJoints), arm, kind, message)) {
       q0.head(kArmJoints) = arm;
     } else {
       report_.failures.push_back({-1, kind, "start posture over the rest cell: " + message});
       fatal_ = true;
     }
-    world_ = std::make_unique<World>(wd, disks, model_, base_, q0);
-    q_cmd_ = q0;
+    core_.buildWorld(wd, disks, q0);
+    world_ = &core_.world();
     cup_holds_.assign(static_cast<std::size_t>(cups()), -1);
-    grasp_in_link_.assign(static_cast<std::size_t>(cups()), Vector3d::Zero());
-    believed_in_link_ = grasp_in_link_;
+    believed_in_link_.assign(static_cast<std::size_t>(cups()), Vector3d::Zero());
   }
 
   // --- kinematics -------------------------------------------------------------------------
 
   // Arm joints that put cup `cup`'s retracted tip at p, pointing down.
-  bool solve(int cup, const Vector3d& p, const VectorXd& seed, VectorXd& arm, std::string& kind,
+  bool solve(int cup, const Vector3d& p, const VectorXd& seed, VectorXd& arm, FailureKind& kind,
              std::string& message) const {
-    const robots::RobotModel& m = cup_ik_[static_cast<std::size_t>(cup)];
-    const Vector3d local = (base_ * m.joints[0].origin).inverse() * p;
-    robots::IkOptions o;
-    o.restarts = robots::kr5IkStarts(std::atan2(local.y(), local.x()));
-    const robots::IkResult r = robots::solveIk(m, base_, p, kDown, seed, o);
-    arm = r.q;
-    if (r.ok) return true;
-    kind = r.position_error > 0.005 ? "unreachable" : "ik_failed";
-    message = "cup " + std::to_string(cup) + " tip at (" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) +
-              ") m: best IK error " + fmt(r.position_error * 1000) + " mm after " + std::to_string(r.starts) + " starts";
-    return false;
+    return core_.solve(cup_chains_[static_cast<std::size_t>(cup)], p, seed, arm, kind, message);
   }
 
   Isometry3d cupLinkPose(int cup, const VectorXd& q) const {
@@ -218,32 +202,12 @@ class LatticeEpisode {
   Vector3d cupTip(int cup, const VectorXd& q) const {
     return cupLinkPose(cup, q) * Vector3d(0, 0, tool_.cup_length);
   }
-  // Where cup's held object's centre is at posture q, by the model.
-  Vector3d heldCentre(int cup, const VectorXd& q) const {
-    return cupLinkPose(cup, q) * grasp_in_link_[static_cast<std::size_t>(cup)];
-  }
 
   // --- motions ----------------------------------------------------------------------------
 
   // A straight line of cup's (retracted) tip from where it is commanded to `to`.
   void moveCup(int cup, const Vector3d& to, double speed) {
-    const Vector3d from = cup_ik_[static_cast<std::size_t>(cup)].toolPose(base_, q_cmd_.head(kArmJoints)).translation();
-    const int n = std::max(1, static_cast<int>(std::ceil((to - from).norm() / cfg_.waypoint_spacing)));
-    std::vector<VectorXd> qs{q_cmd_};
-    std::vector<Vector3d> xs{from};
-    VectorXd arm = q_cmd_.head(kArmJoints);
-    for (int k = 1; k <= n; ++k) {
-      const Vector3d p = from + (to - from) * (static_cast<double>(k) / n);
-      std::string kind, message;
-      if (!solve(cup, p, arm, arm, kind, message)) fail(kind, message, true);
-      VectorXd q = q_cmd_;
-      q.head(kArmJoints) = arm;
-      qs.push_back(q);
-      xs.push_back(p);
-    }
-    TrajectoryLimits lim = limits_;
-    lim.max_tool_speed = speed;
-    follow(JointTrajectory(qs, lim, xs));
+    follow(core_.straightLine(cup_chains_[static_cast<std::size_t>(cup)], to, speed));
   }
 
   // Slides one cup to `stroke`; `stop` ends the move early (returns true then).
@@ -252,108 +216,29 @@ class LatticeEpisode {
     s[cup] = stroke;
     VectorXd target = q_cmd_;
     target.tail(cups()) = cupJointTargets(s);
-    const bool stopped = follow(JointTrajectory({q_cmd_, target}, limits_), stop);
+    const bool stopped = follow(JointTrajectory({q_cmd_, target}, core_.limits), stop);
     if (!stopped) strokes_ = s;
     return stopped;
   }
 
-  bool follow(const JointTrajectory& traj, const std::function<bool()>& stop = {}) {
-    return followTrajectory(*world_, traj, q_cmd_, [this] { stepOnce(); }, stop);
-  }
-
-  void hold(double seconds) { holdPosture(*world_, q_cmd_, seconds, [this] { stepOnce(); }); }
+  bool follow(const JointTrajectory& traj, const std::function<bool()>& stop = {}) { return core_.follow(traj, stop); }
+  void hold(double seconds) { core_.hold(seconds); }
+  void observe(SimEvent event) { core_.observe(event); }
 
   // Holds the measured posture: the motors' tracking lag would otherwise go on pressing.
   void freeze() {
-    q_cmd_ = world_->jointPositions();
+    core_.freeze();
     strokes_ = cupStrokes(q_cmd_.tail(cups()));
-    world_->setJointTargets(q_cmd_, VectorXd::Zero(q_cmd_.size()));
   }
 
-  bool overTime() const {
-    return cfg_.time_limit_s > 0 &&
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count() >
-               cfg_.time_limit_s;
-  }
   std::string timeLimitMessage() const {
     std::ostringstream ss;
     ss << "the wall-clock time limit of " << cfg_.time_limit_s << " s ran out";
     return ss.str();
   }
 
-  void stepOnce() {
-    // one clock read per step is nothing beside a Bullet step; settling and the final watch
-    // step too, so they end at once after the limit
-    if (report_.timed_out) {
-      diverged_ = true;  // skip settling
-      throw Abort{};
-    }
-    if (overTime()) {
-      report_.timed_out = true;
-      diverged_ = true;
-      fail("time_limit", timeLimitMessage(), true);
-    }
-    world_->step();
-    monitor();
-    if (cfg_.observer && observe_every_ > 0 && world_->steps() % observe_every_ == 0) observe(SimEvent::kStep);
-  }
-
-  void observe(SimEvent event) {
-    if (cfg_.observer) cfg_.observer(event, op_, *world_);
-  }
-
   bool held(int index) const { return std::find(cup_holds_.begin(), cup_holds_.end(), index) != cup_holds_.end(); }
-
-  void monitor() {
-    const VectorXd q = world_->jointPositions();
-    if (!q.allFinite()) {
-      diverged_ = true;
-      fail("physics_diverged", "joint positions are not finite at t = " + fmt(world_->time()) + " s", true);
-    }
-    for (std::size_t i = 0; i < world_->diskCount(); ++i) {
-      const Vector3d p = world_->diskPose(i).translation();
-      if (!p.allFinite() || world_->diskLinearVelocity(i).norm() > 20.0) {
-        diverged_ = true;
-        fail("physics_diverged", objectName(static_cast<int>(i) + 1) + " state blew up at t = " + fmt(world_->time()) + " s",
-             true);
-      }
-    }
-    for (int c = 0; c < cups(); ++c) {
-      const int i = cup_holds_[static_cast<std::size_t>(c)];
-      if (i < 0) continue;
-      const Vector3d p = world_->diskPose(static_cast<std::size_t>(i)).translation();
-      if ((p - heldCentre(c, q)).norm() > 0.005)
-        fail("object_dropped", objectName(i + 1) + " left cup " + std::to_string(c), true);
-    }
-    // the robot, or an object it holds, touching a stored object it is not handling
-    for (const Contact& c : world_->contacts(-cfg_.contact_depth)) {
-      int other = -1;
-      std::string who;
-      for (int side = 0; side < 2 && other < 0; ++side) {
-        const Contact::Kind me = side ? c.b_kind : c.a_kind, them = side ? c.a_kind : c.b_kind;
-        const int mine = side ? c.b : c.a, theirs = side ? c.a : c.b;
-        if (them != Contact::kDisk || held(theirs)) continue;
-        if (me == Contact::kRobot) {
-          other = theirs;
-          who = "the robot (" + model_.links[static_cast<std::size_t>(mine)].name + ")";
-        } else if (me == Contact::kDisk && held(mine)) {
-          other = theirs;
-          who = "held " + objectName(mine + 1);
-        }
-      }
-      if (other < 0 || handled_.count(other)) continue;
-      if (!touched_.insert({op_, other}).second) continue;
-      fail("collision", who + " touched " + objectName(other + 1), false);
-    }
-  }
-
-  bool cupTouches(int cup, int index) const {
-    for (const Contact& c : world_->contacts(0.0)) {
-      if (c.a_kind == Contact::kRobot && c.b_kind == Contact::kDisk && c.a == cupLink(cup) && c.b == index) return true;
-      if (c.b_kind == Contact::kRobot && c.a_kind == Contact::kDisk && c.b == cupLink(cup) && c.a == index) return true;
-    }
-    return false;
-  }
+  bool cupTouches(int cup, int index) const { return core_.touches(cupLink(cup), index); }
 
   // Object indices whose centre lies in the cell's square and that no cup holds.
   std::vector<int> storedIn(int cell) const {
@@ -368,40 +253,41 @@ class LatticeEpisode {
 
   void execute(const lat::Operation& o, OperationResult& r) {
     const int m = inst_.cells();
-    if (o.cell < 1 || o.cell > m) fail("invalid_operation", "cell " + std::to_string(o.cell) + " is not in the tray", true);
-    if (o.pick == lat::kNoObject && o.place == lat::kNoObject) fail("invalid_operation", "neither pick nor place", true);
+    if (o.cell < 1 || o.cell > m) fail(FailureKind::kInvalidOperation, "cell " + std::to_string(o.cell) + " is not in the tray", true);
+    if (o.pick == lat::kNoObject && o.place == lat::kNoObject) fail(FailureKind::kInvalidOperation, "neither pick nor place", true);
     for (int obj : {o.pick, o.place})
-      if (obj != lat::kNoObject && (obj < 1 || obj > m)) fail("invalid_operation", "unknown " + objectName(obj), true);
+      if (obj != lat::kNoObject && (obj < 1 || obj > m)) fail(FailureKind::kInvalidOperation, "unknown " + objectName(obj), true);
     const std::string at = " at cell " + std::to_string(o.cell);
     if (o.place != lat::kNoObject) {
       const auto it = std::find(cup_holds_.begin(), cup_holds_.end(), o.place - 1);
-      if (it == cup_holds_.end()) fail("invalid_operation", objectName(o.place) + " is not held", true);
+      if (it == cup_holds_.end()) fail(FailureKind::kInvalidOperation, objectName(o.place) + " is not held", true);
       r.place_cup = static_cast<int>(it - cup_holds_.begin());
     }
     const int holding = static_cast<int>(std::count_if(cup_holds_.begin(), cup_holds_.end(), [](int i) { return i >= 0; }));
     const int after = holding + (o.pick != lat::kNoObject) - (o.place != lat::kNoObject);
     if (after > inst_.buffers())
-      fail("invalid_operation", std::to_string(after) + " objects held after the operation, more than the " +
+      fail(FailureKind::kInvalidOperation, std::to_string(after) + " objects held after the operation, more than the " +
                                     std::to_string(inst_.buffers()) + " buffers", true);
     const std::vector<int> stored = storedIn(o.cell);
     if (o.pick != lat::kNoObject) {
       const auto free = std::find(cup_holds_.begin(), cup_holds_.end(), -1);
       if (free == cup_holds_.end())
-        fail("invalid_operation", "no free cup for " + objectName(o.pick) + " (all " + std::to_string(cups()) + " hold objects)", true);
+        fail(FailureKind::kInvalidOperation, "no free cup for " + objectName(o.pick) + " (all " + std::to_string(cups()) + " hold objects)", true);
       r.pick_cup = static_cast<int>(free - cup_holds_.begin());
       if (stored.size() != 1 || stored.front() != o.pick - 1)
-        fail("wrong_object", "the plan picks " + objectName(o.pick) + at + ", which holds " +
+        fail(FailureKind::kWrongObject, "the plan picks " + objectName(o.pick) + at + ", which holds " +
                                  (stored.empty() ? std::string("nothing") : objectName(stored.front() + 1)), true);
     } else if (!stored.empty()) {
-      fail("cell_occupied", "the plan places " + objectName(o.place) + at + ", which holds " + objectName(stored.front() + 1), true);
+      fail(FailureKind::kCellOccupied, "the plan places " + objectName(o.place) + at + ", which holds " + objectName(stored.front() + 1), true);
     }
     // out of reach: nothing moves
     for (int cup : {r.pick_cup, r.place_cup}) {
       if (cup < 0) continue;
       VectorXd arm;
-      std::string kind, message;
+      FailureKind kind;
+      std::string message;
       if (!solve(cup, above(o.cell), q_cmd_.head(kArmJoints), arm, kind, message))
-        fail("unreachable", "cell " + std::to_string(o.cell) + ": " + message, true);
+        fail(FailureKind::kUnreachable, "cell " + std::to_string(o.cell) + ": " + message, true);
     }
     if (o.pick != lat::kNoObject) pick(r.pick_cup, o.pick - 1, o.cell);
     if (o.place != lat::kNoObject) place(r.place_cup, o.place - 1, o.cell);
@@ -419,14 +305,14 @@ class LatticeEpisode {
     handled_.insert(index);
     // lower the cup until it touches the object; 4 mm past the expected top ends the search
     const bool touched = strokeTo(cup, tool_.stroke + 0.004, [&] { return cupTouches(cup, index); });
-    if (!touched) fail("grasp_failed", "cup " + std::to_string(cup) + " found no object in cell " + std::to_string(cell), true);
+    if (!touched) fail(FailureKind::kGraspFailed, "cup " + std::to_string(cup) + " found no object in cell " + std::to_string(cell), true);
     freeze();
     world_->attach(static_cast<std::size_t>(index), cupLink(cup), cupTip(cup, q_cmd_));
+    core_.grasped(index, cupLink(cup));
     const Vector3d centre = world_->diskPose(static_cast<std::size_t>(index)).translation();
-    grasp_in_link_[static_cast<std::size_t>(cup)] = cupLinkPose(cup, q_cmd_).inverse() * centre;
     // the robot takes the object to be centred under the cup where it aimed
     believed_in_link_[static_cast<std::size_t>(cup)] =
-        perturb_ ? Vector3d(cupLinkPose(cup, q_cmd_).inverse() * (centre + miss)) : grasp_in_link_[static_cast<std::size_t>(cup)];
+        cupLinkPose(cup, q_cmd_).inverse() * (perturb_ ? Vector3d(centre + miss) : centre);
     cup_holds_[static_cast<std::size_t>(cup)] = index;
     hold(cfg_.dwell_s);
     strokeTo(cup, 0.0);
@@ -447,7 +333,8 @@ class LatticeEpisode {
     Vector2d offset = heldOffset(cup, q_cmd_);
     for (int round = 0; round < 2; ++round) {
       VectorXd arm;
-      std::string kind, message;
+      FailureKind kind;
+      std::string message;
       if (solve(cup, centre - Vector3d(offset.x(), offset.y(), 0), q_cmd_.head(kArmJoints), arm, kind, message)) {
         VectorXd q = q_cmd_;
         q.head(kArmJoints) = arm;
@@ -470,6 +357,7 @@ class LatticeEpisode {
     strokeTo(cup, strokes_[cup] + drop);
     hold(cfg_.dwell_s);
     world_->release(static_cast<std::size_t>(index));
+    core_.released(index);
     cup_holds_[static_cast<std::size_t>(cup)] = -1;
     hold(cfg_.dwell_s);
     strokeTo(cup, 0.0);
@@ -478,7 +366,7 @@ class LatticeEpisode {
 
   void settle() {
     // held objects (after a failure) move with the arm and do not count
-    settleDisks(*world_, q_cmd_, cfg_.settle_max_s, [this] { stepOnce(); }, [&](std::size_t i) {
+    core_.settle([&](std::size_t i) {
       return held(static_cast<int>(i)) ||
              (world_->diskLinearVelocity(i).norm() < cfg_.rest_speed && world_->diskAngularVelocity(i).norm() < 0.1);
     });
@@ -491,7 +379,7 @@ class LatticeEpisode {
     for (std::size_t i = 0; i < world_->diskCount(); ++i) start.push_back(world_->diskPose(i).translation());
     rest_motion_.assign(world_->diskCount(), 0.0);
     holdPosture(*world_, q_cmd_, 0.25, [&] {
-      stepOnce();
+      core_.stepOnce();
       for (std::size_t i = 0; i < world_->diskCount(); ++i)
         rest_motion_[i] = std::max(rest_motion_[i], (world_->diskPose(i).translation() - start[i]).norm());
     });
@@ -573,7 +461,9 @@ Json latticeReportToJson(const LatticeSimReport& r) {
                    {"sim_time_s", o.sim_time_s}});
   Json failures = Json::array();
   for (const LatticeFailure& f : r.failures)
-    failures.push_back({{"operation", f.operation < 0 ? Json(nullptr) : Json(f.operation)}, {"kind", f.kind}, {"message", f.message}});
+    failures.push_back({{"operation", f.action < 0 ? Json(nullptr) : Json(f.action)},
+                        {"kind", failureKindName(f.kind)},
+                        {"message", f.message}});
   int correct = 0;
   for (const CellResult& c : r.cells) correct += c.correct ? 1 : 0;
   Json out{{"type", "lattice-sim-report"},

@@ -143,4 +143,17 @@ Eigen::VectorXd cupStrokes(const Eigen::VectorXd& cup_joints) {
   return s;
 }
 
+robots::Rig latticeRig(const CupToolDef& tool, double tray_width, const robots::StationaryMount& mount) {
+  robots::Rig r;
+  r.model = latticeArm(tool);
+  r.base = robots::stationaryBasePose(tray_width, mount);
+  r.home = Eigen::VectorXd::Zero(r.model.dof());
+  r.home.head(kArmJoints) = robots::kr5Home(0.0);
+  r.first_arm_joint = 0;
+  r.arm_joints = kArmJoints;
+  r.tool_link = cupLink(0);
+  r.arm_ik_starts = robots::kr5IkStarts;
+  return r;
+}
+
 }  // namespace rearrange::sim

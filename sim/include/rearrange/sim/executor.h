@@ -25,15 +25,12 @@
 #include "rearrange/tabletop/instance.h"
 #include "rearrange/tabletop/plan.h"
 #include "rearrange/sim/closed_loop.h"
+#include "rearrange/sim/episode_def.h"
+#include "rearrange/sim/failure.h"
 #include "rearrange/sim/perturbation.h"
 #include "rearrange/sim/world.h"
 
 namespace rearrange::sim {
-
-// Moments an observer (evidence rendering, logging) is shown the world.
-enum class SimEvent { kStart, kStep, kPlaced, kEnd };
-// `action` is the plan index being executed (-1 outside actions). The world must not be changed.
-using SimObserver = std::function<void(SimEvent event, int action, const World& world)>;
 
 // A fault provoked on purpose: before action `action` starts (after the robot's last look;
 // -1: before the first look, a start pose that is off), object `object` (id) is pushed by
@@ -47,36 +44,17 @@ struct Fault {
   Eigen::Vector2d offset_mm{0, 0};     // kPush, instance millimetres
 };
 
-struct SimConfig {
+// Motion, timing, physics, observers and perturbations: EpisodeDef (episode_def.h).
+struct SimConfig : EpisodeDef {
   // world metres per instance unit: 0.4 puts the default 1 m table within the KR5's reach
   double world_scale = 0.4;
   double disk_height = 0.04;          // instance units (world: 0.016 m at the default scale)
-  double tolerance_mm = 5.0;          // success: every object within this of its goal
   double disturb_mm = 2.0;            // an object not handled that moves more is "disturbed"
   double clearance = 0.05;            // instance units carried disk bottom above other disk tops
-  double joint_speed_fraction = 0.5;  // of the URDF velocity limits
-  double joint_acceleration = 4.0;    // [rad/s^2] arm joints
   double base_acceleration = 0.5;     // [m/s^2, rad/s^2] mobile base joints
-  double tool_speed = 0.25;           // [m/s] transport
   double slow_tool_speed = 0.05;      // [m/s] descent, lift, retreat
-  double waypoint_spacing = 0.005;    // [m] along Cartesian paths
-  double dwell_s = 0.1;               // [s] after attach and after release
-  double settle_max_s = 3.0;          // [s] at the end
-  double rest_speed = 1e-3;           // [m/s] a disk is at rest below this
-  double contact_depth = 1e-4;        // [m] penetration that counts as touching an object
-  WorldDef world;                     // table, disk and motor physics (sizes set from the instance)
-  robots::StationaryMount mount;
   robots::MobileBaseDef mobile;
   robots::SuctionCup cup;
-  // Called at the start, every observer_period_s of simulated time, after each release and at
-  // the end (after the final settle). Observing never changes the physics.
-  SimObserver observer;
-  double observer_period_s = 0.1;     // [s] simulated
-  // Perturbations of this episode (perturbation.h), drawn from streams of perturbation_seed.
-  // Absent: the instance's perfect world, and the report has no "perturbation" (the same bytes
-  // as before perturbations existed). Present with every field zero: the same physics.
-  std::optional<Perturbation> perturbation;
-  std::uint64_t perturbation_seed = 1;
   // Closed-loop execution (closed_loop.h); absent: the plan is replayed open loop, as before.
   std::optional<ClosedLoopDef> closed_loop;
   // What the robot sees in closed loop; empty: the true poses. render::simulateTabletop sets
@@ -84,14 +62,6 @@ struct SimConfig {
   TableObserver table_observer;
   // Provoked faults (tests of recovery), applied whatever the loop.
   std::vector<Fault> faults;
-};
-
-struct Failure {
-  int action = -1;   // index into the plan's actions; -1: not tied to one (final settle)
-  std::string kind;  // unreachable, ik_failed, grasp_failed, object_dropped, collision,
-                     // physics_diverged, invalid_action; closed loop: replan_failed
-  std::string message;
-  bool recovered = false;  // closed loop: re-planned or corrected past it
 };
 
 struct ObjectResult {

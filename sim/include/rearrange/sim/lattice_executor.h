@@ -27,35 +27,19 @@
 
 namespace rearrange::sim {
 
-struct LatticeSimConfig {
+// Motion, timing, physics and observers: EpisodeDef (episode_def.h); tolerance_mm: a cell is
+// correct when its object is this close to its centre; kPlaced follows each operation, with its
+// index. Perturbations: the lattice takes grasp_offset_mm and observation_mm, in world mm like
+// every lattice length.
+struct LatticeSimConfig : EpisodeDef {
   double cell_size = 0;               // [m]; 0: LatticeTray::sized's default for the instance
-  double tolerance_mm = 5.0;          // a cell is correct when its object is this close to its centre
-  double joint_speed_fraction = 0.5;  // of the URDF velocity limits
-  double joint_acceleration = 4.0;    // [rad/s^2] arm joints
   double cup_speed = 0.08;            // [m/s] stroke moves
   double cup_acceleration = 1.0;      // [m/s^2]
-  double tool_speed = 0.25;           // [m/s] arm moves between cells
   double fine_tool_speed = 0.05;      // [m/s] small corrections over a cell
-  double waypoint_spacing = 0.005;    // [m]
-  double dwell_s = 0.1;               // [s] after attach and release
-  double settle_max_s = 3.0;          // [s]
-  double rest_speed = 1e-3;           // [m/s] settling ends when every object is slower
   double rest_motion = 1e-4;          // [m] at rest: moved less during the final 0.25 s
-  double contact_depth = 1e-4;        // [m] penetration that counts as a collision
   // [s] wall clock for the whole run, world building included; 0: none. When it runs out the
   // run stops at the next physics step: report.timed_out, a fatal "time_limit" failure.
   double time_limit_s = 0;
-  WorldDef world;                     // time step, friction, motors (tray sizes set here)
-  robots::StationaryMount mount;
-  // Called at the start, every observer_period_s, after each operation (kPlaced, with the
-  // operation's index) and at the end. Observing never changes the physics.
-  SimObserver observer;
-  double observer_period_s = 0.1;
-  // Perturbations (perturbation.h; the lattice takes grasp_offset_mm and observation_mm, in
-  // world mm like every lattice length), drawn from streams of perturbation_seed. Absent: the
-  // report has no "perturbation" and the bytes of an unperturbed run.
-  std::optional<Perturbation> perturbation;
-  std::uint64_t perturbation_seed = 1;
 };
 
 struct CellResult {
@@ -79,12 +63,8 @@ struct OperationResult {
   bool completed = false;
 };
 
-struct LatticeFailure {
-  int operation = -1;  // index into the plan; -1: not tied to one
-  std::string kind;    // invalid_operation, cell_occupied, wrong_object, unreachable,
-                       // ik_failed, grasp_failed, object_dropped, collision, physics_diverged
-  std::string message;
-};
+// action: the operation's index into the plan
+using LatticeFailure = Failure;
 
 // What one perturbed lattice episode drew (world mm).
 struct LatticePerturbationRecord {

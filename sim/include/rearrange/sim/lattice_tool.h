@@ -20,6 +20,8 @@
 #include <Eigen/Geometry>
 
 #include "rearrange/robots/model.h"
+#include "rearrange/robots/presets.h"
+#include "rearrange/robots/rig.h"
 #include "rearrange/sim/world.h"
 
 namespace rearrange::sim {
@@ -71,6 +73,10 @@ inline int cupLink(int cup) { return kArmJoints + 1 + cup; }
 
 // The arm alone (6 joints) with its tool point at cup j's tip, cup retracted: IK targets it.
 robots::RobotModel cupIkModel(const CupToolDef& tool, int cup);
+
+// The lattice robot: latticeArm on the tabletop pedestal at the middle of the tray's y = 0 side,
+// resting with the KR5's home posture and every cup retracted; cup 0 is its tool link.
+robots::Rig latticeRig(const CupToolDef& tool, double tray_width, const robots::StationaryMount& mount = {});
 
 // Joint values of the cup chain (tool.cups entries) for the given strokes (m, 0 = retracted).
 Eigen::VectorXd cupJointTargets(const Eigen::VectorXd& strokes);
