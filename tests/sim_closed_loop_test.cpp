@@ -123,7 +123,7 @@ TEST(SimClosedLoop, ADroppedObjectIsReplanned) {
   ASSERT_FALSE(r.replans.empty());
   EXPECT_EQ(r.replans[0].reason, "object_dropped");
   EXPECT_EQ(r.replans[0].status, "solved");
-  EXPECT_GT(r.executed_actions, static_cast<int>(s.plan.actions.size()));
+  EXPECT_GT(r.actions.size(), s.plan.actions.size());  // re-planned actions included
 
   // open loop: the drop ends the episode
   SimConfig open;

@@ -98,7 +98,6 @@ class Episode {
       ar.ee_path = (ee_path_ - ee0) / s_;
       ar.base_path = (base_path_ - base0) / s_;
       report_.actions.push_back(ar);
-      ++report_.executed_actions;
       // a failed action's position gets the re-planned tail, which retries it
       const bool retry = closed_ && recoverAfterAction(ar.completed, a, index, failures_before, i);
       if (!retry) ++i;
@@ -159,13 +158,17 @@ class Episode {
   Rng grasp_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kGraspOffset);
   Rng base_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kBasePose);
   Rng observation_rng_ = perturbationRng(cfg_.perturbation_seed, PerturbationStream::kObservation);
-  std::vector<Vector3d> start_error_;       // [m] per disk: real start - instance start
   Vector3d base_error_ = Vector3d::Zero();  // [m] mobile: real base position - believed
   std::vector<Vector3d> reference_;  // disturbance reference positions (world)
   std::vector<bool> disturbed_;
   // where the robot believes the held disk's centre is in the tool frame: where it is, less
   // what a perturbation hides from it (start pose, grasp miss, base error at the pick)
   Vector3d believed_in_tool_ = Vector3d::Zero();
+  Vector3d grasp_in_tool_ = Vector3d::Zero();  // where it really is
+  // open loop, perturbed: per disk, where it really is less where the robot believes it is
+  // (world frame, horizontal), and the base's localisation error when that was so; a start
+  // pose error at first, the in-hand error of its last place after that
+  std::vector<Vector3d> hidden_, hidden_base_error_;
   double ee_path_ = 0, base_path_ = 0;
   Vector2d last_tcp_ = Vector2d::Zero(), last_base_ = Vector2d::Zero();
   // closed loop (closed_loop.h): null when open loop, and then nothing below is used
@@ -229,7 +232,8 @@ class Episode {
     Rng friction_rng = perturbationRng(seed, PerturbationStream::kFriction);
     Rng mass_rng = perturbationRng(seed, PerturbationStream::kMassScale);
     const std::vector<StartDraw> starts = drawStartOffsets(inst_, perturb_->start_pose_mm, start_rng);
-    start_error_.assign(disks.size(), Vector3d::Zero());
+    hidden_.assign(disks.size(), Vector3d::Zero());
+    hidden_base_error_.assign(disks.size(), Vector3d::Zero());
     for (std::size_t i = 0; i < disks.size(); ++i) {
       PerturbationRecord::Object o;
       o.id = inst_.disk(i).id;
@@ -237,7 +241,7 @@ class Episode {
       o.start_attempts = starts[i].attempts;
       o.start_kept_nominal = starts[i].kept_nominal;
       disks[i].xy = (inst_.disk(i).start + starts[i].offset) * s_;
-      start_error_[i] << starts[i].offset * s_, 0;
+      hidden_[i] << starts[i].offset * s_, 0;
       if (perturb_->friction) {
         o.friction = uniformReal(friction_rng, perturb_->friction->lo, perturb_->friction->hi);
         disks[i].friction = *o.friction;
@@ -399,15 +403,18 @@ class Episode {
     core_.grasped(index, core_.rig().tool_link);
     const Isometry3d tool_at_grasp = model_.toolPose(base_, q_cmd_);
     const Vector3d centre = world_->diskPose(static_cast<std::size_t>(index)).translation();
-    believed_in_tool_ = tool_at_grasp.inverse() * centre;
-    // the robot takes the disk to be where the instance says and its cup where it aimed
-    // (closed loop: where it saw the disk, which is where it aimed the cup)
+    grasp_in_tool_ = tool_at_grasp.inverse() * centre;
+    believed_in_tool_ = grasp_in_tool_;
+    // the robot takes the disk to be where it last put it or the instance says, and its cup
+    // where it aimed (closed loop: where it saw the disk, which is where it aimed the cup)
+    const std::size_t i = static_cast<std::size_t>(index);
     if (perturb_ && closed_) {
       Vector3d aimed = pickAt(0);
       aimed.z() = centre.z();
       believed_in_tool_ = tool_at_grasp.inverse() * aimed;
     } else if (perturb_) {
-      believed_in_tool_ = tool_at_grasp.inverse() * (centre - (start_error_[static_cast<std::size_t>(index)] - base_error_ - miss));
+      const Vector3d drift = base_error_ - hidden_base_error_[i];
+      believed_in_tool_ = tool_at_grasp.inverse() * (centre - (hidden_[i] - drift - miss));
     }
     hold(cfg_.dwell_s);
     follow(cartesian(pickAt(safe_z_), cfg_.slow_tool_speed));
@@ -449,6 +456,13 @@ class Episode {
     }
     if (closed_) adjustBeforeRelease(index, a.place);
     hold(cfg_.dwell_s);
+    if (perturb_ && !closed_) {
+      // what the robot's belief of the held disk misses goes down with it
+      hidden_[static_cast<std::size_t>(index)] = model_.toolPose(base_, world_->jointPositions()).linear() *
+                                                 (grasp_in_tool_ - believed_in_tool_);
+      hidden_[static_cast<std::size_t>(index)].z() = 0;
+      hidden_base_error_[static_cast<std::size_t>(index)] = base_error_;
+    }
     world_->release();
     core_.released(index);
     hold(cfg_.dwell_s);
@@ -466,7 +480,15 @@ class Episode {
 
   // --- provoked faults (SimConfig::faults) ------------------------------------------------
 
+  // Holds the arm while a push settles; the monitor may end the episode (Abort: logged).
   void pushObjects() {
+    try {
+      pushObjectsNow();
+    } catch (const Abort&) {
+    }
+  }
+
+  void pushObjectsNow() {
     for (const Fault& f : cfg_.faults) {
       if (f.kind != Fault::kPush || f.action != action_) continue;
       const int index = inst_.indexOf(f.object);
@@ -477,7 +499,7 @@ class Episode {
       // the push is the fault's doing, not the robot's: it does not count as a disturbance; and
       // it is hidden from what the robot believes, as a start-pose error is
       reference_[i] = world_->diskPose(i).translation();
-      if (perturb_) start_error_[i].head<2>() += f.offset_mm / 1000 * s_;
+      if (perturb_) hidden_[i].head<2>() += f.offset_mm / 1000 * s_;
     }
   }
 
@@ -807,7 +829,7 @@ Json reportToJson(const SimReport& r) {
               {"failures", failures}};
   if (r.perturbation) out["perturbation"] = perturbationRecordToJson(*r.perturbation);
   if (r.observed_by) {
-    out["closed_loop"] = {{"observe", observeModeName(*r.observed_by)}, {"executed_actions", r.executed_actions}};
+    out["closed_loop"] = {{"observe", observeModeName(*r.observed_by)}, {"executed_actions", r.actions.size()}};
     Json corrections = Json::array();
     for (const CorrectionRecord& c : r.corrections)
       corrections.push_back({{"action", c.action < 0 ? Json(nullptr) : Json(c.action)},

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "rearrange/render/robot_view.h"
+#include "rearrange/robots/presets.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/sim/world.h"
 
@@ -28,11 +29,12 @@ struct Eyes {
     for (std::size_t i = 0; i < world.diskCount(); ++i)
       frame.disks.push_back({i, instance.radius(i) * scale, disk_height, world.diskPose(i)});
     frame.robot = drawer->items(world.robot().linkPoses(world.robotBase(), world.jointPositions()));
-    // the slanted camera stands on the side of the table away from the robot's base (a mobile
-    // model's first joints are its base's x and y)
+    // the slanted camera stands on the side of the table away from the robot's base: the
+    // arm's first joint, wherever a mobile base has driven it
     const Eigen::VectorXd q = world.jointPositions();
-    const Eigen::Vector2d base = world.robot().dof() > 6 ? Eigen::Vector2d(q[0], q[1])
-                                                                 : Eigen::Vector2d(world.robotBase().translation().head<2>());
+    const int first_arm = instance.robot().type == tabletop::RobotType::kMobile ? robots::kMobileBaseJoints : 0;
+    const Eigen::Vector2d base =
+        world.robot().linkPoses(world.robotBase(), q)[static_cast<std::size_t>(first_arm)].translation().head<2>();
     const Eigen::Vector2d away = Eigen::Vector2d(frame.table.width / 2, frame.table.height / 2) - base;
     const double azimuth = std::atan2(away.y(), away.x()) * 180 / M_PI;
     const std::vector<LocatedObject> located = renderer->observe(frame, world.diskCount(), px_per_mm / scale, azimuth);

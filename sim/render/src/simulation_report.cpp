@@ -96,13 +96,12 @@ void checkSimConfig(const sim::SimConfig& c) {
   count(l.max_corrections, "--max-corrections");
   count(l.max_replans, "--max-replans");
   count(l.place_adjustments, "--place-adjustments");
-  if (!tabletop::tabletopPlanners().find(l.replan_planner))
-    throw InputError("--replan-planner: unknown planner '" + l.replan_planner + "' (known: " +
-                     [] {
-                       std::string known;
-                       for (const std::string& n : tabletop::tabletopPlanners().names()) known += (known.empty() ? "" : ", ") + n;
-                       return known;
-                     }() + ")");
+  try {
+    tabletop::tabletopPlanners().get(l.replan_planner);
+  } catch (const InputError& e) {
+    // the registry names --planner; this is the re-planner's flag
+    throw InputError("--replan-" + std::string(e.what()).substr(2));
+  }
   requireIn(l.replan_time_limit_s, 1e-3, 3600, "--replan-time-limit", " s");
 }
 

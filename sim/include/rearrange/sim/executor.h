@@ -119,7 +119,7 @@ struct SimReport {
   double max_goal_error_mm = 0;
   double median_goal_error_mm = 0;
   std::vector<ObjectResult> objects;
-  std::vector<ActionResult> actions;
+  std::vector<ActionResult> actions;  // as executed: closed loop, re-planned ones included, corrections not
   double ee_path = 0;       // executed planar tool path, instance units
   double base_path = 0;     // executed planar base path, instance units
   double model_travel = 0;  // the planner's cost model travel of the plan
@@ -134,7 +134,6 @@ struct SimReport {
   std::optional<ObserveMode> observed_by;
   std::vector<CorrectionRecord> corrections;
   std::vector<ReplanRecord> replans;
-  int executed_actions = 0;  // plan actions, re-planned ones included, corrections not
 };
 
 SimReport simulatePlan(const tabletop::Instance& instance, const tabletop::Plan& plan,
