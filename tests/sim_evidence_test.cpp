@@ -2,6 +2,7 @@
 // from pixels agrees with the physics engine's.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "rearrange/common/json_reader.h"
@@ -49,7 +50,24 @@ TEST_P(EvidenceTest, SimulateWritesDecodableEvidenceAndTheImageVerdictAgreesWith
   EXPECT_EQ(gif.width, 160);
   EXPECT_GT(gif.frames, 10);
   const bool mp4 = render::ffmpegAvailable();
-  EXPECT_EQ(report["evidence"].size(), mp4 ? 10u : 9u);
+  // + summary.png, replay.html, index.html
+  EXPECT_EQ(report["evidence"].size(), mp4 ? 13u : 12u);
+  for (const Json& f : report["evidence"]) EXPECT_TRUE(std::filesystem::is_regular_file(f.get<std::string>())) << f;
+  // the index: both verdicts, a row per object with its goal error from physics, the summary,
+  // every step frame and the replay, and only files that exist
+  const std::string index = expectIndexLinksExist(ev, 12);
+  EXPECT_NE(index.find("physics: SUCCESS"), std::string::npos);
+  EXPECT_NE(index.find("pixels: SUCCESS"), std::string::npos);
+  for (const char* name : {"summary.png", "place_000.png", "place_004.png", "href=\"replay.html\"", "animation.gif"})
+    EXPECT_NE(index.find(name), std::string::npos) << name;
+  for (const Json& o : report["objects"]) {
+    char row[64];
+    std::snprintf(row, sizeof row, "<tr><td>%d</td><td>%.2f</td>", o["id"].get<int>(), o["goal_error_mm"].get<double>());
+    EXPECT_NE(index.find(row), std::string::npos) << row;
+  }
+  const std::string replay = readText(ev + "/replay.html");
+  EXPECT_NE(replay.find("action 0: pick "), std::string::npos);
+  EXPECT_NE(replay.find("REVISION=\"111\""), std::string::npos) << "three.js embedded";
   if (mp4) {
     EXPECT_GT(std::filesystem::file_size(ev + "/animation.mp4"), 1000u);
   }
@@ -59,8 +77,11 @@ TEST(EvidenceViewTest, TopViewFramesAndCameraFlagsAreHonouredAndCheckedBeforeSim
   ScratchDir dir;
   const std::string base = "simulate " + kScenes + "/swap4.json " + kScenes + "/swap4.plan.json -o " +
                            dir.file("report.json") + " --render " + dir.file("evidence") + " --fps 1 --width 160";
-  CliResult r = runCli(base + " --view top");
+  CliResult r = runCli(base + " --view top --no-replay");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // without the replay the index does not link it, and links only files that exist
+  EXPECT_FALSE(std::filesystem::exists(dir.file("evidence") + "/replay.html"));
+  EXPECT_EQ(expectIndexLinksExist(dir.file("evidence"), 8).find("replay.html"), std::string::npos);
   const render::GifInfo gif = render::readGifInfo(dir.file("evidence") + "/animation.gif");
   EXPECT_EQ(gif.width, 160);
   EXPECT_NE(gif.height, 480);  // from the table's aspect, not the three-quarter height

@@ -217,8 +217,14 @@ TEST(SimLattice, EvidenceDecodesAndThePixelVerdictAgreesWithPhysics) {
   for (const char* name : {"start.png", "goal.png", "final.png", "op_000.png", "op_003.png"})
     EXPECT_TRUE(std::filesystem::exists(ev + "/" + name)) << name;
   // every still image at one size (so they tile) and none blank
-  testing::expectEvidenceFramesOfOneSizeNotBlank(ev, 7);
+  testing::expectEvidenceFramesOfOneSizeNotBlank(ev, 8);  // summary.png too
   EXPECT_FALSE(std::filesystem::exists(ev + "/op_004.png"));
+  // the index links the summary, the operations' frames and the replay, and only files that exist
+  const std::string index = testing::expectIndexLinksExist(ev, 10);
+  for (const char* name : {"summary.png", "op_000.png", "op_003.png", "href=\"replay.html\"", "pixels: SUCCESS"})
+    EXPECT_NE(index.find(name), std::string::npos) << name;
+  for (const Json& f : report["evidence"]) EXPECT_TRUE(std::filesystem::is_regular_file(f.get<std::string>())) << f;
+  EXPECT_NE(testing::readText(ev + "/replay.html").find("operation 0: cell"), std::string::npos);
   const render::GifInfo gif = render::readGifInfo(ev + "/animation.gif");
   EXPECT_EQ(gif.width, 160);
   EXPECT_GT(gif.frames, 5);

@@ -13,6 +13,7 @@ add_library(rearrange_render
   src/canvas.cpp
   src/evidence.cpp
   src/evidence_files.cpp
+  src/evidence_index.cpp
   src/image.cpp
   src/image_limits.cpp
   src/lattice_evidence.cpp
@@ -23,6 +24,7 @@ add_library(rearrange_render
   src/palette.cpp
   src/pixel_observer.cpp
   src/renderer.cpp
+  src/replay.cpp
   src/robot_view.cpp
   src/simulation_report.cpp
   src/tabletop_view.cpp

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "rearrange/render/image.h"
@@ -32,6 +35,24 @@ inline std::pair<int, int> expectEvidenceFramesOfOneSizeNotBlank(const std::stri
   EXPECT_GE(pngs, at_least) << dir;
   EXPECT_EQ(sizes.size(), 1u) << dir << ": PNGs of " << sizes.size() << " sizes";
   return sizes.empty() ? std::pair{0, 0} : *sizes.begin();
+}
+
+// Every link and image of dir/index.html names a file of the folder (at least `at_least` of
+// them); returns the page.
+inline std::string expectIndexLinksExist(const std::string& dir, std::size_t at_least) {
+  std::ifstream in(dir + "/index.html");
+  EXPECT_TRUE(in.good()) << dir << "/index.html";
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string index = text.str();
+  const std::regex link("(href|src)=\"([^\"]+)\"");
+  std::size_t links = 0;
+  for (auto it = std::sregex_iterator(index.begin(), index.end(), link); it != std::sregex_iterator(); ++it) {
+    ++links;
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir + "/" + (*it)[2].str())) << "index.html links " << (*it)[2].str();
+  }
+  EXPECT_GE(links, at_least);
+  return index;
 }
 
 }  // namespace rearrange::testing

@@ -44,6 +44,7 @@ void addEvidenceOptions(CLI::App& app, EvidenceArgs& a) {
   option(app, "--view", a.view, "VIEW", "the start, per-step and animation frames; top: from above, --width wide")
       ->check(oneOf({"perspective", "top"}))
       ->group(group);
+  flag(app, "--no-replay", a.no_replay, "write no replay.html (the interactive 3D replay)")->group(group);
   addCameraOptions(app, a.def.camera);
 }
 
@@ -52,6 +53,7 @@ std::optional<render::EvidenceDef> evidenceDef(const EvidenceArgs& a) {
   render::EvidenceDef def = a.def;
   def.directory = *a.directory;
   def.top_frames = a.view == "top";
+  def.replay = !a.no_replay;
   // top frames take their height from the table: EvidenceFiles checks them once it is known
   if (!def.top_frames) render::requireImageSize(def.width, def.height, "--width/--height");
   return def;

@@ -2,6 +2,7 @@
 // The evidence options shared by `simulate` and `lattice simulate`:
 //   --render DIR [--width PX] [--height PX] [--fps F] [--id-resolution PX_PER_MM]
 //   [--view perspective|top] [--azimuth DEG] [--elevation DEG] [--distance D] [--fov DEG]
+//   [--no-replay]
 // and the three-quarter camera's options alone, which `render` takes too; the options of the
 // picture commands; and the perturbation options, --perturb FILE [--seed S].
 #include <optional>
@@ -20,6 +21,7 @@ namespace rearrange::cli {
 struct EvidenceArgs {
   std::optional<std::string> directory;  // --render
   std::string view = "perspective";
+  bool no_replay = false;  // --no-replay
   render::EvidenceDef def;
 };
 

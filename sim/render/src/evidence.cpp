@@ -32,7 +32,22 @@ EvidenceRecorder::EvidenceRecorder(const tabletop::Instance& instance, double wo
       robot_(renderer_.renderer(), robot),
       pedestal_(renderer_.renderer().upload(boxMesh(Eigen::Vector3f(1, 1, 1)))),
       files_(def_, tabletop::Table{instance.table().width * world_scale, instance.table().height * world_scale},
-             def_.id_px_per_mm / world_scale) {}
+             def_.id_px_per_mm / world_scale) {
+  if (!def_.replay) return;
+  ReplayScene scene;
+  scene.table_width = instance.table().width * world_scale;
+  scene.table_height = instance.table().height * world_scale;
+  for (std::size_t i = 0; i < instance.size(); ++i) {
+    scene.objects.push_back({std::to_string(instance.disk(i).id), instance.radius(i) * world_scale, disk_height, objectColour(i)});
+    scene.goals.push_back({instance.disk(i).goal * world_scale, instance.radius(i) * world_scale, objectColour(i)});
+  }
+  scene.camera = def_.camera;
+  replay_ = std::make_unique<ReplayRecorder>(std::move(scene), robot, def_.fps);
+}
+
+void EvidenceRecorder::setActionLabels(std::vector<std::string> labels) {
+  if (replay_) replay_->setActionLabels(std::move(labels));
+}
 
 TabletopFrame EvidenceRecorder::frameOf(const EvidenceSnapshot& s, bool with_goals, bool with_robot) const {
   TabletopFrame f;
@@ -78,7 +93,8 @@ Image EvidenceRecorder::frameView(const EvidenceSnapshot& s, const std::string& 
 }
 
 void EvidenceRecorder::start(const EvidenceSnapshot& s) {
-  files_.png("start.png", withLegend(text_, frameView(s, "start"), "", legend()));
+  start_image_ = frameView(s, "start");
+  files_.png("start.png", withLegend(text_, start_image_, "", legend()));
   // goal outlines over the start, from above, each labelled with its object
   const TabletopFrame f = frameOf(s, true, false);
   Image top = renderer_.topDown(f, def_.top_width);
@@ -86,12 +102,15 @@ void EvidenceRecorder::start(const EvidenceSnapshot& s) {
   const int size = std::max(9, static_cast<int>(cam.width * f.disks.front().radius / (cam.x1 - cam.x0) * 0.7));
   for (std::size_t i = 0; i < instance_.size(); ++i)
     labelAt(text_, top, cam, s.disks[i].translation().head<2>(), std::to_string(instance_.disk(i).id), size);
+  goal_image_ = top;
   files_.png("goal.png", withLegend(text_, top, "start with goal outlines", legend()));
   frame(s);
 }
 
 void EvidenceRecorder::frame(const EvidenceSnapshot& s) {
-  if (files_.frameDue(s.time)) files_.addFrame(frameView(s, "t = " + fixed(s.time, 1) + " s"));
+  if (!files_.frameDue(s.time)) return;
+  files_.addFrame(frameView(s, "t = " + fixed(s.time, 1) + " s"));
+  if (replay_) replay_->frame(s);
 }
 
 void EvidenceRecorder::placed(int action, const EvidenceSnapshot& s) {
@@ -120,8 +139,23 @@ ImageCheck EvidenceRecorder::finish(const EvidenceSnapshot& s, const std::vector
   const std::string title = std::string("final: ") + (check.success ? "all" : "NOT all") + " within " +
                             fixed(tolerance_mm, 1) + " mm (from pixels), max " + fixed(check.max_goal_error_mm, 2) + " mm";
   files_.png("final.png", withLegend(text_, top, title, legend(extra)));
+  const std::string verdict = std::string(check.success ? "SUCCESS" : "FAILURE") + ": " + title.substr(7);
+  files_.summary(text_, {{"start", start_image_}, {"goal", goal_image_}, {"final", top}}, verdict, check.success);
   frame(s);
   files_.writeAnimation();
+  if (replay_) {
+    replay_->frame(s);  // the final state, whether or not an animation frame was due
+    ReplayResult r;
+    r.success = check.success;
+    r.verdict = verdict;
+    r.columns = {"object", "goal error, physics [mm]", "goal error, pixels [mm]"};
+    for (std::size_t i = 0; i < check.objects.size(); ++i) {
+      const double physics = i < physics_xy.size() ? (physics_xy[i] - instance_.disk(i).goal).norm() * 1000 : 0;
+      r.rows.push_back({std::to_string(instance_.disk(i).id), fixed(physics, 2),
+                        check.objects[i].seen ? fixed(check.objects[i].goal_error_mm, 2) : "not seen"});
+    }
+    files_.replay(*replay_, r);
+  }
   return check;
 }
 

@@ -9,6 +9,8 @@
 #include "rearrange/render/canvas.h"
 #include "rearrange/render/evidence.h"
 #include "rearrange/render/image_limits.h"
+#include "rearrange/render/replay.h"
+#include "rearrange/render/text.h"
 
 namespace rearrange::render {
 namespace {
@@ -78,6 +80,42 @@ bool EvidenceFiles::frameDue(double time) {
 void EvidenceFiles::addFrame(const Image& image) {
   gif_.add(image);
   mp4_.add(image);
+}
+
+void EvidenceFiles::summary(TextPainter& text, const std::vector<std::pair<std::string, Image>>& panels,
+                            const std::string& verdict, bool success) {
+  Image out(canvas_width_, canvas_height_, Rgb{255, 255, 255});
+  const int title = std::clamp(canvas_height_ / 30, 11, 26), caption = std::clamp(canvas_height_ / 45, 10, 18);
+  const int top = title * 2, gap = 8;
+  const int n = std::max<int>(1, static_cast<int>(panels.size()));
+  const int pw = (canvas_width_ - gap * (n + 1)) / n, ph = canvas_height_ - top - caption * 2 - gap;
+  text.draw(out, gap, title / 2, verdict, title, success ? Rgb{23, 111, 44} : Rgb{179, 38, 30});
+  if (pw < 1 || ph < 1) return png("summary.png", out);
+  // each panel scaled down to its share of the width (keeping its aspect), the row of captions
+  // and panels centred in the height below the verdict
+  std::vector<Image> fitted;
+  int row_h = 0;
+  for (const auto& [name, src] : panels) {
+    const double s = std::min({1.0, static_cast<double>(pw) / src.width, static_cast<double>(ph) / src.height});
+    fitted.push_back(fitInto(src, std::max(1, static_cast<int>(src.width * s)), std::max(1, static_cast<int>(src.height * s))));
+    row_h = std::max(row_h, fitted.back().height);
+  }
+  const int y_caption = top + (ph - row_h) / 2, y_image = y_caption + caption * 2;
+  for (std::size_t i = 0; i < fitted.size(); ++i) {
+    const int x0 = gap + static_cast<int>(i) * (pw + gap);
+    text.draw(out, x0 + pw / 2, y_caption + caption, panels[i].first, caption, Rgb{30, 30, 30}, Anchor::kCentre);
+    const Image& img = fitted[i];
+    const int left = x0 + (pw - img.width) / 2, y0 = y_image + (row_h - img.height) / 2;
+    for (int y = 0; y < img.height && y0 + y < out.height; ++y)
+      for (int x = 0; x < img.width && left + x < out.width; ++x) out.set(left + x, y0 + y, img.at(x, y));
+  }
+  png("summary.png", out);
+}
+
+void EvidenceFiles::replay(const ReplayRecorder& recorder, const ReplayResult& result) {
+  const std::string path = inDirectory(directory_, "replay.html");
+  recorder.write(path, result);
+  written_.push_back(path);
 }
 
 void EvidenceFiles::writeAnimation() {

@@ -65,7 +65,24 @@ LatticeEvidenceRecorder::LatticeEvidenceRecorder(LatticeScene scene, const robot
       def_(std::move(def)),
       robot_(renderer_.renderer(), robot),
       tray_(renderer_.renderer()),
-      files_(def_, tabletop::Table{scene_.cols * scene_.cell, scene_.rows * scene_.cell}, def_.id_px_per_mm) {}
+      files_(def_, tabletop::Table{scene_.cols * scene_.cell, scene_.rows * scene_.cell}, def_.id_px_per_mm) {
+  if (!def_.replay) return;
+  ReplayScene r;
+  r.table_width = scene_.cols * scene_.cell;
+  r.table_height = scene_.rows * scene_.cell;
+  for (const LatticeScene::Box& w : scene_.walls) r.boxes.push_back({w.centre, w.size, Rgb{176, 150, 116}});
+  for (std::size_t i = 0; i < scene_.cell_centres.size(); ++i)
+    r.objects.push_back({std::to_string(i + 1), scene_.object_radius, scene_.object_height, objectColour(i)});
+  for (std::size_t c = 0; c < scene_.cell_centres.size() && c < scene_.goal.size(); ++c)
+    if (scene_.goal[c] > 0)
+      r.goals.push_back({scene_.cell_centres[c], scene_.object_radius, objectColour(static_cast<std::size_t>(scene_.goal[c] - 1))});
+  r.camera = def_.camera;
+  replay_ = std::make_unique<ReplayRecorder>(std::move(r), robot, def_.fps);
+}
+
+void LatticeEvidenceRecorder::setActionLabels(std::vector<std::string> labels) {
+  if (replay_) replay_->setActionLabels(std::move(labels));
+}
 
 TabletopFrame LatticeEvidenceRecorder::frameOf(const EvidenceSnapshot& s, bool with_robot) const {
   TabletopFrame f = tray_.frame(scene_, s.disks);
@@ -107,13 +124,17 @@ Image LatticeEvidenceRecorder::topView(const EvidenceSnapshot& s, bool goal_outl
 }
 
 void LatticeEvidenceRecorder::start(const EvidenceSnapshot& s) {
-  files_.png("start.png", withLegend(text_, view(s, "start"), "", legend()));
-  files_.png("goal.png", withLegend(text_, topView(s, true), "start; rings: the object each cell must hold", legend()));
+  start_image_ = view(s, "start");
+  goal_image_ = topView(s, true);
+  files_.png("start.png", withLegend(text_, start_image_, "", legend()));
+  files_.png("goal.png", withLegend(text_, goal_image_, "start; rings: the object each cell must hold", legend()));
   frame(s);
 }
 
 void LatticeEvidenceRecorder::frame(const EvidenceSnapshot& s) {
-  if (files_.frameDue(s.time)) files_.addFrame(view(s, "t = " + fixed(s.time, 1) + " s"));
+  if (!files_.frameDue(s.time)) return;
+  files_.addFrame(view(s, "t = " + fixed(s.time, 1) + " s"));
+  if (replay_) replay_->frame(s);
 }
 
 void LatticeEvidenceRecorder::operation(int index, const EvidenceSnapshot& s) {
@@ -142,9 +163,25 @@ LatticeImageCheck LatticeEvidenceRecorder::finish(const EvidenceSnapshot& s, con
   const std::string title = "final (from pixels): " + std::to_string(correct) + " of " +
                             std::to_string(check.cells.size()) + " cells correct, max error " +
                             fixed(check.max_position_error_mm, 2) + " mm" + (check.flagged.empty() ? "" : ", DISAGREES with physics");
-  files_.png("final.png", withLegend(text_, topView(s, true), title, legend()));
+  const Image final_top = topView(s, true);
+  files_.png("final.png", withLegend(text_, final_top, title, legend()));
+  const std::string verdict = std::string(check.success ? "SUCCESS" : "FAILURE") + ": " + title.substr(21) + " (from pixels)";
+  files_.summary(text_, {{"start", start_image_}, {"goal", goal_image_}, {"final", final_top}}, verdict, check.success);
   frame(s);
   files_.writeAnimation();
+  if (replay_) {
+    replay_->frame(s);  // the final state, whether or not an animation frame was due
+    ReplayResult r;
+    r.success = check.success;
+    r.verdict = verdict;
+    r.columns = {"cell", "goal object", "found (pixels)", "position error, pixels [mm]", "found (physics)"};
+    for (const LatticeCellImageCheck& c : check.cells) {
+      const int goal = scene_.goal[static_cast<std::size_t>(c.cell - 1)];
+      r.rows.push_back({std::to_string(c.cell), goal ? std::to_string(goal) : "-", c.found ? std::to_string(c.found) : "-",
+                        c.found ? fixed(c.position_error_mm, 2) : "-", c.physics_found ? std::to_string(c.physics_found) : "-"});
+    }
+    files_.replay(*replay_, r);
+  }
   return check;
 }
 

@@ -1,12 +1,15 @@
 #include "rearrange/render/simulation_report.h"
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "rearrange/common/input_error.h"
+#include "rearrange/render/evidence_index.h"
 #include "rearrange/render/image_limits.h"
+#include "rearrange/render/replay.h"
 #include "rearrange/render/pixel_observer.h"
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/sim/lattice_tool.h"
@@ -25,9 +28,10 @@ void requirePositive(double v, const char* flag) {
   if (!(v > 0)) throw InputError(std::string(flag) + ": must be positive, got " + Json(v).dump());
 }
 
-EvidenceSnapshot snapshotOf(const sim::World& world, bool with_pedestal) {
+EvidenceSnapshot snapshotOf(const sim::World& world, bool with_pedestal, int action) {
   EvidenceSnapshot snap;
   snap.time = world.time();
+  snap.action = action;
   for (std::size_t i = 0; i < world.diskCount(); ++i) snap.disks.push_back(world.diskPose(i));
   snap.links = world.robot().linkPoses(world.robotBase(), world.jointPositions());
   if (with_pedestal) snap.pedestal_top = world.robotBase().translation();
@@ -45,7 +49,7 @@ sim::SimObserver recording(std::unique_ptr<Recorder>& recorder, std::optional<Ch
                            sim::SimObserver theirs) {
   return [&recorder, &check, make, placed, pedestal, physics_scale, tolerance_mm, theirs](
              sim::SimEvent event, int index, const sim::World& world) {
-    const EvidenceSnapshot snap = snapshotOf(world, pedestal);
+    const EvidenceSnapshot snap = snapshotOf(world, pedestal, event == sim::SimEvent::kEnd ? -1 : index);
     switch (event) {
       case sim::SimEvent::kStart:
         recorder = make(world);
@@ -69,13 +73,17 @@ sim::SimObserver recording(std::unique_ptr<Recorder>& recorder, std::optional<Ch
   };
 }
 
-// The report with image_check and the evidence written, when there is evidence.
+// The report with image_check and the evidence written, when there is evidence; then the
+// folder's index.html, from that report.
 template <typename Check, typename Recorder>
 void addEvidence(Json& report, const std::optional<Check>& check,
-                 const std::unique_ptr<Recorder>& recorder) {
+                 const std::unique_ptr<Recorder>& recorder, const std::string& directory) {
   if (!check) return;
   report["image_check"] = imageCheckToJson(*check);
-  report["evidence"] = recorder ? recorder->written() : std::vector<std::string>{};
+  std::vector<std::string> written = recorder ? recorder->written() : std::vector<std::string>{};
+  written.push_back((std::filesystem::path(directory) / "index.html").string());
+  report["evidence"] = written;
+  writeEvidenceIndex(directory, report);
 }
 
 }  // namespace
@@ -126,6 +134,7 @@ void checkEvidenceDef(const EvidenceDef& d) {
     throw InputError("--fps: must be in (0, 60], got " + Json(d.fps).dump());
   requireIn(d.id_px_per_mm, 1, 8, "--id-resolution", " pixels per mm");
   checkOrbitView(d.camera);
+  if (d.replay) requireThreeJs();
 }
 
 void checkOrbitView(const OrbitView& v) {
@@ -186,8 +195,10 @@ TabletopSimulation simulateTabletop(const tabletop::Instance& inst, const tablet
   std::unique_ptr<EvidenceRecorder> recorder;
   if (evidence) {
     const auto make = [&](const sim::World& world) {
-      return std::make_unique<EvidenceRecorder>(
-          inst, cfg.world_scale, world.definition().disk_height, world.robot(), *evidence);
+      auto r = std::make_unique<EvidenceRecorder>(inst, cfg.world_scale, world.definition().disk_height,
+                                                  world.robot(), *evidence);
+      r->setActionLabels(actionLabels(inst, plan.actions));
+      return r;
     };
     cfg.observer_period_s = 1.0 / evidence->fps;
     cfg.observer = recording(recorder, out.image_check, make, &EvidenceRecorder::placed,
@@ -196,7 +207,7 @@ TabletopSimulation simulateTabletop(const tabletop::Instance& inst, const tablet
   }
   out.report = sim::simulatePlan(inst, plan, cfg);
   out.json = sim::reportToJson(out.report);
-  addEvidence(out.json, out.image_check, recorder);
+  if (evidence) addEvidence(out.json, out.image_check, recorder, evidence->directory);
   return out;
 }
 
@@ -210,8 +221,9 @@ LatticeSimulation simulateLattice(const lattice::Instance& inst, const lattice::
   std::unique_ptr<LatticeEvidenceRecorder> recorder;
   if (evidence) {
     const auto make = [&](const sim::World& world) {
-      return std::make_unique<LatticeEvidenceRecorder>(latticeScene(inst, tray), world.robot(),
-                                                       *evidence);
+      auto r = std::make_unique<LatticeEvidenceRecorder>(latticeScene(inst, tray), world.robot(), *evidence);
+      r->setActionLabels(operationLabels(plan.operations));
+      return r;
     };
     cfg.observer_period_s = 1.0 / evidence->fps;
     cfg.observer = recording(recorder, out.image_check, make, &LatticeEvidenceRecorder::operation,
@@ -220,7 +232,7 @@ LatticeSimulation simulateLattice(const lattice::Instance& inst, const lattice::
   out.report = sim::simulateLatticePlan(inst, plan, cfg);
   if (out.report.timed_out) return out;
   out.json = sim::latticeReportToJson(out.report);
-  addEvidence(out.json, out.image_check, recorder);
+  if (evidence) addEvidence(out.json, out.image_check, recorder, evidence->directory);
   return out;
 }
 

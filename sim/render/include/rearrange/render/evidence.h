@@ -8,7 +8,10 @@
 //   final.png      top-down view of the final state, goal outlines, per-object goal error
 //   animation.gif  the whole rollout in the same view (animation.mp4 too when ffmpeg is
 //                  installed)
+//   summary.png    start, goal and final side by side under the verdict
+//   replay.html    the interactive 3D replay (replay.h), unless EvidenceDef::replay is false
 // At the end it returns the image check of the final state (image_check.h).
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +22,7 @@
 #include "rearrange/render/evidence_files.h"
 #include "rearrange/render/image.h"
 #include "rearrange/render/image_check.h"
+#include "rearrange/render/replay.h"
 #include "rearrange/render/robot_view.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/render/text.h"
@@ -33,6 +37,7 @@ struct EvidenceSnapshot {
   std::vector<Eigen::Isometry3d> links;  // world poses of the robot's link frames
   // stationary arm: the centre of its base plate, drawn standing on a pedestal down to the floor
   std::optional<Eigen::Vector3d> pedestal_top;
+  int action = -1;  // the plan index being executed (the observer's), -1 outside actions
 };
 
 struct EvidenceDef {
@@ -45,6 +50,7 @@ struct EvidenceDef {
   double flag_mm = 1.0;       // image vs physics disagreement that is flagged
   OrbitView camera;           // the three-quarter camera
   bool top_frames = false;    // start, place and animation frames from above (width wide) instead
+  bool replay = true;         // also record and write replay.html (replay.h)
 };
 
 class EvidenceRecorder {
@@ -54,11 +60,13 @@ class EvidenceRecorder {
   EvidenceRecorder(const tabletop::Instance& instance, double world_scale, double disk_height,
                    const robots::RobotModel& robot, EvidenceDef def);
 
+  // Labels of the plan's actions for the replay (actionLabels, replay.h).
+  void setActionLabels(std::vector<std::string> labels);
   void start(const EvidenceSnapshot& s);
   void frame(const EvidenceSnapshot& s);
   void placed(int action, const EvidenceSnapshot& s);
-  // Writes final.png and the animation; returns the image check. physics_xy: the engine's final
-  // positions in instance units, by index.
+  // Writes final.png, summary.png, the animation and the replay; returns the image check.
+  // physics_xy: the engine's final positions in instance units, by index.
   ImageCheck finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy, double tolerance_mm);
 
   const std::vector<std::string>& written() const { return files_.written(); }
@@ -76,6 +84,8 @@ class EvidenceRecorder {
   MeshId pedestal_;
   TextPainter text_;
   EvidenceFiles files_;
+  std::unique_ptr<ReplayRecorder> replay_;
+  Image start_image_, goal_image_;
 };
 
 }  // namespace rearrange::render

@@ -5,6 +5,7 @@
 // frame as it comes (animation.gif, and animation.mp4 when ffmpeg is installed), and lists every
 // file written.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rearrange/render/animation.h"
@@ -14,6 +15,9 @@
 namespace rearrange::render {
 
 struct EvidenceDef;
+class ReplayRecorder;
+struct ReplayResult;
+class TextPainter;
 
 class EvidenceFiles {
  public:
@@ -30,6 +34,11 @@ class EvidenceFiles {
   void addFrame(const Image& image);
   // Renames the finished animation files into place; nothing without frames.
   void writeAnimation();
+  // summary.png: the panels (caption, image) side by side under the verdict, on the one canvas.
+  void summary(TextPainter& text, const std::vector<std::pair<std::string, Image>>& panels,
+               const std::string& verdict, bool success);
+  // replay.html (replay.h).
+  void replay(const ReplayRecorder& recorder, const ReplayResult& result);
 
   const std::vector<std::string>& written() const { return written_; }
 

@@ -7,9 +7,12 @@
 //   op_NNN.png   three-quarter view after operation NNN (objects held by the cups visible)
 //   final.png    the final state from above with the per-cell verdict from pixels
 //   animation.gif (and animation.mp4 when ffmpeg is installed)
+//   summary.png  start, goal and final side by side under the verdict
+//   replay.html  the interactive 3D replay (replay.h), unless EvidenceDef::replay is false
 // The image check renders the final objects as unlit unique colours from a true orthographic
 // camera (robot hidden), takes each object's pixel centroid, assigns it to the cell whose
 // square holds it, and sets that beside the physics engine's answer.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -47,10 +50,12 @@ class LatticeEvidenceRecorder {
   // The model must outlive the recorder. def.id_px_per_mm is per world millimetre here.
   LatticeEvidenceRecorder(LatticeScene scene, const robots::RobotModel& robot, EvidenceDef def);
 
+  // Labels of the plan's operations for the replay (operationLabels, replay.h).
+  void setActionLabels(std::vector<std::string> labels);
   void start(const EvidenceSnapshot& s);
   void frame(const EvidenceSnapshot& s);
   void operation(int index, const EvidenceSnapshot& s);
-  // Writes final.png and the animation; physics_xy: the engine's final object centres (world
+  // Writes final.png, summary.png, the animation and the replay; physics_xy: the engine's final object centres (world
   // metres) by object - 1.
   LatticeImageCheck finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy,
                            double tolerance_mm);
@@ -70,6 +75,8 @@ class LatticeEvidenceRecorder {
   LatticeTrayDrawer tray_;
   TextPainter text_;
   EvidenceFiles files_;
+  std::unique_ptr<ReplayRecorder> replay_;
+  Image start_image_, goal_image_;
 };
 
 }  // namespace rearrange::render
