@@ -339,5 +339,30 @@ TEST(SimRolloutCli, SummaryLogAndBadInput) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.json")));
 }
 
+TEST(SimRolloutCli, RenderWritesEveryEpisodesEvidenceFolder) {
+  ScratchDir dir;
+  const std::string perturb = dir.write("p.json", R"({"grasp_offset_mm": 0.5})");
+  const std::string args = "rollout " + kScenes + "/swap4.json --planner trlb --episodes 1 --perturb " + perturb +
+                           " -o " + dir.file("s.json") + " --episodes-log " + dir.file("log.jsonl") + " --render " +
+                           dir.file("ev");
+  CliResult r = runCli(args + " --fps 1 --width 160 --height 120");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* episode : {"episode_000"})
+    for (const char* name : {"index.html", "replay.html", "summary.png", "final.png"})
+      EXPECT_TRUE(std::filesystem::exists(dir.file("ev") + "/" + episode + "/" + name)) << episode << "/" << name;
+  const std::string log = readText(dir.file("log.jsonl"));
+  const Json first = parseJson(log.substr(0, log.find('\n')), "line");
+  EXPECT_TRUE(first.contains("image_check"));
+  EXPECT_NE(first["evidence"].dump().find("episode_000/replay.html"), std::string::npos);
+  // a bad evidence option is exit 2 before anything is planned or written
+  std::filesystem::remove_all(dir.file("ev"));
+  std::filesystem::remove(dir.file("s.json"));
+  r = runCli(args + " --fps 100");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--fps"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("ev")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("s.json")));
+}
+
 }  // namespace
 }  // namespace rearrange::sim

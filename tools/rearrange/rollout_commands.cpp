@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -43,8 +44,18 @@ struct RolloutArgs {
   sim::LatticeSimConfig lattice_cfg;
   std::optional<double> cell_size;
   ClosedLoopArgs closed_loop;
+  EvidenceArgs evidence;  // --render DIR: every episode's evidence in DIR/episode_NNN
   const CLI::App* app = nullptr;
 };
+
+// The evidence of episode k: in DIR/episode_NNN.
+render::EvidenceDef episodeEvidence(const render::EvidenceDef& def, int k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "episode_%03d", k);
+  render::EvidenceDef e = def;
+  e.directory = (std::filesystem::path(def.directory) / name).string();
+  return e;
+}
 
 // Progress on stderr when it is a terminal: one line, rewritten.
 std::function<void(int, int, int)> progressLine(const std::string& name) {
@@ -160,6 +171,8 @@ void declareRolloutCommand(Commands& cli) {
         sim::SimConfig cfg = a->cfg;
         cfg.closed_loop = closedLoop(a->closed_loop, *a->app);
         render::checkSimConfig(cfg);
+        const std::optional<render::EvidenceDef> evidence = evidenceDef(a->evidence);
+        if (evidence) render::checkEvidenceDef(*evidence);
         if (a->perturb) cfg.perturbation = sim::readPerturbationFile(*a->perturb, sim::PerturbationFamily::kTabletop);
         return rollout(
             *a, "rollout", "tabletop", "max_goal_error_mm",
@@ -169,6 +182,12 @@ void declareRolloutCommand(Commands& cli) {
                               [](const tt::Instance& i, const tt::Plan& p) { return tt::validatePlan(i, p.actions); });
             },
             [&](const sim::RolloutDef& def) {
+              if (evidence)
+                return sim::runEpisodes(def, [&](int k, std::uint64_t seed) {
+                  sim::SimConfig c = cfg;
+                  c.perturbation_seed = seed;
+                  return render::simulateTabletop(*inst, *plan, c, episodeEvidence(*evidence, k)).json;
+                });
               // each episode's process makes its own renderer on its first look
               render::usePixelEyes(cfg, *inst);
               return sim::rolloutTabletop(*inst, *plan, cfg, def);
@@ -177,6 +196,7 @@ void declareRolloutCommand(Commands& cli) {
   declareCommonOptions(c, *a);
   addSimulateOptions(c, a->cfg);
   addClosedLoopOptions(c, a->closed_loop);
+  addEvidenceOptions(c, a->evidence);
   a->app = &c;
   c.group(kTabletopGroup);
 }
@@ -195,6 +215,8 @@ void declareLatticeRolloutCommand(Commands& cli, CLI::App& lattice) {
         std::optional<lat::Plan> plan;
         sim::LatticeSimConfig cfg = a->lattice_cfg;
         cfg.cell_size = a->cell_size.value_or(0.0);
+        const std::optional<render::EvidenceDef> evidence = evidenceDef(a->evidence);
+        if (evidence) render::checkEvidenceDef(*evidence);
         if (a->perturb) cfg.perturbation = sim::readPerturbationFile(*a->perturb, sim::PerturbationFamily::kLattice);
         return rollout(
             *a, "lattice rollout", "lattice", "max_position_error_mm",
@@ -203,10 +225,21 @@ void declareLatticeRolloutCommand(Commands& cli, CLI::App& lattice) {
               return planOnce(req, a->plan.options, lat::latticePlanners(), *inst, plan,
                               [](const lat::Instance& i, const lat::Plan& p) { return lat::validatePlan(i, p.operations); });
             },
-            [&](const sim::RolloutDef& def) { return sim::rolloutLattice(*inst, *plan, cfg, def); });
+            [&](const sim::RolloutDef& def) {
+              if (evidence)
+                return sim::runEpisodes(def, [&](int k, std::uint64_t seed) {
+                  sim::LatticeSimConfig c = cfg;
+                  c.perturbation_seed = seed;
+                  const render::LatticeSimulation s = render::simulateLattice(*inst, *plan, c, episodeEvidence(*evidence, k));
+                  return s.report.timed_out ? sim::latticeReportToJson(s.report) : s.json;
+                });
+              return sim::rolloutLattice(*inst, *plan, cfg, def);
+            });
       });
   declareCommonOptions(c, *a);
   addLatticeSimulateOptions(c, a->lattice_cfg, a->cell_size);
+  a->evidence.def = render::latticeEvidenceDefaults();
+  addEvidenceOptions(c, a->evidence);
   option(c, "--episode-time-limit", a->lattice_cfg.time_limit_s, "SEC", "seconds of wall clock for each episode")
       ->check(positive());
 }
