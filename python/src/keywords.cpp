@@ -50,6 +50,14 @@ std::optional<std::string> Keywords::text(const char* name) {
   return std::string(py::str(v));
 }
 
+std::optional<bool> Keywords::boolean(const char* name) {
+  const py::handle v = get(name);
+  if (!v) return std::nullopt;
+  if (!PyBool_Check(v.ptr()))
+    throw py::type_error(function_ + "(): " + name + " must be a bool, got " + typeName(v));
+  return v.ptr() == Py_True;
+}
+
 std::optional<Json> Keywords::json(const char* name) {
   const py::handle v = get(name);
   if (!v) return std::nullopt;
@@ -81,10 +89,11 @@ std::optional<render::EvidenceDef> evidenceArgument(Keywords& kw,
   const auto width = kw.integer("width"), height = kw.integer("height");
   const auto fps = kw.number("fps"), id = kw.number("id_resolution");
   const auto view = kw.text("view");
+  const auto replay = kw.boolean("replay");
   d.camera = orbitArgument(kw, d.camera);
   if (!render_dir) {
     for (const char* name : {"width", "height", "fps", "id_resolution", "view", "azimuth",
-                             "elevation", "distance", "fov"})
+                             "elevation", "distance", "fov", "replay"})
       if (kw.has(name))
         throw InputError(std::string(name) + ": applies to rendered evidence; give render_dir too");
     return std::nullopt;
@@ -101,6 +110,7 @@ std::optional<render::EvidenceDef> evidenceArgument(Keywords& kw,
   d.height = height ? side(*height) : d.height;
   d.fps = fps.value_or(d.fps);
   d.id_px_per_mm = id.value_or(d.id_px_per_mm);
+  d.replay = replay.value_or(d.replay);
   return d;
 }
 

@@ -21,6 +21,7 @@ class Keywords {
   std::optional<double> number(const char* name);  // int or float
   std::optional<std::int64_t> integer(const char* name);
   std::optional<std::string> text(const char* name);
+  std::optional<bool> boolean(const char* name);
   std::optional<Json> json(const char* name);  // any JSON value (a dict)
   bool has(const char* name) const { return kwargs_.contains(name) && !kwargs_[name].is_none(); }
   // TypeError naming the first keyword nobody asked for.

@@ -225,8 +225,12 @@ def test_simulate_with_evidence(tmp_path, swap4, swap4_plan):
     assert report["success"] is True
     assert report["image_check"]["success"] is True
     names = {pathlib.Path(p).name for p in report["evidence"]}
-    assert {"start.png", "goal.png", "final.png", "animation.gif"} <= names
+    assert {"start.png", "goal.png", "final.png", "animation.gif", "summary.png", "replay.html", "index.html"} <= names
     assert all(pathlib.Path(p).is_file() for p in report["evidence"])
+    bare = rearrange.simulate(swap4, swap4_plan, render_dir=str(tmp_path / "bare"), width=160, fps=1, view="top",
+                              replay=False)
+    assert "replay.html" not in {pathlib.Path(p).name for p in bare["evidence"]}
+    assert not (tmp_path / "bare" / "replay.html").exists()
 
 
 def test_simulate_bad_options_name_the_keyword(tmp_path, swap4, swap4_plan):
@@ -241,6 +245,7 @@ def test_simulate_bad_options_name_the_keyword(tmp_path, swap4, swap4_plan):
         (dict(render_dir=str(tmp_path / "e"), elevation=95), r"^elevation: must be in"),
         (dict(render_dir=str(tmp_path / "e"), id_resolution=20), r"^id_resolution: must be in"),
         (dict(width=320), r"^width: applies to rendered evidence"),
+        (dict(replay=False), r"^replay: applies to rendered evidence"),
     ]
     for kwargs, message in cases:
         with pytest.raises(ValueError, match=message):
