@@ -81,9 +81,13 @@ void buildDependencyGraph(const std::vector<double>& radii, const Arrangement& f
     return s != gi && disksCollide(to[gi], radii[gi], from[s], radii[s]);
   };
   if (g.objects.size() < kGridFrom) {
-    for (int gi : g.objects)
+    for (int gi : g.objects) {
+      std::vector<int>& succ = g.successors[gi];
+      // a fresh graph: room for the usual few edges at once, not three growths
+      if (succ.capacity() == 0) succ.reserve(8);
       for (int s : g.objects)
-        if (edge(gi, s)) g.successors[gi].push_back(s);
+        if (edge(gi, s)) succ.push_back(s);
+    }
     return;
   }
   // thousands of objects: the all-pairs test would be O(n^2) at every TRLB extension
@@ -106,56 +110,67 @@ DependencyGraph buildDependencyGraph(const Instance& instance, const Arrangement
   return g;
 }
 
-std::vector<std::vector<int>> stronglyConnectedComponents(const DependencyGraph& graph) {
+void stronglyConnectedComponents(const DependencyGraph& graph, SccWorkspace& ws) {
   // Tarjan's algorithm, iterative; it emits components sinks first, which is solving order
   const int n = static_cast<int>(graph.successors.size());
-  std::vector<int> index(n, -1), low(n, 0), stack;
-  std::vector<char> on_stack(n, 0);
-  std::vector<std::vector<int>> out;
+  ws.index.assign(n, -1);
+  ws.low.assign(n, 0);
+  ws.on_stack.assign(n, 0);
+  ws.stack.clear();
+  ws.frames.clear();
+  ws.vertices.clear();
+  ws.begin.assign(1, 0);
+  std::vector<int>& index = ws.index;
+  std::vector<int>& low = ws.low;
+  std::vector<int>& stack = ws.stack;
   int counter = 0;
-  struct Frame {
-    int v;
-    std::size_t next;
-  };
-  std::vector<Frame> frames;
   for (int root : graph.objects) {
     if (index[root] >= 0) continue;
-    frames.push_back({root, 0});
+    ws.frames.push_back({root, 0});
     index[root] = low[root] = counter++;
     stack.push_back(root);
-    on_stack[root] = 1;
-    while (!frames.empty()) {
-      Frame& f = frames.back();
-      const auto& succ = graph.successors[f.v];
-      if (f.next < succ.size()) {
-        const int w = succ[f.next++];
+    ws.on_stack[root] = 1;
+    while (!ws.frames.empty()) {
+      auto& [v_top, next] = ws.frames.back();
+      const auto& succ = graph.successors[v_top];
+      if (next < succ.size()) {
+        const int from = v_top;
+        const int w = succ[next++];
         if (index[w] < 0) {
           index[w] = low[w] = counter++;
           stack.push_back(w);
-          on_stack[w] = 1;
-          frames.push_back({w, 0});
-        } else if (on_stack[w]) {
-          low[f.v] = std::min(low[f.v], index[w]);
+          ws.on_stack[w] = 1;
+          ws.frames.push_back({w, 0});
+        } else if (ws.on_stack[w]) {
+          low[from] = std::min(low[from], index[w]);
         }
         continue;
       }
-      const int v = f.v;
-      frames.pop_back();
-      if (!frames.empty()) low[frames.back().v] = std::min(low[frames.back().v], low[v]);
+      const int v = v_top;
+      ws.frames.pop_back();
+      if (!ws.frames.empty()) low[ws.frames.back().first] = std::min(low[ws.frames.back().first], low[v]);
       if (low[v] == index[v]) {
-        std::vector<int> comp;
+        const std::size_t first = ws.vertices.size();
         int w;
         do {
           w = stack.back();
           stack.pop_back();
-          on_stack[w] = 0;
-          comp.push_back(w);
+          ws.on_stack[w] = 0;
+          ws.vertices.push_back(w);
         } while (w != v);
-        std::sort(comp.begin(), comp.end());
-        out.push_back(std::move(comp));
+        std::sort(ws.vertices.begin() + static_cast<long>(first), ws.vertices.end());
+        ws.begin.push_back(static_cast<int>(ws.vertices.size()));
       }
     }
   }
+}
+
+std::vector<std::vector<int>> stronglyConnectedComponents(const DependencyGraph& graph) {
+  SccWorkspace ws;
+  stronglyConnectedComponents(graph, ws);
+  std::vector<std::vector<int>> out(ws.components());
+  for (std::size_t c = 0; c < out.size(); ++c)
+    out[c].assign(ws.vertices.begin() + ws.begin[c], ws.vertices.begin() + ws.begin[c + 1]);
   return out;
 }
 

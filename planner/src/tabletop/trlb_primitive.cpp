@@ -115,6 +115,26 @@ int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int size
   return id;
 }
 
+// One random order of the component's objects (the draws of shuffle() in rng.h), and its
+// successor sets renumbered by it: rank_[p] is the object at position p, ranked_ row p holds
+// the positions of its successors.
+void RunningBufferPlanner::drawRank(int k, Rng& rng) {
+  rank_.resize(k);
+  for (int i = 0; i < k; ++i) rank_[i] = i;
+  for (int i = k; i > 1; --i) std::swap(rank_[i - 1], rank_[uniform(rng, i)]);
+  position_.resize(k);
+  for (int p = 0; p < k; ++p) position_[rank_[p]] = p;
+  ranked_.assign(static_cast<std::size_t>(k) * words_, 0);
+  candidates_.resize(k);
+  for (int p = 0; p < k; ++p) {
+    const Word* succ = &successors_[static_cast<std::size_t>(rank_[p]) * words_];
+    Word* row = &ranked_[static_cast<std::size_t>(p) * words_];
+    for (int w = 0; w < words_; ++w)
+      for (Word bits = succ[w]; bits != 0; bits &= bits - 1)
+        setBit(row, position_[w * 64 + __builtin_ctzll(bits)]);
+  }
+}
+
 int RunningBufferPlanner::search(int k, std::size_t max_states, Rng& rng, const Termination& stop) {
   // nearly every component fits one or two words: a fixed size lets the compiler drop the
   // word loops
@@ -150,7 +170,7 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
     last_.reserve(cap);
     buffer_size_.reserve(cap);
   }
-  if (table_.empty()) table_.assign(4096, Slot{});  // 32 KiB: most searches never grow it
+  if (table_.empty()) table_.assign(256, Slot{});  // most searches never grow it
   if (++stamp_ == 0) {  // wrapped: stale stamps could match again
     std::fill(table_.begin(), table_.end(), Slot{});
     stamp_ = 1;
@@ -165,10 +185,10 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
   for (int i = 0; i < k; ++i) setBit(full, i);
 
   // ties are broken by one random order of the objects per search (a shuffle per expansion
-  // would cost a draw per candidate and buys nothing a DFS needs)
-  rank_.resize(k);
-  for (int i = 0; i < k; ++i) rank_[i] = i;
-  for (int i = k; i > 1; --i) std::swap(rank_[i - 1], rank_[uniform(rng, i)]);
+  // would cost a draw per candidate and buys nothing a DFS needs); the search runs on the
+  // objects renumbered in that order, so "in rank order" is "in bit order"
+  drawRank(k, rng);
+  const Word* const successors = ranked_.data();
 
   stack_.clear();
   std::size_t slot = 0;
@@ -191,22 +211,28 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
     // an object whose remaining blockers all sit in buffers already goes to its goal without
     // growing any later buffer (buffer(S + g) = buffer(S) - g for every later S): take it
     // alone, which keeps the search exact and shrinks it a lot
-    candidates_.clear();
-    for (int i : rank_) {
-      if (testBit(old_set, i)) continue;
-      const Word* succ = &successors_[static_cast<std::size_t>(i) * words];
-      bool free = true;
-      for (int w = 0; w < words && free; ++w) free = (succ[w] & ~old_set[w] & ~old_buf[w]) == 0;
-      if (free) {
-        candidates_.assign(1, i);
-        break;
+    // candidates_ is sized k once per search: filled by index, no push_back per candidate
+    int* const candidates = candidates_.data();
+    int count = 0;
+    for (int w = 0; w < words && count >= 0; ++w)
+      for (Word open = full[w] & ~old_set[w]; open != 0; open &= open - 1) {
+        const int i = w * 64 + __builtin_ctzll(open);
+        const Word* succ = &successors[static_cast<std::size_t>(i) * words];
+        bool free = true;
+        for (int u = 0; u < words && free; ++u) free = (succ[u] & ~old_set[u] & ~old_buf[u]) == 0;
+        if (free) {
+          candidates[0] = i;
+          count = -1;  // alone
+          break;
+        }
+        candidates[count++] = i;
       }
-      candidates_.push_back(i);
-    }
+    if (count < 0) count = 1;
     children_.clear();
-    for (int next : candidates_) {
+    for (int c = 0; c < count; ++c) {
+      const int next = candidates[c];
       // new_buffer = (buffer(S) U (DG[next] \ S)) \ {next}
-      const Word* succ = &successors_[static_cast<std::size_t>(next) * words];
+      const Word* succ = &successors[static_cast<std::size_t>(next) * words];
       for (int w = 0; w < words; ++w) new_buf[w] = (old_buf[w] | (succ[w] & ~old_set[w]));
       clearBit(new_buf, next);
       const int new_size = popcount(new_buf, words);
@@ -246,7 +272,7 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
   }
   if (found < 0) return 0;
   order_.clear();
-  for (int s = found; parent_[s] >= 0; s = parent_[s]) order_.push_back(last_[s]);
+  for (int s = found; parent_[s] >= 0; s = parent_[s]) order_.push_back(rank_[last_[s]]);
   std::reverse(order_.begin(), order_.end());
   return 1;
 }
@@ -254,9 +280,8 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
 template <int W>
 int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
   const int words = W > 0 ? W : words_;
-  rank_.resize(k);
-  for (int i = 0; i < k; ++i) rank_[i] = i;
-  for (int i = k; i > 1; --i) std::swap(rank_[i - 1], rank_[uniform(rng, i)]);
+  drawRank(k, rng);
+  const Word* const successors = ranked_.data();
   scratch_.assign(4 * static_cast<std::size_t>(words), 0);
   Word* set = scratch_.data();
   Word* buf = set + words;
@@ -270,9 +295,9 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
     // the child the search would pop first: a free object, else the smallest key, the last
     // in the search's order among equal keys
     int best = -1, best_key = 0, best_size = 0;
-    for (int i : rank_) {
+    for (int i = 0; i < k; ++i) {  // renumbered: bit order is the search's order
       if (testBit(set, i)) continue;
-      const Word* succ = &successors_[static_cast<std::size_t>(i) * words];
+      const Word* succ = &successors[static_cast<std::size_t>(i) * words];
       bool free = true;
       for (int w = 0; w < words && free; ++w) free = (succ[w] & ~set[w] & ~buf[w]) == 0;
       for (int w = 0; w < words; ++w) cand[w] = buf[w] | (succ[w] & ~set[w]);
@@ -298,7 +323,7 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
     setBit(set, best);
     std::memcpy(buf, best_buf, sizeof(Word) * words);
     size = best_size;
-    order_.push_back(best);
+    order_.push_back(rank_[best]);
   }
   return 1;
 }
@@ -324,19 +349,22 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
   steps.clear();
   limit_ = 0;
   states_created_ = 0;
-  const std::vector<std::vector<int>> components = stronglyConnectedComponents(graph);
+  stronglyConnectedComponents(graph, scc_);
+  // component c: its k objects from comp = &scc_.vertices[scc_.begin[c]]
+  const auto first = [&](int c) { return scc_.vertices.data() + scc_.begin[c]; };
+  const auto last = [&](int c) { return scc_.vertices.data() + scc_.begin[c + 1]; };
   local_of_.assign(graph.successors.size(), -1);
   // a random topological order of the components (Kahn's, a random ready one each time): any
   // is valid, and the variety is what Iterative TRLB's restarts explore
-  const int m = static_cast<int>(components.size());
+  const int m = static_cast<int>(scc_.components());
   comp_of_.assign(graph.successors.size(), -1);
   for (int c = 0; c < m; ++c)
-    for (int v : components[c]) comp_of_[v] = c;
+    for (const int* v = first(c); v != last(c); ++v) comp_of_[*v] = c;
   waiting_.assign(m, 0);
   dependents_.clear();  // (component s, component g): g waits for s
   for (int c = 0; c < m; ++c)
-    for (int g : components[c])
-      for (int succ : graph.successors[g])
+    for (const int* g = first(c); g != last(c); ++g)
+      for (int succ : graph.successors[*g])
         if (comp_of_[succ] != c) {
           dependents_.push_back({comp_of_[succ], c});
           ++waiting_[c];
@@ -357,8 +385,8 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
       if (--waiting_[it->second] == 0) ready_.push_back(it->second);
   }
   for (int c : comp_order_) {
-    const std::vector<int>& comp = components[c];
-    const int k = static_cast<int>(comp.size());
+    const int* const comp = first(c);
+    const int k = static_cast<int>(last(c) - comp);
     if (k == 1) {
       steps.push_back({comp[0], false});
       continue;
@@ -411,7 +439,7 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
       }
       order_.swap(best_order_);
     }
-    for (int v : comp) local_of_[v] = -1;
+    for (int i = 0; i < k; ++i) local_of_[comp[i]] = -1;
     if (result < 0) return false;
     // blockers of order_[j] not yet placed go to a buffer just before order_[j]
     std::vector<char>& buffered = buffered_;

@@ -78,6 +78,7 @@ class RunningBufferPlanner {
   std::uint64_t hashSet(const Word* set) const;
   // uniformIndex(rng, n) of rng.h, the same draws, with precomputed divisors for n <= k
   void prepareDivisors(int k);
+  void drawRank(int k, Rng& rng);  // rank_, position_ and ranked_ for one search or dive
   std::uint64_t uniform(Rng& rng, int n) const;
   __extension__ typedef unsigned __int128 Wide;
   struct Divisor {
@@ -103,12 +104,15 @@ class RunningBufferPlanner {
   std::uint64_t states_created_ = 0;
   std::vector<int> local_of_;     // object index -> local id in the current component
   std::vector<Word> successors_;  // k * words_: intra-component successors
+  std::vector<Word> ranked_;      // the same, renumbered by rank_ (drawRank)
+  std::vector<int> position_;     // local id -> its position in rank_
   std::vector<Word> sets_;        // per state: S
   std::vector<Word> buffers_;     // per state: buffer(S)
   std::vector<int> parent_, last_, buffer_size_;
   std::vector<Slot> table_;  // open addressing over state ids
   std::vector<int> stack_, candidates_, order_, best_order_, rank_;
   std::vector<char> buffered_;
+  SccWorkspace scc_;
   std::vector<int> comp_of_, waiting_, ready_, comp_order_;
   std::vector<std::pair<int, int>> dependents_;
   std::vector<std::pair<int, int>> children_;  // (order key, state)

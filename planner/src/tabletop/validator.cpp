@@ -56,20 +56,22 @@ bool finiteStand(const std::optional<Vec2>& stand) { return !stand || stand->all
 std::optional<ValidationResult> checkStand(const Instance& instance, const Action& a, int ak,
                                            const char* what, const Vec2& location,
                                            const std::optional<Vec2>& stand) {
-  const std::string head = "action " + std::to_string(ak) + ": " + what;
+  // the message's head is built only for a failure: the re-check runs on every plan offered
+  const auto head = [&] { return "action " + std::to_string(ak) + ": " + what; };
   const Robot& robot = instance.robot();
+  if (!stand && !robot.reach) return std::nullopt;
   if (stand && robot.type != RobotType::kMobile)
     return fail(Violation::kStandOnStationary, ak, a.object,
-                head + "_stand " + pointText(*stand) + " is given, but the robot is stationary");
+                head() + "_stand " + pointText(*stand) + " is given, but the robot is stationary");
   if (stand && distanceToBoundary(instance.table(), *stand) > kPoseTolerance)
     return fail(Violation::kStandOffBoundary, ak, a.object,
-                head + "_stand " + pointText(*stand) + " is not on the table's boundary");
+                head() + "_stand " + pointText(*stand) + " is not on the table's boundary");
   if (!robot.reach) return std::nullopt;
   const double distance =
       stand ? (location - *stand).norm() : distanceToBoundary(instance.table(), location);
   if (distance > *robot.reach + kPoseTolerance)
     return fail(Violation::kOutOfReach, ak, a.object,
-                head + " " + pointText(location) + " is " + numberText(distance) + " from its stand " +
+                head() + " " + pointText(location) + " is " + numberText(distance) + " from its stand " +
                     (stand ? pointText(*stand) : std::string("(its closest boundary point)")) +
                     ", beyond robot.reach " + numberText(*robot.reach));
   return std::nullopt;
@@ -81,31 +83,31 @@ ValidationResult replay(const Instance& instance, const std::vector<Action>& act
   for (std::size_t k = 0; k < actions.size(); ++k) {
     const Action& a = actions[k];
     const int ak = static_cast<int>(k);
-    const std::string head = "action " + std::to_string(k) + ": ";
+    const auto head = [k] { return "action " + std::to_string(k) + ": "; };  // failures only
     if (!a.pick.allFinite() || !a.place.allFinite())
-      return fail(Violation::kNonFinite, ak, a.object, head + "pick or place is not finite");
+      return fail(Violation::kNonFinite, ak, a.object, head() + "pick or place is not finite");
     if (!finiteStand(a.pick_stand) || !finiteStand(a.place_stand))
-      return fail(Violation::kNonFinite, ak, a.object, head + "a stand is not finite");
+      return fail(Violation::kNonFinite, ak, a.object, head() + "a stand is not finite");
     const int i = instance.indexOf(a.object);
     if (i < 0)
       return fail(Violation::kUnknownObject, ak, a.object,
-                  head + "unknown object " + std::to_string(a.object));
+                  head() + "unknown object " + std::to_string(a.object));
     if (!samePose(at[i], a.pick))
       return fail(Violation::kNotAtPick, ak, a.object,
-                  head + "object " + std::to_string(a.object) + " is not at its pick point " +
+                  head() + "object " + std::to_string(a.object) + " is not at its pick point " +
                       pointText(a.pick) + " (it is at " + pointText(at[i]) + ")");
     if (auto bad = checkStand(instance, a, ak, "pick", a.pick, a.pick_stand)) return *bad;
     const double r = instance.radius(i);
     if (!diskOnTable(instance.table(), a.place, r))
       return fail(Violation::kPlaceOffTable, ak, a.object,
-                  head + "place " + pointText(a.place) + " of object " + std::to_string(a.object) +
+                  head() + "place " + pointText(a.place) + " of object " + std::to_string(a.object) +
                       " is not fully on the table");
     for (std::size_t j = 0; j < n; ++j) {
       if (static_cast<int>(j) == i) continue;
       if (disksCollide(a.place, r, at[j], instance.radius(j))) {
         const int other = instance.disk(j).id;
         return fail(Violation::kPlaceOverlaps, ak, a.object,
-                    head + "place " + pointText(a.place) + " of object " + std::to_string(a.object) +
+                    head() + "place " + pointText(a.place) + " of object " + std::to_string(a.object) +
                         " overlaps object " + std::to_string(other) + " at " + pointText(at[j]),
                     other);
       }

@@ -2,6 +2,8 @@
 // The dependency graph of TRLB/ORLA*: over the objects not at their goal, an edge g -> s when
 // the goal of g overlaps the start of s (s must leave before g can be placed). Radii may
 // differ: the test is disksCollide(goal_g, r_g, start_s, r_s).
+#include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "rearrange/tabletop/instance.h"
@@ -33,5 +35,17 @@ inline DependencyGraph buildDependencyGraph(const Instance& instance) {
 // the two lie in different components, s's component comes first (s must leave before g is
 // placed). Each component lists object indices.
 std::vector<std::vector<int>> stronglyConnectedComponents(const DependencyGraph& graph);
+
+// The same components, flat, into memory the caller keeps (a planner that asks at every step
+// allocates nothing once warmed up): component c is vertices[begin[c], begin[c + 1]).
+struct SccWorkspace {
+  std::vector<int> begin, vertices;
+  std::size_t components() const { return begin.empty() ? 0 : begin.size() - 1; }
+  // Tarjan's scratch
+  std::vector<int> index, low, stack;
+  std::vector<char> on_stack;
+  std::vector<std::pair<int, std::size_t>> frames;  // (vertex, next successor)
+};
+void stronglyConnectedComponents(const DependencyGraph& graph, SccWorkspace& out);
 
 }  // namespace rearrange::tabletop
