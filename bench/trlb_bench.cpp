@@ -1,12 +1,28 @@
 // TRLB on the public TRLB disk suite: ordered pairs (a, a+1) of each (D, n) folder, a time cap
 // per instance, one row per (D, n): solved/total, median / p95 / worst planning time, actions
-// per object, cost over lower bound, peak memory. With --itrlb: Iterative TRLB's best cost after
-// 1 s and after the cap, as a ratio to single-shot TRLB's, for both robots.
+// per object, cost over lower bound, peak memory, the median instruction count per pair (where
+// the machine counts them: perf_event_open, PERF_COUNT_HW_INSTRUCTIONS, user space) or else
+// the planner's deterministic work counter, and, on the pairs the public Python TRLB was timed
+// on (python-trlb-times.jsonl beside the data), its median time, ours on the same pairs, the
+// ratio of the two medians and the actions per object of both. --per-pair prints each pair.
+// With --itrlb: Iterative TRLB's best cost after 1 s and after the cap, as a ratio to
+// single-shot TRLB's, for both robots.
 //
 //   trlb_bench [--data DIR] [--densities 0.2,0.3] [--objects 10,20] [--pairs K] [--cap SEC]
 //              [--robot stationary|mobile] [--seed S] [--itrlb] [--per-pair] [--repeat R]
-//              [--option NAME=VALUE]...
+//              [--python FILE] [--python-pairs] [--option NAME=VALUE]...
+#include <linux/perf_event.h>
+#include <sys/ioctl.h>
 #include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <tuple>
 
 #include <algorithm>
 #include <chrono>
@@ -18,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/common/json_reader.h"
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/trlb_import.h"
 #include "rearrange/tabletop/validator.h"
@@ -62,6 +79,91 @@ double bestAt(const tt::Plan& plan, double seconds) {
   return best;
 }
 
+// User-space instructions of this thread, where the kernel and the machine allow counting them
+// (virtual machines often expose no hardware counter: then `why` says so).
+class InstructionCounter {
+ public:
+  InstructionCounter() {
+    perf_event_attr attr{};
+    attr.type = PERF_TYPE_HARDWARE;
+    attr.size = sizeof attr;
+    attr.config = PERF_COUNT_HW_INSTRUCTIONS;
+    attr.disabled = 1;
+    attr.exclude_kernel = 1;
+    attr.exclude_hv = 1;
+    fd_ = static_cast<int>(::syscall(SYS_perf_event_open, &attr, 0, -1, -1, 0));
+    if (fd_ < 0) why_ = std::string("perf_event_open: ") + std::strerror(errno);
+  }
+  ~InstructionCounter() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool available() const { return fd_ >= 0; }
+  const std::string& why() const { return why_; }
+  void start() {
+    if (fd_ < 0) return;
+    ::ioctl(fd_, PERF_EVENT_IOC_RESET, 0);
+    ::ioctl(fd_, PERF_EVENT_IOC_ENABLE, 0);
+  }
+  double stop() {
+    if (fd_ < 0) return 0;
+    ::ioctl(fd_, PERF_EVENT_IOC_DISABLE, 0);
+    long long count = 0;
+    if (::read(fd_, &count, sizeof count) != static_cast<ssize_t>(sizeof count)) return 0;
+    return static_cast<double>(count);
+  }
+
+ private:
+  int fd_ = -1;
+  std::string why_;
+};
+
+// The planner's deterministic work: disk pairs of dependency graphs, children weighed by the
+// primitive-plan searches, disk tests of buffer sampling, search states and tree nodes (-1
+// where the planner reports none of them).
+double workOf(const tt::Plan& plan) {
+  double work = 0;
+  bool any = false;
+  for (const char* name : {"pair_tests", "search_children", "buffer_tests", "dfs_states", "tree_nodes"}) {
+    const auto it = plan.stats.counters.find(name);
+    if (it == plan.stats.counters.end()) continue;
+    work += it->second;
+    any = any || (std::string(name) != "dfs_states" && std::string(name) != "tree_nodes");
+  }
+  return any ? work : -1;
+}
+
+// The public Python TRLB's times, by (D in thousandths, n, start id): median of 3 [s], actions.
+using PythonKey = std::tuple<long, int, int>;
+struct PythonTime {
+  double seconds = 0;
+  int actions = 0;
+};
+long milli(double d) { return std::lround(d * 1000); }
+
+std::map<PythonKey, PythonTime> readPythonTimes(const std::string& path) {
+  std::map<PythonKey, PythonTime> out;
+  std::ifstream in(path);
+  if (!in) return out;
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.empty()) continue;
+    const rearrange::Json j = rearrange::parseJson(line, path + ":" + std::to_string(line_no));
+    for (const char* field : {"D", "n", "start_id", "goal_id", "python_trlb_s_median_of_3", "actions"})
+      if (!j.contains(field) || !j[field].is_number()) {
+        std::fprintf(stderr, "trlb_bench: %s:%d: field %s is missing or not a number\n", path.c_str(),
+                     line_no, field);
+        std::exit(2);
+      }
+    if (j["goal_id"].get<int>() != j["start_id"].get<int>() + 1) continue;  // pairs (a, a+1) only
+    out[{milli(j["D"].get<double>()), j["n"].get<int>(), j["start_id"].get<int>()}] =
+        PythonTime{j["python_trlb_s_median_of_3"].get<double>(), j["actions"].get<int>()};
+  }
+  return out;
+}
+
+double median(const std::vector<double>& v) { return quantile(v, 0.5); }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,6 +177,8 @@ int main(int argc, char** argv) {
   bool per_pair = false;  // one line per pair too: time, actions and the planner's counters
   int repeat = 1;  // runs per pair, same seed (the same plan): the fastest is its time
   std::vector<std::string> overrides;  // planner options NAME=VALUE
+  std::string python;                  // Python TRLB times (default: beside the data)
+  bool python_pairs = false;           // only the pairs Python was timed on
   tt::RobotType robot = tt::RobotType::kStationary;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -107,10 +211,15 @@ int main(int argc, char** argv) {
       repeat = std::max(1, std::atoi(value().c_str()));
     else if (a == "--option")
       overrides.push_back(value());
+    else if (a == "--python")
+      python = value();
+    else if (a == "--python-pairs")
+      python_pairs = true;
     else {
       std::fprintf(stderr,
                    "usage: trlb_bench [--data DIR] [--densities L] [--objects L] [--pairs K] "
-                   "[--cap SEC] [--robot R] [--seed S] [--itrlb] [--option NAME=VALUE]...\n");
+                   "[--cap SEC] [--robot R] [--seed S] [--itrlb] [--per-pair] [--repeat R] "
+                   "[--python FILE] [--python-pairs] [--option NAME=VALUE]...\n");
       return a == "--help" ? 0 : 2;
     }
   }
@@ -165,36 +274,72 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  std::printf("%-5s %-4s %7s %10s %10s %10s %9s %8s %9s\n", "D", "n", "solved", "median_ms",
-              "p95_ms", "worst_ms", "actions/n", "cost/lb", "peak_MiB");
+  if (python.empty()) python = data + "/python-trlb-times.jsonl";
+  const std::map<PythonKey, PythonTime> py = readPythonTimes(python);
+  InstructionCounter counter;
+  if (counter.available())
+    std::printf("# instr: user-space instructions of the fastest run (perf_event_open)\n");
+  else
+    std::printf("# instr: not counted here (%s); work instead: the planner's deterministic work "
+                "counter (dependency-graph disk pairs + search children weighed + buffer disk tests "
+                "+ search states + tree nodes)\n",
+                counter.why().c_str());
+  if (py.empty())
+    std::printf("# python: %s is absent or empty; no ratios\n", python.c_str());
+  else
+    std::printf("# python: %s (median of 3 per pair); py_ms and ours_ms are medians over the %s "
+                "pairs it times, ratio = py_ms / ours_ms\n",
+                python.c_str(), "same");
+  const char* count_name = counter.available() ? "instr" : "work";
+  std::printf("%-5s %-4s %7s %10s %10s %10s %9s %8s %9s %11s %6s %10s %10s %8s %9s\n", "D", "n",
+              "solved", "median_ms", "p95_ms", "worst_ms", "actions/n", "cost/lb", "peak_MiB",
+              count_name, "pypairs", "py_ms", "ours_ms", "ratio", "py_act/n");
   for (const std::string& d : densities)
     for (const std::string& n : objects) {
-      std::vector<double> times, actions_per_n, ratio;
+      std::vector<double> times, actions_per_n, ratio, counts, py_ms, ours_ms, py_apn;
       int total = 0, solved = 0;
       for (int a = 0; a < pairs; ++a) {
         const std::string s = pairPath(data, d, n, a), g = pairPath(data, d, n, a + 1);
         if (!fs::exists(s) || !fs::exists(g)) continue;
+        const auto known = py.find({milli(std::atof(d.c_str())), std::atoi(n.c_str()), a});
+        if (python_pairs && known == py.end()) continue;
         tt::TrlbImportDef def;
         def.robot = robot;
         const tt::Instance inst = tt::importTrlbPair(s, g, def);
         // on a shared machine one run's time is noisy; a pair's runs with one seed make one
         // plan, so the fastest of them measures it
         tt::Plan plan;
-        double secs = std::numeric_limits<double>::infinity();
+        double secs = std::numeric_limits<double>::infinity(), instructions = 0;
         for (int k = 0; k < repeat; ++k) {
           rearrange::Rng rng(rearrange::deriveSeed(seed, static_cast<std::uint64_t>(a)));
           auto planner = registry.create("trlb", overrides);
+          counter.start();
           const auto t0 = std::chrono::steady_clock::now();
           plan = planner->solve(inst, rearrange::Termination::timeLimit(cap), rng);
-          secs = std::min(
-              secs, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double ins = counter.stop();
+          if (t < secs) {
+            secs = t;
+            instructions = ins;
+          }
           if (plan.status != tt::SolveStatus::kSolved) break;  // the cap: once is enough
         }
         ++total;
         times.push_back(secs * 1e3);
+        const double count = counter.available() ? instructions : workOf(plan);
+        counts.push_back(count);
+        const bool timed = known != py.end();
+        if (timed && plan.status == tt::SolveStatus::kSolved) {
+          py_ms.push_back(known->second.seconds * 1e3);
+          ours_ms.push_back(secs * 1e3);
+          py_apn.push_back(static_cast<double>(known->second.actions) / static_cast<double>(inst.size()));
+        }
         if (per_pair) {
-          std::printf("  pair %d: %s %.3f ms, %zu actions", a, tt::solveStatusName(plan.status),
-                      secs * 1e3, plan.actions.size());
+          std::printf("  pair %d: %s %.3f ms, %s %.0f, %zu actions", a, tt::solveStatusName(plan.status),
+                      secs * 1e3, count_name, count, plan.actions.size());
+          if (timed)
+            std::printf(", python %.3f ms (%.0fx), %d actions", known->second.seconds * 1e3,
+                        known->second.seconds / secs, known->second.actions);
           for (const auto& [name, value] : plan.stats.counters)
             std::printf(", %s %g", name.c_str(), value);
           std::printf("\n");
@@ -213,15 +358,24 @@ int main(int argc, char** argv) {
                                                    : 1.0);
       }
       if (total == 0) continue;
-      double apn = 0, cr = 0;
+      double apn = 0, cr = 0, papn = 0;
       for (double x : actions_per_n) apn += x / actions_per_n.size();
       for (double x : ratio) cr += x / ratio.size();
-      std::printf("%-5s %-4s %3d/%-3d %10.3f %10.3f %10.3f %9.3f %8.3f %9.1f\n", d.c_str(),
+      for (double x : py_apn) papn += x / py_apn.size();
+      std::printf("%-5s %-4s %3d/%-3d %10.3f %10.3f %10.3f %9.3f %8.3f %9.1f %11.0f", d.c_str(),
                   n.c_str(), solved, total, quantile(times, 0.5), quantile(times, 0.95),
-                  *std::max_element(times.begin(), times.end()), apn, cr, peakMemoryMiB());
+                  *std::max_element(times.begin(), times.end()), apn, cr, peakMemoryMiB(),
+                  median(counts));
+      if (py_ms.empty())
+        std::printf(" %6d %10s %10s %8s %9s\n", 0, "-", "-", "-", "-");
+      else
+        std::printf(" %6zu %10.3f %10.4f %7.1fx %9.3f\n", py_ms.size(), median(py_ms),
+                    median(ours_ms), median(py_ms) / median(ours_ms), papn);
       std::fflush(stdout);
     }
   std::printf(
-      "# times include unsolved runs (at the cap); actions/n and cost/lb over solved runs\n");
+      "# times include unsolved runs (at the cap); actions/n and cost/lb over solved runs; %s is "
+      "the median over the pairs\n",
+      count_name);
   return 0;
 }

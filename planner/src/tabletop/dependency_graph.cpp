@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 namespace rearrange::tabletop {
 
@@ -73,20 +74,38 @@ void buildDependencyGraph(const std::vector<double>& radii, const Arrangement& f
                           const Arrangement& to, DependencyGraph& g) {
   const int n = static_cast<int>(radii.size());
   g.objects.clear();
+  g.pair_tests = 0;
   g.successors.resize(n);
   for (auto& succ : g.successors) succ.clear();
   for (int i = 0; i < n; ++i)
     if (!samePose(from[i], to[i])) g.objects.push_back(i);
   const auto edge = [&](int gi, int s) {
+    ++g.pair_tests;
     return s != gi && disksCollide(to[gi], radii[gi], from[s], radii[s]);
   };
   if (g.objects.size() < kGridFrom) {
+    // sweep: the starts sorted by x, so each goal meets only the starts within r_g + r_max of
+    // it in x (a fifth of the pairs on the TRLB disk suite) instead of all of them
+    thread_local std::vector<std::pair<double, int>> by_x;
+    by_x.clear();
+    double r_max = 0;
+    for (int s : g.objects) {
+      by_x.push_back({from[s].x(), s});
+      r_max = std::max(r_max, radii[s]);
+    }
+    std::sort(by_x.begin(), by_x.end());
     for (int gi : g.objects) {
+      // a disk of s can touch g's goal only when |dx| < r_g + r_s; the margin is for rounding
+      const double half = (radii[gi] + r_max) * (1 + 1e-12) + 1e-12, x = to[gi].x();
+      auto it = std::lower_bound(by_x.begin(), by_x.end(), std::make_pair(x - half, -1));
       std::vector<int>& succ = g.successors[gi];
-      // a fresh graph: room for the usual few edges at once, not three growths
-      if (succ.capacity() == 0) succ.reserve(8);
-      for (int s : g.objects)
-        if (edge(gi, s)) succ.push_back(s);
+      for (; it != by_x.end() && it->first <= x + half; ++it)
+        if (edge(gi, it->second)) {
+          // a fresh graph: room for the usual few edges at once, not three growths
+          if (succ.capacity() == 0) succ.reserve(8);
+          succ.push_back(it->second);
+        }
+      std::sort(succ.begin(), succ.end());  // in index order, as the all-pairs test gave them
     }
     return;
   }

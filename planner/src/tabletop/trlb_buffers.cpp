@@ -115,6 +115,14 @@ long BufferAllocator::allocateSegment(std::size_t begin, std::size_t end) {
   return static_cast<long>(end);
 }
 
+bool BufferAllocator::clearOf(const Vec2& p, double r, const std::vector<Circle>& obstacles) {
+  for (const Circle& c : obstacles) {
+    ++disk_tests_;
+    if (disksCollide(p, r, c.centre, c.radius)) return false;
+  }
+  return true;
+}
+
 int BufferAllocator::sampleBuffers() {
   if (buffers_.empty()) return 1;
   const std::vector<double>& radii = *radii_;
@@ -127,7 +135,7 @@ int BufferAllocator::sampleBuffers() {
       const double r = radii[b];
       const std::vector<Circle>& obs = obstacles_[b];
       // keep the pose while it stays valid
-      if (!collidesWithAny(pose_[b], r, obs) && !collidesWithAny(pose_[b], r, placed_)) {
+      if (clearOf(pose_[b], r, obs) && clearOf(pose_[b], r, placed_)) {
         candidate_[b] = pose_[b];
         placed_.push_back({pose_[b], r});
         continue;
@@ -135,7 +143,7 @@ int BufferAllocator::sampleBuffers() {
       bool found = false;
       for (int s = 0; s < params_->samples_per_buffer; ++s) {
         const Vec2 p = sampleOnTable(*table_, r, *rng_);
-        if (!collidesWithAny(p, r, obs) && !collidesWithAny(p, r, placed_)) {
+        if (clearOf(p, r, obs) && clearOf(p, r, placed_)) {
           candidate_[b] = p;
           placed_.push_back({p, r});
           found = true;

@@ -44,6 +44,8 @@ class BufferAllocator {
 
   // Steps whose buffers could not be allocated, since construction.
   std::uint64_t failures() const { return failures_; }
+  // Disk tests of sampled and kept buffer poses since construction (a work counter).
+  std::uint64_t diskTests() const { return disk_tests_; }
 
  private:
   // Allocates buffers for steps[begin, end); returns the index of the first step that failed
@@ -63,6 +65,9 @@ class BufferAllocator {
   Arrangement* cur_ = nullptr;
 
   std::uint64_t failures_ = 0;
+  std::uint64_t disk_tests_ = 0;
+  // collidesWithAny, counting the tests made
+  bool clearOf(const Vec2& p, double r, const std::vector<Circle>& obstacles);
   std::vector<char> at_start_;                  // still at its position when the segment began
   std::vector<char> in_buffer_;                 // sits in a buffer now
   std::vector<char> buffered_in_segment_;       // visits a buffer in this segment

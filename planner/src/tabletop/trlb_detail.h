@@ -34,6 +34,7 @@ struct TrlbSolver::Impl {
   Arrangement reached;
   int running_buffer = 0;
   std::uint64_t dfs_states = 0;
+  std::uint64_t pair_tests = 0, search_children = 0;  // work counters of this run
 
   // search trees: side 0 grows from the start, side 1 from the goal; node k's arrangement is
   // node_poses[k*n, (k+1)*n), its moves from the parent node_moves[move_begin[k], move_end[k])

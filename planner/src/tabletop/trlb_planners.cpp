@@ -63,6 +63,9 @@ void recordRun(SolveContext& ctx, const TrlbResult& r) {
   ctx.addCounter("tree_nodes", static_cast<double>(r.tree_nodes));
   ctx.addCounter("buffer_failures", static_cast<double>(r.buffer_failures));
   ctx.addCounter("dfs_states", static_cast<double>(r.dfs_states));
+  ctx.addCounter("pair_tests", static_cast<double>(r.pair_tests));
+  ctx.addCounter("search_children", static_cast<double>(r.search_children));
+  ctx.addCounter("buffer_tests", static_cast<double>(r.buffer_tests));
 }
 
 class TrlbPlanner : public Planner {

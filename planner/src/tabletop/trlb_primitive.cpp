@@ -126,6 +126,7 @@ void RunningBufferPlanner::drawRank(int k, Rng& rng) {
   for (int p = 0; p < k; ++p) position_[rank_[p]] = p;
   ranked_.assign(static_cast<std::size_t>(k) * words_, 0);
   candidates_.resize(k);
+  added_.resize(k);
   for (int p = 0; p < k; ++p) {
     const Word* succ = &successors_[static_cast<std::size_t>(rank_[p]) * words_];
     Word* row = &ranked_[static_cast<std::size_t>(p) * words_];
@@ -214,33 +215,60 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
     // candidates_ is sized k once per search: filled by index, no push_back per candidate
     int* const candidates = candidates_.data();
     int count = 0;
+    // added[c]: the blockers candidate c newly sends to buffers (DG[c] \ S \ buffer(S), one
+    // word); none: it is free
+    Word* const added_bits = added_.data();
     for (int w = 0; w < words && count >= 0; ++w)
       for (Word open = full[w] & ~old_set[w]; open != 0; open &= open - 1) {
         const int i = w * 64 + __builtin_ctzll(open);
         const Word* succ = &successors[static_cast<std::size_t>(i) * words];
         bool free = true;
-        for (int u = 0; u < words && free; ++u) free = (succ[u] & ~old_set[u] & ~old_buf[u]) == 0;
+        if constexpr (W == 1) {
+          added_bits[count] = succ[0] & ~old_set[0] & ~old_buf[0];
+          free = added_bits[count] == 0;
+        } else {
+          for (int u = 0; u < words && free; ++u) free = (succ[u] & ~old_set[u] & ~old_buf[u]) == 0;
+        }
         if (free) {
           candidates[0] = i;
+          if constexpr (W == 1) added_bits[0] = 0;
           count = -1;  // alone
           break;
         }
         candidates[count++] = i;
       }
     if (count < 0) count = 1;
+    children_weighed_ += static_cast<std::uint64_t>(count);
     children_.clear();
     for (int c = 0; c < count; ++c) {
       const int next = candidates[c];
-      // new_buffer = (buffer(S) U (DG[next] \ S)) \ {next}
-      const Word* succ = &successors[static_cast<std::size_t>(next) * words];
-      for (int w = 0; w < words; ++w) new_buf[w] = (old_buf[w] | (succ[w] & ~old_set[w]));
-      clearBit(new_buf, next);
-      const int new_size = popcount(new_buf, words);
-      if (new_size > limit_) {
-        // buffer(S) depends on S only: a dead end for every path at this limit, known again
-        // at once without a state (most children are dead ends)
-        ++dead_ends;
-        continue;
+      int new_size;
+      if constexpr (W == 1) {
+        // |new buffer| = |buffer(S)| + |added| - (next was buffered); over the limit when added
+        // has more than `slack` bits, found by clearing at most slack + 1 of them (no popcount)
+        const int was = testBit(old_buf, next) ? 1 : 0;
+        const int slack = limit_ - old_size + was;
+        Word rest = added_bits[c];
+        int bits = 0;
+        for (; rest != 0 && bits <= slack; ++bits) rest &= rest - 1;
+        if (rest != 0 || bits > slack) {
+          ++dead_ends;
+          continue;
+        }
+        new_size = old_size + bits - was;
+        new_buf[0] = (old_buf[0] | added_bits[c]) & ~(Word{1} << next);
+      } else {
+        // new_buffer = (buffer(S) U (DG[next] \ S)) \ {next}
+        const Word* succ = &successors[static_cast<std::size_t>(next) * words];
+        for (int w = 0; w < words; ++w) new_buf[w] = (old_buf[w] | (succ[w] & ~old_set[w]));
+        clearBit(new_buf, next);
+        new_size = popcount(new_buf, words);
+        if (new_size > limit_) {
+          // buffer(S) depends on S only: a dead end for every path at this limit, known again
+          // at once without a state (most children are dead ends)
+          ++dead_ends;
+          continue;
+        }
       }
       std::memcpy(next_set, old_set, sizeof(Word) * words);
       setBit(next_set, next);
@@ -298,6 +326,31 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
     for (int i = 0; i < k; ++i) {  // renumbered: bit order is the search's order
       if (testBit(set, i)) continue;
       const Word* succ = &successors[static_cast<std::size_t>(i) * words];
+      if constexpr (W == 1) {
+        // as below, with |cand| = size + |added| - was and added counted only up to the limit
+        const Word added = succ[0] & ~set[0] & ~buf[0];
+        const int was = testBit(buf, i) ? 1 : 0;
+        if (added == 0) {
+          best = i;
+          best_size = size - was;
+          best_buf[0] = buf[0] & ~(Word{1} << i);
+          break;
+        }
+        Word rest = added;
+        int bits = 0;
+        const int room = limit_ - size;  // std::max(size, new_size + was) <= limit_
+        for (; rest != 0 && bits <= room; ++bits) rest &= rest - 1;
+        if (rest != 0 || bits > room) continue;
+        const int new_size = size + bits - was;
+        const int key = bits * (k + 1) + new_size;
+        if (best < 0 || key <= best_key) {
+          best = i;
+          best_key = key;
+          best_size = new_size;
+          best_buf[0] = (buf[0] | added) & ~(Word{1} << i);
+        }
+        continue;
+      }
       bool free = true;
       for (int w = 0; w < words && free; ++w) free = (succ[w] & ~set[w] & ~buf[w]) == 0;
       for (int w = 0; w < words; ++w) cand[w] = buf[w] | (succ[w] & ~set[w]);
@@ -319,6 +372,7 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
         std::memcpy(best_buf, cand, sizeof(Word) * words);
       }
     }
+    children_weighed_ += static_cast<std::uint64_t>(k - step);
     if (best < 0) return 0;
     setBit(set, best);
     std::memcpy(buf, best_buf, sizeof(Word) * words);
@@ -329,16 +383,20 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
 }
 
 int RunningBufferPlanner::bufferedCount(int k) {
-  buffered_.assign(k, 0);
+  // the blockers of order_[j] not placed before it and not yet buffered go to a buffer: with
+  // sets, O(k * words) instead of a test per later object
+  scratch_.assign(2 * static_cast<std::size_t>(words_), 0);
+  Word* placed = scratch_.data();
+  Word* buffered = placed + words_;
   int count = 0;
   for (int j = 0; j < k; ++j) {
-    const Word* succ = &successors_[static_cast<std::size_t>(order_[j]) * words_];
-    for (int later = j + 1; later < k; ++later) {
-      const int s = order_[later];
-      if (!buffered_[s] && testBit(succ, s)) {
-        buffered_[s] = 1;
-        ++count;
-      }
+    const int g = order_[j];
+    setBit(placed, g);
+    const Word* succ = &successors_[static_cast<std::size_t>(g) * words_];
+    for (int w = 0; w < words_; ++w) {
+      const Word fresh = succ[w] & ~placed[w] & ~buffered[w];
+      buffered[w] |= fresh;
+      count += popcount(&fresh, 1);
     }
   }
   return count;
@@ -349,6 +407,7 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
   steps.clear();
   limit_ = 0;
   states_created_ = 0;
+  children_weighed_ = 0;
   stronglyConnectedComponents(graph, scc_);
   // component c: its k objects from comp = &scc_.vertices[scc_.begin[c]]
   const auto first = [&](int c) { return scc_.vertices.data() + scc_.begin[c]; };

@@ -59,6 +59,8 @@ class RunningBufferPlanner {
   int runningBuffer() const { return limit_; }
   // Search states created by the last plan, over all components and limits.
   std::uint64_t statesCreated() const { return states_created_; }
+  // Children weighed by the last plan's searches and dives (a work counter).
+  std::uint64_t childrenWeighed() const { return children_weighed_; }
 
  private:
   using Word = std::uint64_t;
@@ -102,10 +104,12 @@ class RunningBufferPlanner {
   int words_ = 1;  // per set
   int limit_ = 0;
   std::uint64_t states_created_ = 0;
+  std::uint64_t children_weighed_ = 0;
   std::vector<int> local_of_;     // object index -> local id in the current component
   std::vector<Word> successors_;  // k * words_: intra-component successors
   std::vector<Word> ranked_;      // the same, renumbered by rank_ (drawRank)
   std::vector<int> position_;     // local id -> its position in rank_
+  std::vector<Word> added_;       // per candidate of an expansion: the blockers it buffers anew
   std::vector<Word> sets_;        // per state: S
   std::vector<Word> buffers_;     // per state: buffer(S)
   std::vector<int> parent_, last_, buffer_size_;

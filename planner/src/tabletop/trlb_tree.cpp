@@ -129,12 +129,18 @@ TrlbStatus TrlbSolver::solve(const Arrangement& current, const Vec2& robot,
   out.message.clear();
   s.running_buffer = 0;
   s.dfs_states = 0;
+  s.pair_tests = 0;
+  s.search_children = 0;
   const std::uint64_t failures_before = s.allocator.failures();
+  const std::uint64_t buffer_tests_before = s.allocator.diskTests();
   auto finish = [&](TrlbStatus status) {
     out.status = status;
     out.tree_nodes = s.node_parent.size();
     out.buffer_failures = s.allocator.failures() - failures_before;
     out.dfs_states = s.dfs_states;
+    out.pair_tests = s.pair_tests;
+    out.search_children = s.search_children;
+    out.buffer_tests = s.allocator.diskTests() - buffer_tests_before;
     out.running_buffer = s.running_buffer;
     return status;
   };

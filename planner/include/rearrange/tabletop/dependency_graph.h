@@ -3,6 +3,7 @@
 // the goal of g overlaps the start of s (s must leave before g can be placed). Radii may
 // differ: the test is disksCollide(goal_g, r_g, start_s, r_s).
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct DependencyGraph {
   std::vector<std::vector<int>> successors;
 
   bool dependsOn(int g, int s) const;
+
+  // Disk pairs the last build tested (a work counter; the edges do not depend on it).
+  std::uint64_t pair_tests = 0;
 };
 
 // From an arbitrary current arrangement (object index -> centre) toward the goal.

@@ -64,6 +64,12 @@ struct TrlbResult {
   std::uint64_t tree_nodes = 0;       // both trees, roots included
   std::uint64_t buffer_failures = 0;  // steps whose buffers could not be sampled
   std::uint64_t dfs_states = 0;       // primitive-plan search states created
+  // Work counters, deterministic given the seed (what trlb_bench reports where the machine
+  // counts no instructions): disk pairs the dependency graphs tested, children the
+  // primitive-plan searches and dives weighed, disk tests of buffer sampling.
+  std::uint64_t pair_tests = 0;
+  std::uint64_t search_children = 0;
+  std::uint64_t buffer_tests = 0;
   int running_buffer = 0;             // largest running buffer a primitive plan needed
   std::string message;                // why infeasible
 };
