@@ -25,6 +25,7 @@ BufferAllocator::Outcome BufferAllocator::execute(
   if (obstacles_.size() < n) obstacles_.resize(n);
   pose_.resize(n);
   candidate_.resize(n);
+  checked_.resize(n);
 
   std::size_t i = 0;
   while (i < steps.size()) {
@@ -83,6 +84,7 @@ long BufferAllocator::allocateSegment(std::size_t begin, std::size_t end) {
       in_buffer_[o] = 1;
       buffers_.push_back(o);
       pose_[o] = sampleOnTable(*table_, radii[o], *rng_);
+      checked_[o] = 0;  // a raw sample, tested against nothing yet
       std::vector<Circle>& obs = obstacles_[o];
       obs.clear();
       for (std::size_t j = 0; j < n; ++j)
@@ -115,10 +117,11 @@ long BufferAllocator::allocateSegment(std::size_t begin, std::size_t end) {
   return static_cast<long>(end);
 }
 
-bool BufferAllocator::clearOf(const Vec2& p, double r, const std::vector<Circle>& obstacles) {
-  for (const Circle& c : obstacles) {
+bool BufferAllocator::clearOf(const Vec2& p, double r, const std::vector<Circle>& obstacles,
+                              std::size_t from) {
+  for (std::size_t i = from; i < obstacles.size(); ++i) {
     ++disk_tests_;
-    if (disksCollide(p, r, c.centre, c.radius)) return false;
+    if (disksCollide(p, r, obstacles[i].centre, obstacles[i].radius)) return false;
   }
   return true;
 }
@@ -134,8 +137,11 @@ int BufferAllocator::sampleBuffers() {
     for (int b : buffers_) {
       const double r = radii[b];
       const std::vector<Circle>& obs = obstacles_[b];
-      // keep the pose while it stays valid
-      if (clearOf(pose_[b], r, obs) && clearOf(pose_[b], r, placed_)) {
+      // keep the pose while it stays valid (against the obstacles added since it was last
+      // found clear of them, and this round's other buffers)
+      const bool clear_of_obstacles = clearOf(pose_[b], r, obs, checked_[b]);
+      if (clear_of_obstacles) checked_[b] = obs.size();
+      if (clear_of_obstacles && clearOf(pose_[b], r, placed_)) {
         candidate_[b] = pose_[b];
         placed_.push_back({pose_[b], r});
         continue;
@@ -156,7 +162,10 @@ int BufferAllocator::sampleBuffers() {
       }
     }
     if (ok) {
-      for (int b : buffers_) pose_[b] = candidate_[b];
+      for (int b : buffers_) {
+        pose_[b] = candidate_[b];  // kept or a fresh sample: clear of all its obstacles
+        checked_[b] = obstacles_[b].size();
+      }
       return 1;
     }
   }

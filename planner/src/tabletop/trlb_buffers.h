@@ -67,7 +67,7 @@ class BufferAllocator {
   std::uint64_t failures_ = 0;
   std::uint64_t disk_tests_ = 0;
   // collidesWithAny, counting the tests made
-  bool clearOf(const Vec2& p, double r, const std::vector<Circle>& obstacles);
+  bool clearOf(const Vec2& p, double r, const std::vector<Circle>& obstacles, std::size_t from = 0);
   std::vector<char> at_start_;                  // still at its position when the segment began
   std::vector<char> in_buffer_;                 // sits in a buffer now
   std::vector<char> buffered_in_segment_;       // visits a buffer in this segment
@@ -76,6 +76,9 @@ class BufferAllocator {
   std::vector<std::vector<Circle>> obstacles_;  // per object: what coexists with its buffer
   std::vector<Circle> placed_;                  // buffers placed in the current round
   std::vector<Vec2> pose_, candidate_;          // per object: committed and tentative buffer pose
+  // per object: its committed pose is clear of obstacles_[o][0, checked_[o]) (obstacles only
+  // grow while it sits there), so keeping the pose tests only what came since
+  std::vector<std::size_t> checked_;
 };
 
 }  // namespace rearrange::tabletop

@@ -1,6 +1,7 @@
 #pragma once
 // Internals of TrlbSolver shared by its source files (trlb_local.cpp: the local planner,
 // trlb_tree.cpp: the bidirectional trees). Not part of the interface.
+#include <memory>
 #include <vector>
 
 #include "rearrange/tabletop/cost.h"
@@ -11,8 +12,35 @@
 
 namespace rearrange::tabletop {
 
+// The memory a run works in, none of it carried from one run to the next: each is cleared or
+// refilled before it is read. A solver takes one from a per-thread pool and gives it back, so
+// a fresh solver per instance (what the registered planners make) allocates nothing once its
+// thread has solved an instance as large.
+struct TrlbScratch {
+  DependencyGraph graph;
+  RunningBufferPlanner rbm;
+  BufferAllocator allocator;
+  std::vector<PrimitiveStep> steps;
+  std::vector<Move> local_moves;
+  Arrangement reached;
+  std::vector<Vec2> node_poses;
+  std::vector<int> node_parent, node_side, move_begin, move_end;
+  std::vector<Move> node_moves;
+  std::vector<int> tree[2];
+  Arrangement from_scratch, to_scratch;
+  std::vector<Move> plan_moves;
+  std::vector<int> chain;
+
+  static std::unique_ptr<TrlbScratch> acquire();
+  static void release(std::unique_ptr<TrlbScratch> scratch);
+};
+
 struct TrlbSolver::Impl {
   Impl(const Instance& inst, TrlbOptions opts);
+  ~Impl();
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  std::unique_ptr<TrlbScratch> scratch;  // the members below that are references live here
 
   const Instance& instance;
   TrlbOptions options;
@@ -26,12 +54,12 @@ struct TrlbSolver::Impl {
   // reached.
   BufferAllocator::Outcome planLocal(const Arrangement& a, const Arrangement& b, Rng& rng,
                                      const Termination& stop);
-  DependencyGraph graph;
-  RunningBufferPlanner rbm;
-  BufferAllocator allocator;
-  std::vector<PrimitiveStep> steps;
-  std::vector<Move> local_moves;
-  Arrangement reached;
+  DependencyGraph& graph;
+  RunningBufferPlanner& rbm;
+  BufferAllocator& allocator;
+  std::vector<PrimitiveStep>& steps;
+  std::vector<Move>& local_moves;
+  Arrangement& reached;
   int running_buffer = 0;
   std::uint64_t dfs_states = 0;
   std::uint64_t pair_tests = 0, search_children = 0;  // work counters of this run
@@ -45,13 +73,14 @@ struct TrlbSolver::Impl {
   int findEqual(int side, const Arrangement& arrangement) const;  // -1 when none
   int nearest(int side, int node) const;                          // most objects at the same pose
   void buildPlan(int left, int right, std::vector<Move>& out) const;
-  std::vector<Vec2> node_poses;
-  std::vector<int> node_parent, node_side, move_begin, move_end;
-  std::vector<Move> node_moves;
-  std::vector<int> tree[2];
+  std::vector<Vec2>& node_poses;
+  std::vector<int>&node_parent, &node_side, &move_begin, &move_end;
+  std::vector<Move>& node_moves;
+  std::vector<int> (&tree)[2];
 
-  Arrangement from_scratch, to_scratch;
-  std::vector<Move> plan_moves;
+  Arrangement &from_scratch, &to_scratch;
+  std::vector<Move>& plan_moves;
+  std::vector<int>& chain;  // buildPlan's
 };
 
 }  // namespace rearrange::tabletop

@@ -382,6 +382,12 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
   return 1;
 }
 
+std::size_t RunningBufferPlanner::footprintBytes() const {
+  return sizeof(Word) * (sets_.capacity() + buffers_.capacity() + successors_.capacity() + ranked_.capacity()) +
+         sizeof(int) * (parent_.capacity() + last_.capacity() + buffer_size_.capacity() + stack_.capacity()) +
+         sizeof(Slot) * table_.capacity();
+}
+
 int RunningBufferPlanner::bufferedCount(int k) {
   // the blockers of order_[j] not placed before it and not yet buffered go to a buffer: with
   // sets, O(k * words) instead of a test per later object

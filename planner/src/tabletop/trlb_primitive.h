@@ -61,6 +61,8 @@ class RunningBufferPlanner {
   std::uint64_t statesCreated() const { return states_created_; }
   // Children weighed by the last plan's searches and dives (a work counter).
   std::uint64_t childrenWeighed() const { return children_weighed_; }
+  // Bytes its scratch memory holds (what a pool of planners would keep).
+  std::size_t footprintBytes() const;
 
  private:
   using Word = std::uint64_t;

@@ -9,6 +9,14 @@
 #include "tabletop/trlb_infeasible.h"
 
 namespace rearrange::tabletop {
+namespace {
+
+std::vector<std::unique_ptr<TrlbScratch>>& scratchPool() {
+  thread_local std::vector<std::unique_ptr<TrlbScratch>> pool;
+  return pool;
+}
+
+}  // namespace
 
 const char* trlbStatusName(TrlbStatus status) {
   switch (status) {
@@ -22,8 +30,44 @@ const char* trlbStatusName(TrlbStatus status) {
   return "unknown";
 }
 
+std::unique_ptr<TrlbScratch> TrlbScratch::acquire() {
+  auto& pool = scratchPool();
+  if (pool.empty()) return std::make_unique<TrlbScratch>();
+  std::unique_ptr<TrlbScratch> s = std::move(pool.back());
+  pool.pop_back();
+  return s;
+}
+
+void TrlbScratch::release(std::unique_ptr<TrlbScratch> scratch) {
+  // a few per thread (solvers nest rarely), and none that a huge search left large
+  auto& pool = scratchPool();
+  if (pool.size() < 4 && scratch->rbm.footprintBytes() <= (std::size_t{8} << 20))
+    pool.push_back(std::move(scratch));
+}
+
 TrlbSolver::Impl::Impl(const Instance& inst, TrlbOptions opts)
-    : instance(inst), options(opts), n(inst.size()), goal(inst.goalArrangement()) {
+    : scratch(TrlbScratch::acquire()),
+      instance(inst),
+      options(opts),
+      n(inst.size()),
+      goal(inst.goalArrangement()),
+      graph(scratch->graph),
+      rbm(scratch->rbm),
+      allocator(scratch->allocator),
+      steps(scratch->steps),
+      local_moves(scratch->local_moves),
+      reached(scratch->reached),
+      node_poses(scratch->node_poses),
+      node_parent(scratch->node_parent),
+      node_side(scratch->node_side),
+      move_begin(scratch->move_begin),
+      move_end(scratch->move_end),
+      node_moves(scratch->node_moves),
+      tree(scratch->tree),
+      from_scratch(scratch->from_scratch),
+      to_scratch(scratch->to_scratch),
+      plan_moves(scratch->plan_moves),
+      chain(scratch->chain) {
   radii.reserve(n);
   for (std::size_t i = 0; i < n; ++i) radii.push_back(inst.radius(i));
   rbm.setStateBudget(options.dfs_states_per_limit);
@@ -34,6 +78,8 @@ TrlbSolver::Impl::Impl(const Instance& inst, TrlbOptions opts)
   const double tol = options.node_tolerance * side;
   node_tolerance_sq = tol * tol;
 }
+
+TrlbSolver::Impl::~Impl() { TrlbScratch::release(std::move(scratch)); }
 
 int TrlbSolver::Impl::addNode(int side, const Arrangement& arrangement, int parent,
                               const std::vector<Move>& moves) {
@@ -91,7 +137,7 @@ int TrlbSolver::Impl::nearest(int side, int node) const {
 void TrlbSolver::Impl::buildPlan(int left, int right, std::vector<Move>& out) const {
   out.clear();
   // start tree: root -> left
-  std::vector<int> chain;
+  chain.clear();
   for (int k = left; k >= 0; k = node_parent[k]) chain.push_back(k);
   for (auto it = chain.rbegin(); it != chain.rend(); ++it)
     out.insert(out.end(), node_moves.begin() + move_begin[*it], node_moves.begin() + move_end[*it]);
