@@ -231,6 +231,11 @@ TEST(BenchJobs, ParallelSweepLogsTheRowsOfOneJob) {
   if (header["cores"].get<int>() < 4) {
     EXPECT_NE(four.err.find("warning: 4 jobs on"), std::string::npos) << four.err;
   }
+  // two jobs: the same rows as one, timing fields aside
+  const CliResult two = runCli("bench " + spec + " --jobs 2 -o " + dir.file("two.jsonl"));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(untimedByKey(rowsOf(dir.file("two.jsonl"))), untimedByKey(one));
+  EXPECT_EQ(readLines(dir.file("two.jsonl")).front()["jobs"], 2);
   // a parallel log resumes (nothing left to run) and merges like any other
   ASSERT_EQ(runCli("bench " + spec + " --jobs 2 -o " + dir.file("four.jsonl")).exit_code, 0);
   EXPECT_EQ(rowsOf(dir.file("four.jsonl")).size(), 36u);

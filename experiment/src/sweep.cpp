@@ -42,9 +42,16 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   header["jobs"] = def.jobs;
   header["cores"] = cores;
   header["load_average"] = ::getloadavg(load, 3) == 3 ? Json::array({load[0], load[1], load[2]}) : Json(nullptr);
+  // every run plans under a time limit: runs that share a core plan less than they would
+  // alone, whether the other process on it is a job of this sweep or someone else's
+  const bool have_load = header["load_average"].is_array();
   if (cores > 0 && static_cast<unsigned>(def.jobs) > cores)
     messages << "bench: warning: " << def.jobs << " jobs on " << cores
              << " cores: time-limited runs share cores, so they plan less than they would alone\n";
+  else if (cores > 0 && def.jobs > 1 && have_load && def.jobs + load[0] > cores + 0.5)
+    messages << "bench: warning: " << def.jobs << " jobs on " << cores << " cores with a load of "
+             << load[0] << " already: time-limited runs share cores with other processes, so they "
+             << "plan less than they would alone\n";
   SweepResult result;
   result.runs_in_shard = runs.size();
 

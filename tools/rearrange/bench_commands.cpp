@@ -139,7 +139,7 @@ void declareBenchCommands(Commands& cli) {
   option(c, "--shard", a->shard, "I/N", "run only the deterministic slice I of N");
   option(c, "--jobs", a->jobs, "N",
          "runs at once, each in its own child (the log gets the same rows whatever N is; more than the "
-         "machine's cores draws a warning)")
+         "machine's cores, or than its cores less its load, draws a warning)")
       ->check(closedRange(1, bench::kMaxJobs));
   flag(c, "--check", a->check, "only check the spec and print {runs_total, runs_in_shard}");
   c.require_subcommand(0, 1);
