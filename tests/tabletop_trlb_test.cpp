@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <numeric>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "rearrange/common/input_error.h"
@@ -554,6 +555,63 @@ TEST(TrlbPublicSuite, ImportedPairsAreSolvedWithValidPlans) {
         }
       }
   EXPECT_GT(solved, 0);
+}
+
+// The speed work of issue #18 changed how TRLB works, not what it does: these pairs give the
+// plans' lengths, search states and running buffers they gave before it (seed deriveSeed(1, a),
+// as trlb_bench runs them).
+TEST(TrlbPublicSuite, PlansAndSearchStatesAreThoseOfBeforeTheSpeedWork) {
+  const std::string root = std::string(REARRANGE_SHARED_DATA) + "/trlb-disks";
+  if (!std::filesystem::is_directory(root)) GTEST_SKIP() << root << " is absent";
+  struct Pinned {
+    const char* d;
+    const char* n;
+    int a;
+    std::size_t actions;
+    double states, running_buffer;
+  };
+  for (const Pinned& p : {Pinned{"0.3", "30", 2, 34, 154, 2}, Pinned{"0.3", "50", 4, 55, 208, 2},
+                          Pinned{"0.4", "30", 0, 38, 1754, 2}, Pinned{"0.4", "50", 0, 62, 1691, 4},
+                          Pinned{"0.4", "50", 2, 61, 2328, 4}, Pinned{"0.4", "50", 3, 54, 1348, 2}}) {
+    auto file = [&](int id) {
+      return root + "/D=" + p.d + "/n=" + p.n + "/" + std::to_string(id) + "_" + p.n + "_" + p.d + ".json";
+    };
+    if (!std::filesystem::exists(file(p.a)) || !std::filesystem::exists(file(p.a + 1))) continue;
+    const Instance inst = importTrlbPair(file(p.a), file(p.a + 1), TrlbImportDef{});
+    Rng rng(deriveSeed(1, static_cast<std::uint64_t>(p.a)));
+    const Plan plan = tabletopPlanners().create("trlb")->solve(inst, Termination::timeLimit(10), rng);
+    SCOPED_TRACE(std::string("D=") + p.d + " n=" + p.n + " a=" + std::to_string(p.a));
+    ASSERT_EQ(plan.status, SolveStatus::kSolved);
+    EXPECT_EQ(plan.actions.size(), p.actions);
+    EXPECT_EQ(plan.stats.counters.at("dfs_states"), p.states);
+    EXPECT_EQ(plan.stats.counters.at("running_buffer"), p.running_buffer);
+    for (const char* work : {"pair_tests", "search_children", "buffer_tests"})
+      EXPECT_GT(plan.stats.counters.at(work), 0) << work;
+  }
+}
+
+// A solver's scratch comes from a per-thread pool: one left large by a bigger instance gives the
+// same plan and the same work counters as the clean pool of a new thread.
+TEST(TrlbPlanners, PooledScratchGivesThePlanOfACleanOne) {
+  const Instance small = denseInstance(20, 0.4, RobotType::kStationary, 3);
+  const Instance large = denseInstance(60, 0.4, RobotType::kStationary, 4);
+  const auto solve = [](const Instance& inst) {
+    Rng rng(11);
+    return tabletopPlanners().create("trlb")->solve(inst, Termination::timeLimit(10), rng);
+  };
+  Plan clean;
+  std::thread([&] { clean = solve(small); }).join();
+  ASSERT_EQ(clean.status, SolveStatus::kSolved);
+  ASSERT_EQ(solve(large).status, SolveStatus::kSolved);
+  const Plan pooled = solve(small);
+  ASSERT_EQ(pooled.actions.size(), clean.actions.size());
+  for (std::size_t i = 0; i < clean.actions.size(); ++i) {
+    EXPECT_EQ(pooled.actions[i].object, clean.actions[i].object);
+    EXPECT_EQ(pooled.actions[i].pick, clean.actions[i].pick);
+    EXPECT_EQ(pooled.actions[i].place, clean.actions[i].place);
+  }
+  for (const char* c : {"dfs_states", "pair_tests", "search_children", "buffer_tests", "tree_nodes"})
+    EXPECT_EQ(pooled.stats.counters.at(c), clean.stats.counters.at(c)) << c;
 }
 
 }  // namespace
