@@ -270,11 +270,13 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
           continue;
         }
       }
+      // over the limit, or a set already met: no state either way (the test without a lookup
+      // first)
+      const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
+      if (cost > limit_) continue;  // another path into the same set may still be cheaper
       std::memcpy(next_set, old_set, sizeof(Word) * words);
       setBit(next_set, next);
       if (findState<W>(next_set, slot) >= 0) continue;
-      const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
-      if (cost > limit_) continue;  // another path into the same set may still be cheaper
       const int id = newState<W>(next_set, new_buf, new_size, old, next, slot);
       if (std::memcmp(next_set, full, sizeof(Word) * words) == 0) {
         found = id;
@@ -323,8 +325,11 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
     // the child the search would pop first: a free object, else the smallest key, the last
     // in the search's order among equal keys
     int best = -1, best_key = 0, best_size = 0;
-    for (int i = 0; i < k; ++i) {  // renumbered: bit order is the search's order
-      if (testBit(set, i)) continue;
+    // renumbered: bit order is the search's order; one word: only the objects not yet placed
+    Word open = W == 1 ? (k == 64 ? ~Word{0} : (Word{1} << k) - 1) & ~set[0] : 0;
+    for (int i = W == 1 ? (open != 0 ? __builtin_ctzll(open) : k) : 0; i < k;
+         i = W == 1 ? (open &= open - 1, open != 0 ? __builtin_ctzll(open) : k) : i + 1) {
+      if (W != 1 && testBit(set, i)) continue;
       const Word* succ = &successors[static_cast<std::size_t>(i) * words];
       if constexpr (W == 1) {
         // as below, with |cand| = size + |added| - was and added counted only up to the limit
