@@ -223,6 +223,10 @@ int main(int argc, char** argv) {
       return a == "--help" ? 0 : 2;
     }
   }
+  if (!python.empty() && !fs::is_regular_file(python)) {
+    std::fprintf(stderr, "trlb_bench: --python: %s is not a file\n", python.c_str());
+    return 2;
+  }
   if (!fs::is_directory(data)) {
     std::printf("trlb_bench: %s is absent; nothing to measure\n", data.c_str());
     return 0;
@@ -288,15 +292,15 @@ int main(int argc, char** argv) {
     std::printf("# python: %s is absent or empty; no ratios\n", python.c_str());
   else
     std::printf("# python: %s (median of 3 per pair); py_ms and ours_ms are medians over the %s "
-                "pairs it times, ratio = py_ms / ours_ms\n",
+                "pairs it times, ratio = py_ms / ours_ms, act/n and py_act/n: actions per object of both there\n",
                 python.c_str(), "same");
   const char* count_name = counter.available() ? "instr" : "work";
-  std::printf("%-5s %-4s %7s %10s %10s %10s %9s %8s %9s %11s %6s %10s %10s %8s %9s\n", "D", "n",
+  std::printf("%-5s %-4s %7s %10s %10s %10s %9s %8s %9s %11s %6s %10s %10s %8s %9s %9s\n", "D", "n",
               "solved", "median_ms", "p95_ms", "worst_ms", "actions/n", "cost/lb", "peak_MiB",
-              count_name, "pypairs", "py_ms", "ours_ms", "ratio", "py_act/n");
+              count_name, "pypairs", "py_ms", "ours_ms", "ratio", "act/n", "py_act/n");
   for (const std::string& d : densities)
     for (const std::string& n : objects) {
-      std::vector<double> times, actions_per_n, ratio, counts, py_ms, ours_ms, py_apn;
+      std::vector<double> times, actions_per_n, ratio, counts, py_ms, ours_ms, py_apn, ours_apn;
       int total = 0, solved = 0;
       for (int a = 0; a < pairs; ++a) {
         const std::string s = pairPath(data, d, n, a), g = pairPath(data, d, n, a + 1);
@@ -333,10 +337,11 @@ int main(int argc, char** argv) {
           py_ms.push_back(known->second.seconds * 1e3);
           ours_ms.push_back(secs * 1e3);
           py_apn.push_back(static_cast<double>(known->second.actions) / static_cast<double>(inst.size()));
+          ours_apn.push_back(static_cast<double>(plan.actions.size()) / static_cast<double>(inst.size()));
         }
         if (per_pair) {
           std::printf("  pair %d: %s %.3f ms, %s %.0f, %zu actions", a, tt::solveStatusName(plan.status),
-                      secs * 1e3, count_name, count, plan.actions.size());
+                      secs * 1e3, count_name, std::max(count, 0.0), plan.actions.size());
           if (timed)
             std::printf(", python %.3f ms (%.0fx), %d actions", known->second.seconds * 1e3,
                         known->second.seconds / secs, known->second.actions);
@@ -358,19 +363,23 @@ int main(int argc, char** argv) {
                                                    : 1.0);
       }
       if (total == 0) continue;
-      double apn = 0, cr = 0, papn = 0;
+      double apn = 0, cr = 0, papn = 0, oapn = 0;
       for (double x : actions_per_n) apn += x / actions_per_n.size();
       for (double x : ratio) cr += x / ratio.size();
       for (double x : py_apn) papn += x / py_apn.size();
-      std::printf("%-5s %-4s %3d/%-3d %10.3f %10.3f %10.3f %9.3f %8.3f %9.1f %11.0f", d.c_str(),
-                  n.c_str(), solved, total, quantile(times, 0.5), quantile(times, 0.95),
-                  *std::max_element(times.begin(), times.end()), apn, cr, peakMemoryMiB(),
-                  median(counts));
-      if (py_ms.empty())
-        std::printf(" %6d %10s %10s %8s %9s\n", 0, "-", "-", "-", "-");
+      for (double x : ours_apn) oapn += x / ours_apn.size();
+      std::printf("%-5s %-4s %3d/%-3d %10.3f %10.3f %10.3f %9.3f %8.3f %9.1f", d.c_str(), n.c_str(),
+                  solved, total, quantile(times, 0.5), quantile(times, 0.95),
+                  *std::max_element(times.begin(), times.end()), apn, cr, peakMemoryMiB());
+      if (median(counts) < 0)
+        std::printf(" %11s", "-");  // a planner without the work counters
       else
-        std::printf(" %6zu %10.3f %10.4f %7.1fx %9.3f\n", py_ms.size(), median(py_ms),
-                    median(ours_ms), median(py_ms) / median(ours_ms), papn);
+        std::printf(" %11.0f", median(counts));
+      if (py_ms.empty())
+        std::printf(" %6d %10s %10s %8s %9s %9s\n", 0, "-", "-", "-", "-", "-");
+      else
+        std::printf(" %6zu %10.3f %10.4f %7.1fx %9.3f %9.3f\n", py_ms.size(), median(py_ms),
+                    median(ours_ms), median(py_ms) / median(ours_ms), oapn, papn);
       std::fflush(stdout);
     }
   std::printf(
