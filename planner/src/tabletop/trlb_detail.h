@@ -30,6 +30,7 @@ struct TrlbScratch {
   Arrangement from_scratch, to_scratch;
   std::vector<Move> plan_moves;
   std::vector<int> chain;
+  std::size_t objects = 0;  // of the largest instance it served
 
   static std::unique_ptr<TrlbScratch> acquire();
   static void release(std::unique_ptr<TrlbScratch> scratch);

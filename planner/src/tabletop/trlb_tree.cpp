@@ -39,9 +39,13 @@ std::unique_ptr<TrlbScratch> TrlbScratch::acquire() {
 }
 
 void TrlbScratch::release(std::unique_ptr<TrlbScratch> scratch) {
-  // a few per thread (solvers nest rarely), and none that a huge search left large
+  // a few per thread (solvers nest rarely), and none that a huge instance or search left large
+  // (per-object lists grow with n^2 on thousands of objects; trees with n times their nodes)
   auto& pool = scratchPool();
-  if (pool.size() < 4 && scratch->rbm.footprintBytes() <= (std::size_t{8} << 20))
+  const std::size_t tree_bytes =
+      sizeof(Vec2) * scratch->node_poses.capacity() + sizeof(Move) * scratch->node_moves.capacity();
+  if (pool.size() < 4 && scratch->objects <= 1024 && tree_bytes <= (std::size_t{8} << 20) &&
+      scratch->rbm.footprintBytes() <= (std::size_t{8} << 20))
     pool.push_back(std::move(scratch));
 }
 
@@ -68,6 +72,7 @@ TrlbSolver::Impl::Impl(const Instance& inst, TrlbOptions opts)
       to_scratch(scratch->to_scratch),
       plan_moves(scratch->plan_moves),
       chain(scratch->chain) {
+  scratch->objects = std::max(scratch->objects, n);
   radii.reserve(n);
   for (std::size_t i = 0; i < n; ++i) radii.push_back(inst.radius(i));
   rbm.setStateBudget(options.dfs_states_per_limit);
