@@ -25,6 +25,7 @@ BufferAllocator::Outcome BufferAllocator::execute(
   if (obstacles_.size() < n) obstacles_.resize(n);
   pose_.resize(n);
   candidate_.resize(n);
+  checked_.resize(n);
 
   std::size_t i = 0;
   while (i < steps.size()) {
@@ -83,6 +84,7 @@ long BufferAllocator::allocateSegment(std::size_t begin, std::size_t end) {
       in_buffer_[o] = 1;
       buffers_.push_back(o);
       pose_[o] = sampleOnTable(*table_, radii[o], *rng_);
+      checked_[o] = 0;  // a raw sample, tested against nothing yet
       std::vector<Circle>& obs = obstacles_[o];
       obs.clear();
       for (std::size_t j = 0; j < n; ++j)
@@ -115,6 +117,15 @@ long BufferAllocator::allocateSegment(std::size_t begin, std::size_t end) {
   return static_cast<long>(end);
 }
 
+bool BufferAllocator::clearOf(const Vec2& p, double r, const std::vector<Circle>& obstacles,
+                              std::size_t from) {
+  for (std::size_t i = from; i < obstacles.size(); ++i) {
+    ++disk_tests_;
+    if (disksCollide(p, r, obstacles[i].centre, obstacles[i].radius)) return false;
+  }
+  return true;
+}
+
 int BufferAllocator::sampleBuffers() {
   if (buffers_.empty()) return 1;
   const std::vector<double>& radii = *radii_;
@@ -126,8 +137,11 @@ int BufferAllocator::sampleBuffers() {
     for (int b : buffers_) {
       const double r = radii[b];
       const std::vector<Circle>& obs = obstacles_[b];
-      // keep the pose while it stays valid
-      if (!collidesWithAny(pose_[b], r, obs) && !collidesWithAny(pose_[b], r, placed_)) {
+      // keep the pose while it stays valid (against the obstacles added since it was last
+      // found clear of them, and this round's other buffers)
+      const bool clear_of_obstacles = clearOf(pose_[b], r, obs, checked_[b]);
+      if (clear_of_obstacles) checked_[b] = obs.size();
+      if (clear_of_obstacles && clearOf(pose_[b], r, placed_)) {
         candidate_[b] = pose_[b];
         placed_.push_back({pose_[b], r});
         continue;
@@ -135,7 +149,7 @@ int BufferAllocator::sampleBuffers() {
       bool found = false;
       for (int s = 0; s < params_->samples_per_buffer; ++s) {
         const Vec2 p = sampleOnTable(*table_, r, *rng_);
-        if (!collidesWithAny(p, r, obs) && !collidesWithAny(p, r, placed_)) {
+        if (clearOf(p, r, obs) && clearOf(p, r, placed_)) {
           candidate_[b] = p;
           placed_.push_back({p, r});
           found = true;
@@ -148,7 +162,10 @@ int BufferAllocator::sampleBuffers() {
       }
     }
     if (ok) {
-      for (int b : buffers_) pose_[b] = candidate_[b];
+      for (int b : buffers_) {
+        pose_[b] = candidate_[b];  // kept or a fresh sample: clear of all its obstacles
+        checked_[b] = obstacles_[b].size();
+      }
       return 1;
     }
   }

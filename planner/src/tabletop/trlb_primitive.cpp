@@ -115,6 +115,27 @@ int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int size
   return id;
 }
 
+// One random order of the component's objects (the draws of shuffle() in rng.h), and its
+// successor sets renumbered by it: rank_[p] is the object at position p, ranked_ row p holds
+// the positions of its successors.
+void RunningBufferPlanner::drawRank(int k, Rng& rng) {
+  rank_.resize(k);
+  for (int i = 0; i < k; ++i) rank_[i] = i;
+  for (int i = k; i > 1; --i) std::swap(rank_[i - 1], rank_[uniform(rng, i)]);
+  position_.resize(k);
+  for (int p = 0; p < k; ++p) position_[rank_[p]] = p;
+  ranked_.assign(static_cast<std::size_t>(k) * words_, 0);
+  candidates_.resize(k);
+  added_.resize(k);
+  for (int p = 0; p < k; ++p) {
+    const Word* succ = &successors_[static_cast<std::size_t>(rank_[p]) * words_];
+    Word* row = &ranked_[static_cast<std::size_t>(p) * words_];
+    for (int w = 0; w < words_; ++w)
+      for (Word bits = succ[w]; bits != 0; bits &= bits - 1)
+        setBit(row, position_[w * 64 + __builtin_ctzll(bits)]);
+  }
+}
+
 int RunningBufferPlanner::search(int k, std::size_t max_states, Rng& rng, const Termination& stop) {
   // nearly every component fits one or two words: a fixed size lets the compiler drop the
   // word loops
@@ -150,7 +171,7 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
     last_.reserve(cap);
     buffer_size_.reserve(cap);
   }
-  if (table_.empty()) table_.assign(4096, Slot{});  // 32 KiB: most searches never grow it
+  if (table_.empty()) table_.assign(256, Slot{});  // most searches never grow it
   if (++stamp_ == 0) {  // wrapped: stale stamps could match again
     std::fill(table_.begin(), table_.end(), Slot{});
     stamp_ = 1;
@@ -165,10 +186,10 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
   for (int i = 0; i < k; ++i) setBit(full, i);
 
   // ties are broken by one random order of the objects per search (a shuffle per expansion
-  // would cost a draw per candidate and buys nothing a DFS needs)
-  rank_.resize(k);
-  for (int i = 0; i < k; ++i) rank_[i] = i;
-  for (int i = k; i > 1; --i) std::swap(rank_[i - 1], rank_[uniform(rng, i)]);
+  // would cost a draw per candidate and buys nothing a DFS needs); the search runs on the
+  // objects renumbered in that order, so "in rank order" is "in bit order"
+  drawRank(k, rng);
+  const Word* const successors = ranked_.data();
 
   stack_.clear();
   std::size_t slot = 0;
@@ -191,36 +212,71 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
     // an object whose remaining blockers all sit in buffers already goes to its goal without
     // growing any later buffer (buffer(S + g) = buffer(S) - g for every later S): take it
     // alone, which keeps the search exact and shrinks it a lot
-    candidates_.clear();
-    for (int i : rank_) {
-      if (testBit(old_set, i)) continue;
-      const Word* succ = &successors_[static_cast<std::size_t>(i) * words];
-      bool free = true;
-      for (int w = 0; w < words && free; ++w) free = (succ[w] & ~old_set[w] & ~old_buf[w]) == 0;
-      if (free) {
-        candidates_.assign(1, i);
-        break;
+    // candidates_ is sized k once per search: filled by index, no push_back per candidate
+    int* const candidates = candidates_.data();
+    int count = 0;
+    // added[c]: the blockers candidate c newly sends to buffers (DG[c] \ S \ buffer(S), one
+    // word); none: it is free
+    Word* const added_bits = added_.data();
+    for (int w = 0; w < words && count >= 0; ++w)
+      for (Word open = full[w] & ~old_set[w]; open != 0; open &= open - 1) {
+        const int i = w * 64 + __builtin_ctzll(open);
+        const Word* succ = &successors[static_cast<std::size_t>(i) * words];
+        bool free = true;
+        if constexpr (W == 1) {
+          added_bits[count] = succ[0] & ~old_set[0] & ~old_buf[0];
+          free = added_bits[count] == 0;
+        } else {
+          for (int u = 0; u < words && free; ++u) free = (succ[u] & ~old_set[u] & ~old_buf[u]) == 0;
+        }
+        if (free) {
+          candidates[0] = i;
+          if constexpr (W == 1) added_bits[0] = 0;
+          count = -1;  // alone
+          break;
+        }
+        candidates[count++] = i;
       }
-      candidates_.push_back(i);
-    }
+    if (count < 0) count = 1;
+    children_weighed_ += static_cast<std::uint64_t>(count);
     children_.clear();
-    for (int next : candidates_) {
-      // new_buffer = (buffer(S) U (DG[next] \ S)) \ {next}
-      const Word* succ = &successors_[static_cast<std::size_t>(next) * words];
-      for (int w = 0; w < words; ++w) new_buf[w] = (old_buf[w] | (succ[w] & ~old_set[w]));
-      clearBit(new_buf, next);
-      const int new_size = popcount(new_buf, words);
-      if (new_size > limit_) {
-        // buffer(S) depends on S only: a dead end for every path at this limit, known again
-        // at once without a state (most children are dead ends)
-        ++dead_ends;
-        continue;
+    for (int c = 0; c < count; ++c) {
+      const int next = candidates[c];
+      int new_size;
+      if constexpr (W == 1) {
+        // |new buffer| = |buffer(S)| + |added| - (next was buffered); over the limit when added
+        // has more than `slack` bits, found by clearing at most slack + 1 of them (no popcount)
+        const int was = testBit(old_buf, next) ? 1 : 0;
+        const int slack = limit_ - old_size + was;
+        Word rest = added_bits[c];
+        int bits = 0;
+        for (; rest != 0 && bits <= slack; ++bits) rest &= rest - 1;
+        if (rest != 0 || bits > slack) {
+          ++dead_ends;
+          continue;
+        }
+        new_size = old_size + bits - was;
+        new_buf[0] = (old_buf[0] | added_bits[c]) & ~(Word{1} << next);
+      } else {
+        // new_buffer = (buffer(S) U (DG[next] \ S)) \ {next}
+        const Word* succ = &successors[static_cast<std::size_t>(next) * words];
+        for (int w = 0; w < words; ++w) new_buf[w] = (old_buf[w] | (succ[w] & ~old_set[w]));
+        clearBit(new_buf, next);
+        new_size = popcount(new_buf, words);
+        if (new_size > limit_) {
+          // buffer(S) depends on S only: a dead end for every path at this limit, known again
+          // at once without a state (most children are dead ends)
+          ++dead_ends;
+          continue;
+        }
       }
+      // over the limit, or a set already met: no state either way (the test without a lookup
+      // first)
+      const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
+      if (cost > limit_) continue;  // another path into the same set may still be cheaper
       std::memcpy(next_set, old_set, sizeof(Word) * words);
       setBit(next_set, next);
       if (findState<W>(next_set, slot) >= 0) continue;
-      const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
-      if (cost > limit_) continue;  // another path into the same set may still be cheaper
       const int id = newState<W>(next_set, new_buf, new_size, old, next, slot);
       if (std::memcmp(next_set, full, sizeof(Word) * words) == 0) {
         found = id;
@@ -246,7 +302,7 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
   }
   if (found < 0) return 0;
   order_.clear();
-  for (int s = found; parent_[s] >= 0; s = parent_[s]) order_.push_back(last_[s]);
+  for (int s = found; parent_[s] >= 0; s = parent_[s]) order_.push_back(rank_[last_[s]]);
   std::reverse(order_.begin(), order_.end());
   return 1;
 }
@@ -254,9 +310,8 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
 template <int W>
 int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
   const int words = W > 0 ? W : words_;
-  rank_.resize(k);
-  for (int i = 0; i < k; ++i) rank_[i] = i;
-  for (int i = k; i > 1; --i) std::swap(rank_[i - 1], rank_[uniform(rng, i)]);
+  drawRank(k, rng);
+  const Word* const successors = ranked_.data();
   scratch_.assign(4 * static_cast<std::size_t>(words), 0);
   Word* set = scratch_.data();
   Word* buf = set + words;
@@ -270,9 +325,37 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
     // the child the search would pop first: a free object, else the smallest key, the last
     // in the search's order among equal keys
     int best = -1, best_key = 0, best_size = 0;
-    for (int i : rank_) {
-      if (testBit(set, i)) continue;
-      const Word* succ = &successors_[static_cast<std::size_t>(i) * words];
+    // renumbered: bit order is the search's order; one word: only the objects not yet placed
+    Word open = W == 1 ? (k == 64 ? ~Word{0} : (Word{1} << k) - 1) & ~set[0] : 0;
+    for (int i = W == 1 ? (open != 0 ? __builtin_ctzll(open) : k) : 0; i < k;
+         i = W == 1 ? (open &= open - 1, open != 0 ? __builtin_ctzll(open) : k) : i + 1) {
+      if (W != 1 && testBit(set, i)) continue;
+      const Word* succ = &successors[static_cast<std::size_t>(i) * words];
+      if constexpr (W == 1) {
+        // as below, with |cand| = size + |added| - was and added counted only up to the limit
+        const Word added = succ[0] & ~set[0] & ~buf[0];
+        const int was = testBit(buf, i) ? 1 : 0;
+        if (added == 0) {
+          best = i;
+          best_size = size - was;
+          best_buf[0] = buf[0] & ~(Word{1} << i);
+          break;
+        }
+        Word rest = added;
+        int bits = 0;
+        const int room = limit_ - size;  // std::max(size, new_size + was) <= limit_
+        for (; rest != 0 && bits <= room; ++bits) rest &= rest - 1;
+        if (rest != 0 || bits > room) continue;
+        const int new_size = size + bits - was;
+        const int key = bits * (k + 1) + new_size;
+        if (best < 0 || key <= best_key) {
+          best = i;
+          best_key = key;
+          best_size = new_size;
+          best_buf[0] = (buf[0] | added) & ~(Word{1} << i);
+        }
+        continue;
+      }
       bool free = true;
       for (int w = 0; w < words && free; ++w) free = (succ[w] & ~set[w] & ~buf[w]) == 0;
       for (int w = 0; w < words; ++w) cand[w] = buf[w] | (succ[w] & ~set[w]);
@@ -294,26 +377,37 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
         std::memcpy(best_buf, cand, sizeof(Word) * words);
       }
     }
+    children_weighed_ += static_cast<std::uint64_t>(k - step);
     if (best < 0) return 0;
     setBit(set, best);
     std::memcpy(buf, best_buf, sizeof(Word) * words);
     size = best_size;
-    order_.push_back(best);
+    order_.push_back(rank_[best]);
   }
   return 1;
 }
 
+std::size_t RunningBufferPlanner::footprintBytes() const {
+  return sizeof(Word) * (sets_.capacity() + buffers_.capacity() + successors_.capacity() + ranked_.capacity()) +
+         sizeof(int) * (parent_.capacity() + last_.capacity() + buffer_size_.capacity() + stack_.capacity()) +
+         sizeof(Slot) * table_.capacity();
+}
+
 int RunningBufferPlanner::bufferedCount(int k) {
-  buffered_.assign(k, 0);
+  // the blockers of order_[j] not placed before it and not yet buffered go to a buffer: with
+  // sets, O(k * words) instead of a test per later object
+  scratch_.assign(2 * static_cast<std::size_t>(words_), 0);
+  Word* placed = scratch_.data();
+  Word* buffered = placed + words_;
   int count = 0;
   for (int j = 0; j < k; ++j) {
-    const Word* succ = &successors_[static_cast<std::size_t>(order_[j]) * words_];
-    for (int later = j + 1; later < k; ++later) {
-      const int s = order_[later];
-      if (!buffered_[s] && testBit(succ, s)) {
-        buffered_[s] = 1;
-        ++count;
-      }
+    const int g = order_[j];
+    setBit(placed, g);
+    const Word* succ = &successors_[static_cast<std::size_t>(g) * words_];
+    for (int w = 0; w < words_; ++w) {
+      const Word fresh = succ[w] & ~placed[w] & ~buffered[w];
+      buffered[w] |= fresh;
+      count += popcount(&fresh, 1);
     }
   }
   return count;
@@ -324,19 +418,23 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
   steps.clear();
   limit_ = 0;
   states_created_ = 0;
-  const std::vector<std::vector<int>> components = stronglyConnectedComponents(graph);
+  children_weighed_ = 0;
+  stronglyConnectedComponents(graph, scc_);
+  // component c: its k objects from comp = &scc_.vertices[scc_.begin[c]]
+  const auto first = [&](int c) { return scc_.vertices.data() + scc_.begin[c]; };
+  const auto last = [&](int c) { return scc_.vertices.data() + scc_.begin[c + 1]; };
   local_of_.assign(graph.successors.size(), -1);
   // a random topological order of the components (Kahn's, a random ready one each time): any
   // is valid, and the variety is what Iterative TRLB's restarts explore
-  const int m = static_cast<int>(components.size());
+  const int m = static_cast<int>(scc_.components());
   comp_of_.assign(graph.successors.size(), -1);
   for (int c = 0; c < m; ++c)
-    for (int v : components[c]) comp_of_[v] = c;
+    for (const int* v = first(c); v != last(c); ++v) comp_of_[*v] = c;
   waiting_.assign(m, 0);
   dependents_.clear();  // (component s, component g): g waits for s
   for (int c = 0; c < m; ++c)
-    for (int g : components[c])
-      for (int succ : graph.successors[g])
+    for (const int* g = first(c); g != last(c); ++g)
+      for (int succ : graph.successors[*g])
         if (comp_of_[succ] != c) {
           dependents_.push_back({comp_of_[succ], c});
           ++waiting_[c];
@@ -357,8 +455,8 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
       if (--waiting_[it->second] == 0) ready_.push_back(it->second);
   }
   for (int c : comp_order_) {
-    const std::vector<int>& comp = components[c];
-    const int k = static_cast<int>(comp.size());
+    const int* const comp = first(c);
+    const int k = static_cast<int>(last(c) - comp);
     if (k == 1) {
       steps.push_back({comp[0], false});
       continue;
@@ -411,7 +509,7 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
       }
       order_.swap(best_order_);
     }
-    for (int v : comp) local_of_[v] = -1;
+    for (int i = 0; i < k; ++i) local_of_[comp[i]] = -1;
     if (result < 0) return false;
     // blockers of order_[j] not yet placed go to a buffer just before order_[j]
     std::vector<char>& buffered = buffered_;

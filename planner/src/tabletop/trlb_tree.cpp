@@ -9,6 +9,14 @@
 #include "tabletop/trlb_infeasible.h"
 
 namespace rearrange::tabletop {
+namespace {
+
+std::vector<std::unique_ptr<TrlbScratch>>& scratchPool() {
+  thread_local std::vector<std::unique_ptr<TrlbScratch>> pool;
+  return pool;
+}
+
+}  // namespace
 
 const char* trlbStatusName(TrlbStatus status) {
   switch (status) {
@@ -22,8 +30,49 @@ const char* trlbStatusName(TrlbStatus status) {
   return "unknown";
 }
 
+std::unique_ptr<TrlbScratch> TrlbScratch::acquire() {
+  auto& pool = scratchPool();
+  if (pool.empty()) return std::make_unique<TrlbScratch>();
+  std::unique_ptr<TrlbScratch> s = std::move(pool.back());
+  pool.pop_back();
+  return s;
+}
+
+void TrlbScratch::release(std::unique_ptr<TrlbScratch> scratch) {
+  // a few per thread (solvers nest rarely), and none that a huge instance or search left large
+  // (per-object lists grow with n^2 on thousands of objects; trees with n times their nodes)
+  auto& pool = scratchPool();
+  const std::size_t tree_bytes =
+      sizeof(Vec2) * scratch->node_poses.capacity() + sizeof(Move) * scratch->node_moves.capacity();
+  if (pool.size() < 4 && scratch->objects <= 1024 && tree_bytes <= (std::size_t{8} << 20) &&
+      scratch->rbm.footprintBytes() <= (std::size_t{8} << 20))
+    pool.push_back(std::move(scratch));
+}
+
 TrlbSolver::Impl::Impl(const Instance& inst, TrlbOptions opts)
-    : instance(inst), options(opts), n(inst.size()), goal(inst.goalArrangement()) {
+    : scratch(TrlbScratch::acquire()),
+      instance(inst),
+      options(opts),
+      n(inst.size()),
+      goal(inst.goalArrangement()),
+      graph(scratch->graph),
+      rbm(scratch->rbm),
+      allocator(scratch->allocator),
+      steps(scratch->steps),
+      local_moves(scratch->local_moves),
+      reached(scratch->reached),
+      node_poses(scratch->node_poses),
+      node_parent(scratch->node_parent),
+      node_side(scratch->node_side),
+      move_begin(scratch->move_begin),
+      move_end(scratch->move_end),
+      node_moves(scratch->node_moves),
+      tree(scratch->tree),
+      from_scratch(scratch->from_scratch),
+      to_scratch(scratch->to_scratch),
+      plan_moves(scratch->plan_moves),
+      chain(scratch->chain) {
+  scratch->objects = std::max(scratch->objects, n);
   radii.reserve(n);
   for (std::size_t i = 0; i < n; ++i) radii.push_back(inst.radius(i));
   rbm.setStateBudget(options.dfs_states_per_limit);
@@ -34,6 +83,8 @@ TrlbSolver::Impl::Impl(const Instance& inst, TrlbOptions opts)
   const double tol = options.node_tolerance * side;
   node_tolerance_sq = tol * tol;
 }
+
+TrlbSolver::Impl::~Impl() { TrlbScratch::release(std::move(scratch)); }
 
 int TrlbSolver::Impl::addNode(int side, const Arrangement& arrangement, int parent,
                               const std::vector<Move>& moves) {
@@ -91,7 +142,7 @@ int TrlbSolver::Impl::nearest(int side, int node) const {
 void TrlbSolver::Impl::buildPlan(int left, int right, std::vector<Move>& out) const {
   out.clear();
   // start tree: root -> left
-  std::vector<int> chain;
+  chain.clear();
   for (int k = left; k >= 0; k = node_parent[k]) chain.push_back(k);
   for (auto it = chain.rbegin(); it != chain.rend(); ++it)
     out.insert(out.end(), node_moves.begin() + move_begin[*it], node_moves.begin() + move_end[*it]);
@@ -129,12 +180,18 @@ TrlbStatus TrlbSolver::solve(const Arrangement& current, const Vec2& robot,
   out.message.clear();
   s.running_buffer = 0;
   s.dfs_states = 0;
+  s.pair_tests = 0;
+  s.search_children = 0;
   const std::uint64_t failures_before = s.allocator.failures();
+  const std::uint64_t buffer_tests_before = s.allocator.diskTests();
   auto finish = [&](TrlbStatus status) {
     out.status = status;
     out.tree_nodes = s.node_parent.size();
     out.buffer_failures = s.allocator.failures() - failures_before;
     out.dfs_states = s.dfs_states;
+    out.pair_tests = s.pair_tests;
+    out.search_children = s.search_children;
+    out.buffer_tests = s.allocator.diskTests() - buffer_tests_before;
     out.running_buffer = s.running_buffer;
     return status;
   };
