@@ -118,6 +118,19 @@ TEST(SimExecution, PlaceOntoAnotherObjectIsACollision) {
   EXPECT_TRUE(r.objects[2].disturbed);
 }
 
+// The robot collides with the table too: a mobile base driven closer to the table than its
+// half width runs into the table's edge, a collision of the action that drove it there.
+TEST(SimExecution, ABaseDrivenIntoTheTableIsACollisionOfThatAction) {
+  const tt::Instance inst = withRobot(testing::swapScene(), tt::RobotType::kMobile);
+  SimConfig cfg;
+  cfg.mobile.clearance = 0.06;  // the base's half width is 0.07 m
+  const SimReport r = simulatePlan(inst, planOf({{1, {0.7, 0.5}, {0.7, 0.8}}}), cfg);
+  EXPECT_FALSE(r.success);
+  ASSERT_FALSE(r.failures.empty());
+  EXPECT_EQ(r.failures[0].kind, FailureKind::kCollision);
+  EXPECT_NE(r.failures[0].message.find("touched the table"), std::string::npos) << r.failures[0].message;
+}
+
 TEST(SimExecution, ReportHasTheDocumentedFields) {
   const Json j = reportToJson(simulatePlan(testing::swapScene(), planOf({testing::swapScenePlan()[0]})));
   for (const char* key : {"success", "max_goal_error_mm", "objects", "ee_path_m", "base_path_m", "model_travel",

@@ -141,7 +141,7 @@ void EpisodeCore::observe(SimEvent event) {
 void EpisodeCore::grasped(int disk, int link) {
   const Vector3d centre = world_->diskPose(static_cast<std::size_t>(disk)).translation();
   const Eigen::Isometry3d pose = rig_.model.linkPoses(rig_.base, world_->jointPositions())[static_cast<std::size_t>(link)];
-  held_.push_back({disk, link, pose.inverse() * centre});
+  held_.push_back({disk, link, pose.inverse() * centre, false});
 }
 
 void EpisodeCore::released(int disk) {
@@ -149,6 +149,10 @@ void EpisodeCore::released(int disk) {
 }
 
 void EpisodeCore::releasedAll() { held_.clear(); }
+
+bool EpisodeCore::lifted(int disk) const {
+  return std::any_of(held_.begin(), held_.end(), [&](const Held& h) { return h.disk == disk && h.lifted; });
+}
 
 bool EpisodeCore::holds(int disk) const {
   return std::any_of(held_.begin(), held_.end(), [&](const Held& h) { return h.disk == disk; });
@@ -187,25 +191,35 @@ void EpisodeCore::monitor() {
         fail(FailureKind::kObjectDropped, object_name(h.disk) + " left " + holder_name(h.link), true);
     }
   }
-  // the robot, or an object it holds, touching an object it does not handle
+  // the robot, or an object it holds, touching an object it does not handle or the table
+  for (Held& h : held_)
+    if (!h.lifted && world_->diskPose(static_cast<std::size_t>(h.disk)).translation().z() >
+                         world_->definition().disk_height / 2 + kLiftedHeight)
+      h.lifted = true;
   for (const Contact& c : world_->contacts(-def_.contact_depth)) {
-    int other = -1;
+    bool found = false;
+    int other = 0;  // a disk, or kTableId
     std::string who;
-    for (int side = 0; side < 2 && other < 0; ++side) {
+    for (int side = 0; side < 2 && !found; ++side) {
       const Contact::Kind me = side ? c.b_kind : c.a_kind, them = side ? c.a_kind : c.b_kind;
       const int mine = side ? c.b : c.a, theirs = side ? c.a : c.b;
-      if (them != Contact::kDisk || holds(theirs)) continue;
+      if (them == Contact::kDisk ? holds(theirs) : them != Contact::kTable) continue;
       if (me == Contact::kRobot) {
-        other = theirs;
         who = "the robot (" + rig_.model.links[static_cast<std::size_t>(mine)].name + ")";
       } else if (me == Contact::kDisk && holds(mine)) {
-        other = theirs;
+        // a held object rests on the table until it is lifted off it
+        if (them == Contact::kTable && !lifted(mine)) continue;
         who = "held " + object_name(mine);
+      } else {
+        continue;
       }
+      found = true;
+      other = them == Contact::kTable ? kTableId : theirs;
     }
-    if (other < 0 || handled.count(other)) continue;
+    if (!found || handled.count(other)) continue;
     if (!touched_.insert({action, other}).second) continue;
-    fail(FailureKind::kCollision, who + " touched " + object_name(other), false);
+    fail(FailureKind::kCollision, who + " touched " + (other == kTableId ? std::string("the table") : object_name(other)),
+         false);
   }
 }
 

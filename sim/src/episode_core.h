@@ -109,9 +109,13 @@ class EpisodeCore {
   struct Held {
     int disk, link;
     Eigen::Vector3d in_link;  // the disk's centre in the link frame when grasped
+    bool lifted;              // has been lifted clear of the table since
   };
+  bool lifted(int disk) const;
+  static constexpr int kTableId = -2;           // the table (and walls) in touched_
+  static constexpr double kLiftedHeight = 0.001;  // [m] above its resting height
   std::vector<Held> held_;
-  std::set<std::pair<int, int>> touched_;  // (action, disk) collisions already logged
+  std::set<std::pair<int, int>> touched_;  // (action, disk or kTableId) collisions already logged
   double time_limit_s_ = 0;
   std::chrono::steady_clock::time_point wall_start_;
 };

@@ -24,11 +24,11 @@ namespace {
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
-// collision groups: robots touch disks only (the table and pedestal are never approached
-// closer than the executor's heights, and the arm's pedestal overlaps its base by design)
+// collision groups: everything collides with everything except the robot with itself (its
+// links overlap at the joints by design) and the statics with each other
 constexpr int kGroupTable = 64, kGroupDisk = 128, kGroupRobot = 256;
-constexpr int kMaskTable = kGroupDisk, kMaskDisk = kGroupTable | kGroupDisk | kGroupRobot,
-              kMaskRobot = kGroupDisk;
+constexpr int kMaskTable = kGroupDisk | kGroupRobot, kMaskDisk = kGroupTable | kGroupDisk | kGroupRobot,
+              kMaskRobot = kGroupDisk | kGroupTable;
 
 btVector3 bt(const Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Vector3d eig(const btVector3& v) { return Vector3d(v.x(), v.y(), v.z()); }
