@@ -10,6 +10,7 @@ add_library(rearrange_sim
   src/base_path.cpp
   src/episode_core.cpp
   src/failure.cpp
+  src/fault.cpp
   src/executor.cpp
   src/motion.cpp
   src/lattice_tool.cpp

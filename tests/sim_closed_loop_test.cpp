@@ -187,5 +187,44 @@ TEST(SimClosedLoop, BadClosedLoopValuesNameTheFlag) {
   EXPECT_THROW(render::simulateTabletop(s.inst, s.plan, cfg, std::nullopt), InputError);
 }
 
+// Faults come from a JSON list (--faults FILE, Python faults=[...]) whose bad fields are named,
+// and the report lists those provoked.
+TEST(SimClosedLoop, FaultsFromJsonNameTheirBadFieldsAndTheReportListsThem) {
+  const std::vector<Fault> f = faultsFromJson(
+      parseJson(R"([{"kind": "push", "action": -1, "object": 2, "offset_mm": [10, 0]}, {"kind": "drop", "action": 1}])", "f"),
+      "f");
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0].kind, Fault::kPush);
+  EXPECT_EQ(f[0].action, -1);
+  EXPECT_EQ(f[0].offset_mm.x(), 10.0);
+  EXPECT_EQ(f[1].kind, Fault::kDrop);
+  EXPECT_EQ(faultsToJson(faultsFromJson(faultsToJson(f), "again")), faultsToJson(f));
+  const std::pair<const char*, const char*> bad[] = {
+      {R"({"kind": "push"})", "f: must"},
+      {R"([{"kind": "shove", "action": 0}])", "f[0].kind"},
+      {R"([{"kind": "push", "action": 0, "object": 2, "offset_mm": [1]}])", "f[0].offset_mm"},
+      {R"([{"kind": "drop", "action": -1}])", "f[0].action"},
+      {R"([{"kind": "drop", "action": 0, "object": 3}])", "f[0].object"},
+  };
+  for (const auto& [text, field] : bad) {
+    try {
+      faultsFromJson(parseJson(text, "f"), "f");
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
+  const Swap4 s;
+  SimConfig cfg;
+  cfg.faults = {f[0]};
+  cfg.faults[0].object = 99;
+  EXPECT_THROW(simulatePlan(s.inst, s.plan, cfg), InputError);
+  cfg.faults[0].object = s.inst.disk(0).id;
+  const Json report = reportToJson(simulatePlan(s.inst, s.plan, cfg));
+  ASSERT_TRUE(report.contains("faults"));
+  EXPECT_EQ(report["faults"][0]["kind"], "push");
+  EXPECT_FALSE(reportToJson(simulatePlan(s.inst, s.plan)).contains("faults"));
+}
+
 }  // namespace
 }  // namespace rearrange::sim

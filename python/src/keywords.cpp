@@ -58,11 +58,15 @@ std::optional<bool> Keywords::boolean(const char* name) {
   return v.ptr() == Py_True;
 }
 
-std::optional<Json> Keywords::json(const char* name) {
+std::optional<Json> Keywords::json(const char* name) { return typedJson<py::dict>(name, "dict"); }
+
+std::optional<Json> Keywords::jsonList(const char* name) { return typedJson<py::list>(name, "list"); }
+
+template <typename T>
+std::optional<Json> Keywords::typedJson(const char* name, const char* type) {
   const py::handle v = get(name);
   if (!v) return std::nullopt;
-  if (!py::isinstance<py::dict>(v))
-    throw py::type_error(function_ + "(): " + name + " must be a dict, got " + typeName(v));
+  if (!py::isinstance<T>(v)) throw py::type_error(function_ + "(): " + name + " must be a " + type + ", got " + typeName(v));
   return toJson(v);
 }
 

@@ -22,13 +22,16 @@ class Keywords {
   std::optional<std::int64_t> integer(const char* name);
   std::optional<std::string> text(const char* name);
   std::optional<bool> boolean(const char* name);
-  std::optional<Json> json(const char* name);  // any JSON value (a dict)
+  std::optional<Json> json(const char* name);      // any JSON value (a dict)
+  std::optional<Json> jsonList(const char* name);  // a list of JSON values
   bool has(const char* name) const { return kwargs_.contains(name) && !kwargs_[name].is_none(); }
   // TypeError naming the first keyword nobody asked for.
   void finish() const;
 
  private:
   py::handle get(const char* name);
+  template <typename T>
+  std::optional<Json> typedJson(const char* name, const char* type);
   py::kwargs kwargs_;
   std::string function_;
   std::set<std::string> seen_;

@@ -63,7 +63,7 @@ py::object generate(std::int64_t objects, double density, const std::string& rob
 }
 
 // The episode keywords of simulate and rollout: world_scale, disk_height, perturb (a dict of a
-// perturbation file) with seed, closed_loop with observe, correct_mm, max_corrections,
+// perturbation file) with seed, faults (the list of a faults file), closed_loop with observe, correct_mm, max_corrections,
 // max_replans, place_adjustments, replan_planner, replan_time_limit.
 sim::SimConfig episodeConfig(Keywords& kw, double tolerance_mm, bool closed_loop) {
   sim::SimConfig cfg;
@@ -73,6 +73,7 @@ sim::SimConfig episodeConfig(Keywords& kw, double tolerance_mm, bool closed_loop
   if (const auto p = kw.json("perturb"))
     cfg.perturbation = sim::perturbationFromJson(*p, "perturb", sim::PerturbationFamily::kTabletop);
   if (const auto seed = kw.integer("seed")) cfg.perturbation_seed = static_cast<std::uint64_t>(*seed);
+  if (const auto f = kw.jsonList("faults")) cfg.faults = sim::faultsFromJson(*f, "faults");
   const char* loop_keywords[] = {"observe", "correct_mm", "max_corrections", "max_replans", "place_adjustments",
                                  "replan_planner", "replan_time_limit"};
   if (!closed_loop) {
@@ -202,7 +203,8 @@ void defineTabletop(py::module_& m) {
       "simulate", &simulate, py::arg("instance"), py::arg("plan"), py::arg("tolerance_mm") = 5.0,
       py::arg("render_dir") = py::none(), py::arg("closed_loop") = false,
       "Executes the plan in Bullet and returns the report of `rearrange simulate`. Options:\n"
-      "world_scale, disk_height; perturb (a perturbation file's dict) and seed; closed_loop=True with\n"
+      "world_scale, disk_height; perturb (a perturbation file's dict) and seed; faults (a faults file's\n"
+      "list: pushes and drops, docs/formats.md); closed_loop=True with\n"
       "observe ('pixels' or 'physics'), correct_mm, max_corrections, max_replans, place_adjustments,\n"
       "replan_planner, replan_time_limit; with render_dir the evidence (and report.image_check, evidence):\n"
       "width, height, fps, id_resolution, view ('perspective' or 'top'), azimuth, elevation,\n"

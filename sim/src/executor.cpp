@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "episode_core.h"
+#include "rearrange/common/input_error.h"
 #include "rearrange/robots/rig.h"
 #include "rearrange/sim/base_path.h"
 #include "rearrange/tabletop/cost.h"
@@ -744,8 +745,14 @@ SimReport simulatePlan(const tt::Instance& instance, const tt::Plan& plan, const
   // a zero or NaN step would never advance the clock (absurd but positive steps diverge instead)
   if (!(config.world.time_step > 0 && std::isfinite(config.world.time_step)))
     throw std::invalid_argument("simulatePlan: world.time_step must be positive and finite");
+  for (std::size_t i = 0; i < config.faults.size(); ++i)
+    if (config.faults[i].kind == Fault::kPush && instance.indexOf(config.faults[i].object) < 0)
+      throw InputError("faults[" + std::to_string(i) + "].object: no object with id " +
+                       std::to_string(config.faults[i].object) + " in the instance");
   Episode episode(instance, plan, config);
-  return episode.run();
+  SimReport report = episode.run();
+  report.faults = config.faults;
+  return report;
 }
 
 namespace {
@@ -828,6 +835,7 @@ Json reportToJson(const SimReport& r) {
               {"actions", actions},
               {"failures", failures}};
   if (r.perturbation) out["perturbation"] = perturbationRecordToJson(*r.perturbation);
+  if (!r.faults.empty()) out["faults"] = faultsToJson(r.faults);
   if (r.observed_by) {
     out["closed_loop"] = {{"observe", observeModeName(*r.observed_by)}, {"executed_actions", r.actions.size()}};
     Json corrections = Json::array();

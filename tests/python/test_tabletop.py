@@ -296,6 +296,13 @@ def test_closed_loop_simulate_and_rollout(swap4, swap4_plan):
         rearrange.simulate(swap4, swap4_plan, observe="physics")
     with pytest.raises(ValueError, match="perturb.grasp_offset_mm"):
         rearrange.simulate(swap4, swap4_plan, perturb={"grasp_offset_mm": -1})
+    drop = [{"kind": "drop", "action": 1}]
+    dropped = rearrange.simulate(swap4, swap4_plan, closed_loop=True, observe="physics", faults=drop)
+    assert dropped["faults"] == drop
+    assert dropped["failures"][0]["kind"] == "object_dropped" and dropped["failures"][0]["recovered"]
+    assert dropped["success"] and len(dropped["replans"]) == 1
+    with pytest.raises(ValueError, match=r"faults\[0\]\.kind"):
+        rearrange.simulate(swap4, swap4_plan, faults=[{"kind": "shove", "action": 0}])
 
 
 def _with_reach(instance, reach):

@@ -110,7 +110,11 @@ void addClosedLoopOptions(CLI::App& app, ClosedLoopArgs& a) {
   option(app, "--replan-time-limit", a.def.replan_time_limit_s, "SEC", "the most a re-plan may take")
       ->check(closedRange(0.001, 3600, "s"))
       ->group(group);
+  option(app, "--faults", a.faults, "FILE", "provoke the faults of this JSON file (pushes, drops), whatever the loop")
+      ->group(group);
 }
+
+std::vector<sim::Fault> faults(const ClosedLoopArgs& a) { return a.faults ? sim::readFaultsFile(*a.faults) : std::vector<sim::Fault>{}; }
 
 std::optional<sim::ClosedLoopDef> closedLoop(const ClosedLoopArgs& a, const CLI::App& app) {
   if (!a.enabled) {

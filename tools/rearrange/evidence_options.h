@@ -62,14 +62,18 @@ void addPerturbOptions(CLI::App& app, PerturbArgs& args, const std::string& seed
 std::optional<sim::Perturbation> perturbation(const PerturbArgs& args, sim::PerturbationFamily family);
 
 // --closed-loop and its options (sim/closed_loop.h); def's values are the defaults.
+// --closed-loop and its options, and --faults FILE (fault.h), which applies whatever the loop.
 struct ClosedLoopArgs {
   bool enabled = false;
   std::string observe = "pixels";
   std::optional<double> correct_mm;
   sim::ClosedLoopDef def;
+  std::optional<std::string> faults;
 };
 void addClosedLoopOptions(CLI::App& app, ClosedLoopArgs& args);
 // Empty without --closed-loop; its options without it are a usage error naming the option.
 std::optional<sim::ClosedLoopDef> closedLoop(const ClosedLoopArgs& args, const CLI::App& app);
+// The faults of --faults FILE; none without it.
+std::vector<sim::Fault> faults(const ClosedLoopArgs& args);
 
 }  // namespace rearrange::cli

@@ -170,6 +170,7 @@ void declareRolloutCommand(Commands& cli) {
         std::optional<tt::Plan> plan;
         sim::SimConfig cfg = a->cfg;
         cfg.closed_loop = closedLoop(a->closed_loop, *a->app);
+        cfg.faults = faults(a->closed_loop);
         render::checkSimConfig(cfg);
         const std::optional<render::EvidenceDef> evidence = evidenceDef(a->evidence);
         if (evidence) render::checkEvidenceDef(*evidence);

@@ -30,6 +30,7 @@ struct SimulateArgs {
 int simulate(const SimulateArgs& a) {
   sim::SimConfig cfg = a.cfg;
   cfg.closed_loop = closedLoop(a.closed_loop, *a.app);
+  cfg.faults = faults(a.closed_loop);
   cfg.perturbation = perturbation(a.perturb, sim::PerturbationFamily::kTabletop);
   cfg.perturbation_seed = a.perturb.seed;
   const tt::Instance inst = tt::readInstanceFile(a.instance);
@@ -75,7 +76,7 @@ void declareSimulateCommand(Commands& cli) {
       "  where it sees them, shifts the tool before each release by the held object's observed error,\n"
       "  re-grasps objects seen more than --correct-mm off their goals, and re-plans with\n"
       "  --replan-planner when an object blocks a place or an action fails; the report gains\n"
-      "  closed_loop, corrections and replans.\n"
+      "  closed_loop, corrections and replans. --faults FILE provokes pushes and drops (docs/formats.md).\n"
       "  Exit 0 success, 1 execution failed, 2 bad input.",
       [a] { return simulate(*a); });
   positional(c, "INSTANCE", a->instance, "the instance file");

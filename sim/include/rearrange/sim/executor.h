@@ -27,24 +27,12 @@
 #include "rearrange/sim/closed_loop.h"
 #include "rearrange/sim/episode_def.h"
 #include "rearrange/sim/failure.h"
+#include "rearrange/sim/fault.h"
 #include "rearrange/sim/perturbation.h"
 #include "rearrange/sim/world.h"
 
 namespace rearrange::sim {
 
-// A fault provoked on purpose: before action `action` starts (after the robot's last look;
-// -1: before the first look, a start pose that is off), object `object` (id) is pushed by
-// offset_mm (kPush); or during action `action`, the cup lets its object go once it is lifted
-// (kDrop). Actions are numbered in the order executed.
-struct Fault {
-  enum Kind { kPush, kDrop };
-  Kind kind = kPush;
-  int action = 0;
-  int object = 0;                      // kPush
-  Eigen::Vector2d offset_mm{0, 0};     // kPush, instance millimetres
-};
-
-// Motion, timing, physics, observers and perturbations: EpisodeDef (episode_def.h).
 struct SimConfig : EpisodeDef {
   // world metres per instance unit: 0.4 puts the default 1 m table within the KR5's reach
   double world_scale = 0.4;
@@ -60,7 +48,7 @@ struct SimConfig : EpisodeDef {
   // What the robot sees in closed loop; empty: the true poses. render::simulateTabletop sets
   // the pixel observer when closed_loop->observe is kPixels and none is given.
   TableObserver table_observer;
-  // Provoked faults (tests of recovery), applied whatever the loop.
+  // Provoked faults (fault.h: tests of recovery), applied whatever the loop.
   std::vector<Fault> faults;
 };
 
@@ -130,6 +118,7 @@ struct SimReport {
   double time_step_s = 0;
   std::vector<Failure> failures;
   std::optional<PerturbationRecord> perturbation;  // with SimConfig::perturbation
+  std::vector<Fault> faults;                       // SimConfig::faults; the JSON has them when any
   // closed loop only (SimConfig::closed_loop); the JSON has them only then
   std::optional<ObserveMode> observed_by;
   std::vector<CorrectionRecord> corrections;
