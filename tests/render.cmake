@@ -3,3 +3,5 @@ rearrange_add_test(render_test render_test.cpp)
 target_link_libraries(render_test PRIVATE rearrange::render)
 add_test(NAME build_check_no_libgl_with_osmesa
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_libgl.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+rearrange_add_test(gl_backend_test gl_backend_test.cpp)
+target_link_libraries(gl_backend_test PRIVATE rearrange::render)

@@ -74,6 +74,15 @@ render::OrbitView orbitArgument(Keywords& kw, render::OrbitView v) {
   return v;
 }
 
+render::GlBackend glArgument(Keywords& kw) {
+  const std::optional<std::string> gl = kw.text("gl");
+  if (!gl) return render::GlBackend::kAuto;
+  if (*gl == "egl") return render::GlBackend::kEgl;
+  if (*gl == "osmesa") return render::GlBackend::kOsMesa;
+  if (*gl == "auto") return render::GlBackend::kAuto;
+  throw InputError("gl: must be egl, osmesa or auto, got '" + *gl + "'");
+}
+
 std::optional<render::EvidenceDef> evidenceArgument(Keywords& kw,
                                                     const std::optional<std::string>& render_dir,
                                                     const render::EvidenceDef& defaults) {
@@ -82,6 +91,7 @@ std::optional<render::EvidenceDef> evidenceArgument(Keywords& kw,
   const auto fps = kw.number("fps"), id = kw.number("id_resolution");
   const auto view = kw.text("view");
   d.camera = orbitArgument(kw, d.camera);
+  d.gl = glArgument(kw);
   if (!render_dir) {
     for (const char* name : {"width", "height", "fps", "id_resolution", "view", "azimuth",
                              "elevation", "distance", "fov"})

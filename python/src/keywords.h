@@ -39,6 +39,9 @@ class Keywords {
 std::optional<render::EvidenceDef> evidenceArgument(Keywords& keywords,
                                                     const std::optional<std::string>& render_dir,
                                                     const render::EvidenceDef& defaults);
+// gl='egl'|'osmesa'|'auto' (default auto: EGL when it starts, else OSMesa), the GL back end of
+// whatever the call renders (render/gl_context.h); anything else is a ValueError naming gl.
+render::GlBackend glArgument(Keywords& keywords);
 // The camera keywords alone, over `defaults`.
 render::OrbitView orbitArgument(Keywords& keywords, render::OrbitView defaults);
 

@@ -68,6 +68,7 @@ py::array render(const py::dict& instance, const std::optional<py::dict>& plan,
   Keywords kw(kwargs, "lattice.render");
   render::LatticePictureDef def;
   def.camera = orbitArgument(kw, def.camera);
+  def.gl = glArgument(kw);
   kw.finish();
   checkPictureArguments(view, width, height);
   if (view == "perspective") render::checkOrbitView(def.camera);
@@ -113,7 +114,8 @@ void defineLattice(py::module_& m) {
         "The tray with every object in its start cell and each cell's goal object as a ring (and\n"
         "the plan's diagram) as a (height, width, 3) uint8 array, as `rearrange lattice render`;\n"
         "view 'top' (the tray fitted in) or 'perspective' (camera: azimuth, elevation, distance,\n"
-        "fov); plain=False adds the title, legend and numbers (the image then grows by them).");
+        "fov); plain=False adds the title, legend and numbers (the image then grows by them); gl:\n"
+        "'egl', 'osmesa' or 'auto' (EGL when it starts, else OSMesa).");
 }
 
 }  // namespace rearrange::python

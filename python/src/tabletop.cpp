@@ -126,13 +126,14 @@ py::object simulate(const py::dict& instance, const py::dict& plan, double toler
   Keywords kw(kwargs, "simulate");
   const sim::SimConfig cfg = episodeConfig(kw, tolerance_mm, closed_loop);
   const std::optional<render::EvidenceDef> evidence = evidenceArgument(kw, render_dir, {});
+  const render::GlBackend gl = glArgument(kw);
   kw.finish();
   const tt::Instance inst = instanceArgument<TabletopIo>(instance);
   const tt::Plan p = planArgument<TabletopIo>(plan);
   Json report;
   {
     const py::gil_scoped_release release;
-    report = render::simulateTabletop(inst, p, cfg, evidence).json;
+    report = render::simulateTabletop(inst, p, cfg, evidence, gl).json;
   }
   return toPython(report);
 }
@@ -142,6 +143,7 @@ py::array render(const py::dict& instance, const std::optional<py::dict>& plan,
                  const py::kwargs& kwargs) {
   Keywords kw(kwargs, "render");
   const render::OrbitView camera = orbitArgument(kw, {});
+  const render::GlBackend gl = glArgument(kw);
   kw.finish();
   checkPictureArguments(view, width, height);
   if (view == "perspective") render::checkOrbitView(camera);
@@ -158,7 +160,7 @@ py::array render(const py::dict& instance, const std::optional<py::dict>& plan,
   {
     const py::gil_scoped_release release;
     const render::TabletopFrame frame = render::sceneFrame(inst, p ? &p->actions : nullptr);
-    render::TabletopRenderer renderer;
+    render::TabletopRenderer renderer(render::createOffscreenContext(gl));
     const int w = static_cast<int>(width), h = static_cast<int>(height);
     img = view == "top" ? renderer.topDownFitted(frame, w, h)
                         : renderer.perspective(frame, w, h, 2, camera);
@@ -206,7 +208,8 @@ void defineTabletop(py::module_& m) {
       "observe ('pixels' or 'physics'), correct_mm, max_corrections, max_replans, place_adjustments,\n"
       "replan_planner, replan_time_limit; with render_dir the evidence (and report.image_check, evidence):\n"
       "width, height, fps, id_resolution, view ('perspective' or 'top'), azimuth, elevation,\n"
-      "distance, fov.");
+      "distance, fov; gl ('egl', 'osmesa' or 'auto': EGL when it starts, else OSMesa) for the evidence\n"
+      "and the pixel observer; report.gl says which drew the evidence.");
   m.def("rollout", &rollout, py::arg("instance"), py::arg("plan"), py::arg("episodes") = 10, py::arg("seed") = 1,
         py::arg("jobs") = 1, py::arg("tolerance_mm") = 5.0, py::arg("closed_loop") = false,
         "Executes the plan in `episodes` perturbed episodes (as `rearrange rollout`, the plan given),\n"
@@ -219,7 +222,7 @@ void defineTabletop(py::module_& m) {
       "The start arrangement with goal outlines (and the plan's diagram) as a (height, width, 3)\n"
       "uint8 array; view 'top' (the table fitted in) or 'perspective' (camera: azimuth, "
       "elevation,\n"
-      "distance, fov).");
+      "distance, fov); gl: 'egl', 'osmesa' or 'auto' (EGL when it starts, else OSMesa).");
 }
 
 }  // namespace rearrange::python

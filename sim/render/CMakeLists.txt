@@ -1,7 +1,9 @@
-# rearrange_render: off-screen OpenGL 3.3 core rendering (OSMesa), PNG and GIF evidence, and
-# verification of arrangements from pixels. Never link libGL here (see gl_context.h).
+# rearrange_render: off-screen OpenGL 3.3 core rendering (EGL surfaceless or OSMesa, chosen at
+# run time), PNG and GIF evidence, and verification of arrangements from pixels. Never link libGL
+# or libOpenGL here: GL entry points come from the context (see gl_context.h).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_package(PNG REQUIRED)
 find_package(GIF REQUIRED)
 find_package(Freetype REQUIRED)
@@ -12,6 +14,7 @@ add_library(rearrange_render
   src/camera.cpp
   src/canvas.cpp
   src/evidence.cpp
+  src/egl_context.cpp
   src/evidence_files.cpp
   src/image.cpp
   src/image_limits.cpp
@@ -33,4 +36,4 @@ target_include_directories(rearrange_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CUR
                                                   $<INSTALL_INTERFACE:include>)
 target_link_libraries(rearrange_render
   PUBLIC rearrange::planner rearrange::robots rearrange::sim Eigen3::Eigen
-  PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF Freetype::Freetype)
+  PRIVATE PkgConfig::OSMESA PkgConfig::EGL PNG::PNG GIF::GIF Freetype::Freetype)

@@ -10,12 +10,18 @@ CLI::Validator imageSide() {
                      [](double v) { return v >= 16 && v <= render::kMaxImageSide; });
 }
 
+void addGlOption(CLI::App& app, std::string& gl) {
+  option(app, "--gl", gl, "egl|osmesa|auto", "the GL back end; auto: EGL when it starts, else OSMesa")
+      ->check(oneOf({"egl", "osmesa", "auto"}));
+}
+
 void addPictureOptions(CLI::App& c, PictureArgs& a) {
   option(c, "-o", a.out, "FILE.png", "write the picture here")->required();
   option(c, "--view", a.view, "VIEW", "from above, or the three-quarter camera")->check(oneOf({"top", "perspective"}));
   option(c, "--width", a.width, "PX", "image width")->check(imageSide());
   option(c, "--height", a.height, "PX", "image height (perspective)")->check(imageSide());
   flag(c, "--plain", a.plain, "the picture alone: no title, legend or labels");
+  addGlOption(c, a.gl);
 }
 
 void addCameraOptions(CLI::App& app, render::OrbitView& view) {
@@ -45,12 +51,14 @@ void addEvidenceOptions(CLI::App& app, EvidenceArgs& a) {
       ->check(oneOf({"perspective", "top"}))
       ->group(group);
   addCameraOptions(app, a.def.camera);
+  addGlOption(app, a.gl);
 }
 
 std::optional<render::EvidenceDef> evidenceDef(const EvidenceArgs& a) {
   if (!a.directory) return std::nullopt;
   render::EvidenceDef def = a.def;
   def.directory = *a.directory;
+  def.gl = render::parseGlBackend(a.gl);
   def.top_frames = a.view == "top";
   // top frames take their height from the table: EvidenceFiles checks them once it is known
   if (!def.top_frames) render::requireImageSize(def.width, def.height, "--width/--height");

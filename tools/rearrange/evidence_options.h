@@ -20,6 +20,7 @@ namespace rearrange::cli {
 struct EvidenceArgs {
   std::optional<std::string> directory;  // --render
   std::string view = "perspective";
+  std::string gl = "auto";
   render::EvidenceDef def;
 };
 
@@ -30,11 +31,16 @@ CLI::Validator imageSide();
 // perspective, --width, --height (perspective), --plain.
 struct PictureArgs {
   std::string out;
+  std::string gl = "auto";
   std::string view = "top";
   std::int64_t width = 800, height = 600;
   bool plain = false;
 };
 void addPictureOptions(CLI::App& app, PictureArgs& args);
+
+// --gl egl|osmesa|auto, the GL back end of every command that renders (gl_context.h): a bad
+// value is a usage error naming --gl; a forced back end that does not start exits 2 naming it.
+void addGlOption(CLI::App& app, std::string& gl);
 
 // The camera's options, into `view` (whose values are the defaults help shows).
 void addCameraOptions(CLI::App& app, render::OrbitView& view);

@@ -32,6 +32,7 @@ int latticeRender(const LatticeRenderArgs& a) {
   def.height = static_cast<int>(a.picture.height);
   def.plain = a.picture.plain;
   def.camera = a.camera;
+  def.gl = render::parseGlBackend(a.picture.gl);
   def.title = inst.name().empty() ? a.instance : inst.name();
   const render::LatticePicture picture = render::renderLattice(inst, plan ? &*plan : nullptr, def);
   if (!picture.plan_valid) std::cerr << "lattice render: warning: the plan is invalid: " << picture.plan_reason << "\n";

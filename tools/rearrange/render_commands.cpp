@@ -60,7 +60,7 @@ int renderPicture(const RenderArgs& a) {
     title += t.str();
   }
   const render::TabletopFrame frame = render::sceneFrame(inst, plan ? &plan->actions : nullptr);
-  render::TabletopRenderer renderer;
+  render::TabletopRenderer renderer(render::createOffscreenContext(render::parseGlBackend(a.picture.gl)));
   render::Image img;
   const bool plain = a.picture.plain;
   if (view == "top") {

@@ -43,6 +43,7 @@ struct RolloutArgs {
   sim::LatticeSimConfig lattice_cfg;
   std::optional<double> cell_size;
   ClosedLoopArgs closed_loop;
+  std::string gl = "auto";  // the pixel observer's GL back end
   const CLI::App* app = nullptr;
 };
 
@@ -170,13 +171,14 @@ void declareRolloutCommand(Commands& cli) {
             },
             [&](const sim::RolloutDef& def) {
               // each episode's process makes its own renderer on its first look
-              render::usePixelEyes(cfg, *inst);
+              render::usePixelEyes(cfg, *inst, 1.0, render::parseGlBackend(a->gl));
               return sim::rolloutTabletop(*inst, *plan, cfg, def);
             });
       });
   declareCommonOptions(c, *a);
   addSimulateOptions(c, a->cfg);
   addClosedLoopOptions(c, a->closed_loop);
+  addGlOption(c, a->gl);
   a->app = &c;
   c.group(kTabletopGroup);
 }

@@ -36,7 +36,7 @@ int simulate(const SimulateArgs& a) {
   const tt::Plan plan = tt::readPlanFile(a.plan);
 
   const std::optional<render::EvidenceDef> evidence = evidenceDef(a.evidence);
-  const render::TabletopSimulation simulation = render::simulateTabletop(inst, plan, cfg, evidence);
+  const render::TabletopSimulation simulation = render::simulateTabletop(inst, plan, cfg, evidence, render::parseGlBackend(a.evidence.gl));
   const sim::SimReport& report = simulation.report;
   const std::optional<render::ImageCheck>& image_check = simulation.image_check;
   emit(tt::toText(simulation.json), a.out);

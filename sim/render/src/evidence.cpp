@@ -29,6 +29,7 @@ EvidenceRecorder::EvidenceRecorder(const tabletop::Instance& instance, double wo
       scale_(world_scale),
       disk_height_(disk_height),
       def_(std::move(def)),
+      renderer_(createOffscreenContext(def_.gl)),
       robot_(renderer_.renderer(), robot),
       pedestal_(renderer_.renderer().upload(boxMesh(Eigen::Vector3f(1, 1, 1)))),
       files_(def_, tabletop::Table{instance.table().width * world_scale, instance.table().height * world_scale},

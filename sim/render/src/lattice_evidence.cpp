@@ -63,6 +63,7 @@ LatticeImageCheck checkCells(const LatticeScene& scene, const std::vector<Locate
 LatticeEvidenceRecorder::LatticeEvidenceRecorder(LatticeScene scene, const robots::RobotModel& robot, EvidenceDef def)
     : scene_(std::move(scene)),
       def_(std::move(def)),
+      renderer_(createOffscreenContext(def_.gl)),
       robot_(renderer_.renderer(), robot),
       tray_(renderer_.renderer()),
       files_(def_, tabletop::Table{scene_.cols * scene_.cell, scene_.rows * scene_.cell}, def_.id_px_per_mm) {}

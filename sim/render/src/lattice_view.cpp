@@ -184,7 +184,7 @@ LatticePicture renderLattice(const lattice::Instance& inst, const lattice::Plan*
                      std::to_string(def.width) + " pixels (at least " + significant(kMinPixelsPerCell, 2) + ")");
 
   LatticePicture out;
-  TabletopRenderer renderer;
+  TabletopRenderer renderer(createOffscreenContext(def.gl));
   LatticeTrayDrawer drawer(renderer.renderer());
   const std::vector<Eigen::Isometry3d> poses = startPoses(scene, inst);
   TabletopFrame frame = drawer.frame(scene, poses);

@@ -1,8 +1,8 @@
 // OSMesa back end of GlContext. Binaries that use it must not link libGL: gl* calls would bind
-// to glvnd with no current context and every frame would come out black.
+// to glvnd with no current context and every frame would come out black (the renderer takes
+// its entry points from OSMesaGetProcAddress, gl_context.h).
 #include <GL/osmesa.h>
 
-#include <stdexcept>
 #include <vector>
 
 #include "rearrange/render/gl_context.h"
@@ -17,7 +17,7 @@ class OsMesaContext final : public GlContext {
                            OSMESA_ACCUM_BITS, 0,           OSMESA_PROFILE,    OSMESA_CORE_PROFILE,
                            OSMESA_CONTEXT_MAJOR_VERSION,   3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
     ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
-    if (!ctx_) throw std::runtime_error("OSMesa: cannot create a GL 3.3 core context");
+    if (!ctx_) throw GlUnavailable("OSMesa: cannot create a GL 3.3 core context");
   }
   ~OsMesaContext() override { OSMesaDestroyContext(ctx_); }
 
@@ -32,8 +32,12 @@ class OsMesaContext final : public GlContext {
     // rows top first, as images are stored
     OSMesaPixelStore(OSMESA_Y_UP, 0);
   }
-  const std::uint8_t* rgba() const override { return buffer_.data(); }
+  const std::uint8_t* rgba() override { return buffer_.data(); }
   std::string description() const override { return "OSMesa (llvmpipe), GL 3.3 core"; }
+  GlBackend backend() const override { return GlBackend::kOsMesa; }
+  void* procAddress(const char* name) const override {
+    return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
+  }
 
  private:
   OSMesaContext ctx_ = nullptr;
@@ -43,6 +47,6 @@ class OsMesaContext final : public GlContext {
 
 }  // namespace
 
-std::unique_ptr<GlContext> createOffscreenContext() { return std::make_unique<OsMesaContext>(); }
+std::unique_ptr<GlContext> createOsMesaContext() { return std::make_unique<OsMesaContext>(); }
 
 }  // namespace rearrange::render

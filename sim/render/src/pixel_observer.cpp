@@ -13,12 +13,13 @@ namespace {
 struct Eyes {
   tabletop::Instance instance;
   double scale, disk_height, px_per_mm;
+  GlBackend gl;
   std::unique_ptr<TabletopRenderer> renderer;
   std::unique_ptr<RobotDrawer> drawer;
   const robots::RobotModel* drawn = nullptr;  // the model the drawer uploaded
 
   std::vector<std::optional<Eigen::Vector2d>> see(const sim::World& world) {
-    if (!renderer) renderer = std::make_unique<TabletopRenderer>();
+    if (!renderer) renderer = std::make_unique<TabletopRenderer>(createOffscreenContext(gl));
     if (drawn != &world.robot()) {
       drawer = std::make_unique<RobotDrawer>(renderer->renderer(), world.robot());
       drawn = &world.robot();
@@ -46,15 +47,16 @@ struct Eyes {
 }  // namespace
 
 sim::TableObserver pixelObserver(const tabletop::Instance& instance, double world_scale, double disk_height,
-                                 double px_per_mm) {
-  auto eyes = std::make_shared<Eyes>(Eyes{instance, world_scale, disk_height, px_per_mm, nullptr, nullptr, nullptr});
+                                 double px_per_mm, GlBackend gl) {
+  auto eyes =
+      std::make_shared<Eyes>(Eyes{instance, world_scale, disk_height, px_per_mm, gl, nullptr, nullptr, nullptr});
   return [eyes](const sim::World& world) { return eyes->see(world); };
 }
 
-void usePixelEyes(sim::SimConfig& config, const tabletop::Instance& instance, double px_per_mm) {
+void usePixelEyes(sim::SimConfig& config, const tabletop::Instance& instance, double px_per_mm, GlBackend gl) {
   if (!config.closed_loop || config.closed_loop->observe != sim::ObserveMode::kPixels || config.table_observer) return;
   config.table_observer =
-      pixelObserver(instance, config.world_scale, config.disk_height * config.world_scale, px_per_mm);
+      pixelObserver(instance, config.world_scale, config.disk_height * config.world_scale, px_per_mm, gl);
 }
 
 }  // namespace rearrange::render

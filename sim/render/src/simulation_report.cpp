@@ -76,6 +76,10 @@ void addEvidence(Json& report, const std::optional<Check>& check,
   if (!check) return;
   report["image_check"] = imageCheckToJson(*check);
   report["evidence"] = recorder ? recorder->written() : std::vector<std::string>{};
+  // which GL drew it (--gl auto picks at run time)
+  if (recorder)
+    report["gl"] = {{"backend", glBackendName(recorder->renderer().backend())},
+                    {"renderer", recorder->renderer().description()}};
 }
 
 }  // namespace
@@ -178,10 +182,10 @@ Json imageCheckToJson(const LatticeImageCheck& c) {
 
 TabletopSimulation simulateTabletop(const tabletop::Instance& inst, const tabletop::Plan& plan,
                                     sim::SimConfig cfg,
-                                    const std::optional<EvidenceDef>& evidence) {
+                                    const std::optional<EvidenceDef>& evidence, GlBackend gl) {
   checkSimConfig(cfg);
   if (evidence) checkEvidenceDef(*evidence);
-  usePixelEyes(cfg, inst, evidence ? evidence->id_px_per_mm : 1.0);
+  usePixelEyes(cfg, inst, evidence ? evidence->id_px_per_mm : 1.0, evidence ? evidence->gl : gl);
   TabletopSimulation out;
   std::unique_ptr<EvidenceRecorder> recorder;
   if (evidence) {

@@ -45,6 +45,7 @@ struct EvidenceDef {
   double flag_mm = 1.0;       // image vs physics disagreement that is flagged
   OrbitView camera;           // the three-quarter camera
   bool top_frames = false;    // start, place and animation frames from above (width wide) instead
+  GlBackend gl = GlBackend::kAuto;  // --gl: the GL back end (gl_context.h)
 };
 
 class EvidenceRecorder {
@@ -62,6 +63,7 @@ class EvidenceRecorder {
   ImageCheck finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy, double tolerance_mm);
 
   const std::vector<std::string>& written() const { return files_.written(); }
+  const Renderer& renderer() const { return renderer_.renderer(); }
 
  private:
   TabletopFrame frameOf(const EvidenceSnapshot& s, bool with_goals, bool with_robot) const;

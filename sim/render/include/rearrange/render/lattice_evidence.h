@@ -56,6 +56,7 @@ class LatticeEvidenceRecorder {
                            double tolerance_mm);
 
   const std::vector<std::string>& written() const { return files_.written(); }
+  const Renderer& renderer() const { return renderer_.renderer(); }
 
  private:
   TabletopFrame frameOf(const EvidenceSnapshot& s, bool with_robot) const;

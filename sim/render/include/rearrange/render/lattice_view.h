@@ -77,6 +77,7 @@ struct LatticePictureDef {
   OrbitView camera = latticeDefaultView();  // the three-quarter camera
   bool plain = false;                       // the picture alone: no title, legend or labels
   std::string title;                        // of the instance; the plan's summary follows it
+  GlBackend gl = GlBackend::kAuto;          // --gl: the GL back end (gl_context.h)
 };
 
 // At most this many cells are drawn (each is a draw call), at least this many pixels per cell.

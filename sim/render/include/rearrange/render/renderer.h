@@ -1,6 +1,8 @@
 #pragma once
-// The GL 3.3 core renderer: meshes uploaded once, then frames of draw items (mesh, model
-// matrix, colour) from a camera. Two modes: Phong-shaded (evidence images) and unlit flat
+// The GL 3.3 core renderer: meshes uploaded once (vertex and index buffers kept for the
+// renderer's life), then frames of draw items (mesh, model matrix, colour) from a camera. A
+// frame uploads one buffer of per-item data; consecutive items of one mesh are one instanced
+// draw; items outside the view are left out, and the back faces of closed meshes are culled. Two modes: Phong-shaded (evidence images) and unlit flat
 // colour (ID renders for verification: no lighting, dithering, blending or multisampling, so
 // every pixel of an item has exactly its colour).
 #include <memory>
@@ -41,7 +43,9 @@ class Renderer {
 
   MeshId upload(const Mesh& mesh);
   Image render(const std::vector<DrawItem>& items, const Camera& camera, const RenderOptions& options);
+  // Which GL runs it (gl_context.h): the back end's name and the GL renderer's.
   std::string description() const;
+  GlBackend backend() const;
 
  private:
   struct Gpu;

@@ -40,9 +40,12 @@ void checkOrbitView(const OrbitView& view);
 
 // With evidence, config.observer records it (an observer given is called as well, at the
 // evidence's frame rate). Throws InputError for bad input (above, and the plan's own checks).
+// A closed loop that observes pixels renders with evidence->gl, or with `gl` without evidence;
+// the report's "gl" says which back end drew the evidence.
 TabletopSimulation simulateTabletop(const tabletop::Instance& instance, const tabletop::Plan& plan,
                                     sim::SimConfig config,
-                                    const std::optional<EvidenceDef>& evidence);
+                                    const std::optional<EvidenceDef>& evidence,
+                                    GlBackend gl = GlBackend::kAuto);
 LatticeSimulation simulateLattice(const lattice::Instance& instance, const lattice::Plan& plan,
                                   sim::LatticeSimConfig config,
                                   const std::optional<EvidenceDef>& evidence);

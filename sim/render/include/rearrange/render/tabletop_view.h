@@ -81,6 +81,7 @@ class TabletopRenderer {
   explicit TabletopRenderer(std::unique_ptr<GlContext> context = createOffscreenContext());
 
   Renderer& renderer() { return renderer_; }
+  const Renderer& renderer() const { return renderer_; }
 
   // Orthographic view of the table with a margin; the height follows from the aspect.
   Image topDown(const TabletopFrame& frame, int width, double margin = 0.04, int supersample = 2);
