@@ -6,9 +6,14 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <iostream>
+#include <filesystem>
 
 #include "rearrange/common/input_error.h"
+#include "rearrange/render/animation.h"
+#include "rearrange/render/canvas.h"
+#include "rearrange/render/encode_queue.h"
+#include "rearrange/render/evidence.h"
+#include "rearrange/render/evidence_files.h"
 #include "rearrange/render/robot_view.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/robots/presets.h"
@@ -109,13 +114,16 @@ TEST(GlBackendTest, IdRendersAreTheSamePixelsFromEitherBackEnd) {
   }
 }
 
-// Shaded frames: the same geometry and shader, but the two paths may round the shader's output
-// differently by a level; the frames agree to within 2 levels on 99.9% of pixels, 1 on average.
+// Shaded frames: the same geometry and shader through two paths (a framebuffer object read back,
+// OSMesa's client buffer), and a GPU driver behind EGL elsewhere rounds differently: the frames
+// must agree to within 2 levels on 99.9% of channels, 1 level on average. On llvmpipe here the
+// 320 x 240 frames are identical and a handful of channels differ at 1600 x 1180.
 TEST(GlBackendTest, ShadedFramesAreCloseFromEitherBackEnd) {
   SKIP_WITHOUT_EGL();
   const Pair p;
-  const Image a = p.egl->renderer.perspective(p.egl->frame, 320, 240, 1);
-  const Image b = p.osmesa->renderer.perspective(p.osmesa->frame, 320, 240, 1);
+  for (const int supersample : {1, 2}) {
+  const Image a = p.egl->renderer.perspective(p.egl->frame, 320, 240, supersample);
+  const Image b = p.osmesa->renderer.perspective(p.osmesa->frame, 320, 240, supersample);
   ASSERT_EQ(a.rgb.size(), b.rgb.size());
   std::size_t far = 0;
   double sum = 0;
@@ -124,8 +132,6 @@ TEST(GlBackendTest, ShadedFramesAreCloseFromEitherBackEnd) {
     sum += d;
     if (d > 2) ++far;
   }
-  std::cout << "shaded 320 x 240: " << far << " of " << a.rgb.size() << " channels differ by more than 2, mean "
-            << sum / a.rgb.size() << "\n";
   EXPECT_LE(far, a.rgb.size() / 1000);
   EXPECT_LE(sum / a.rgb.size(), 1.0);
   // and the frame is drawn, not blank: the arm's and the table's colours are there
@@ -133,6 +139,15 @@ TEST(GlBackendTest, ShadedFramesAreCloseFromEitherBackEnd) {
   for (int y = 0; y < a.height; ++y)
     for (int x = 0; x < a.width; ++x) background += a.at(x, y) == Rgb{236, 240, 245};
   EXPECT_LT(background, static_cast<std::size_t>(a.width * a.height * 0.9));
+  }
+  TabletopFrame plan = p.egl->frame;
+  plan.robot.clear();
+  const Image a = p.egl->renderer.topDown(plan, 800);
+  const Image b = p.osmesa->renderer.topDown(plan, 800);
+  // (here 3 channels of 1.9 million differ, at the 1600-pixel-wide supersampled size)
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) differ += std::abs(int{a.rgb[i]} - int{b.rgb[i]}) > 2;
+  EXPECT_LE(differ, a.rgb.size() / 1000);
 }
 
 // Consecutive items of one mesh are one instanced draw: it must draw them in order, so that of
@@ -178,6 +193,63 @@ TEST(GlBackendTest, CommandLineChoosesTheBackEndAndRefusesABadOne) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--gl"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(bad));
+}
+
+}  // namespace
+}  // namespace rearrange::render
+
+namespace rearrange::render {
+namespace {
+
+TEST(EncodeQueueTest, JobsRunInOrderAndAFailureReachesTheCaller) {
+  EncodeQueue q(2);
+  std::vector<int> ran;
+  for (int i = 0; i < 50; ++i) q.add([&ran, i] { ran.push_back(i); });
+  q.drain();
+  ASSERT_EQ(ran.size(), 50u);
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(ran[static_cast<std::size_t>(i)], i);
+  q.add([] { throw InputError("disk full"); });
+  EXPECT_THROW(q.drain(), InputError);
+  q.add([&ran] { ran.push_back(99); });  // the queue goes on after the failure was reported
+  q.drain();
+  EXPECT_EQ(ran.back(), 99);
+}
+
+// Encoding on the worker writes the bytes that encoding in place writes.
+TEST(EncodeQueueTest, EvidenceFilesWriteTheSameBytesAsEncodingInPlace) {
+  ScratchDir dir;
+  EvidenceDef def;
+  def.directory = dir.file("queued");
+  def.width = 64;
+  def.height = 48;
+  def.top_width = 64;
+  def.fps = 10;
+  const tt::Table table{0.4, 0.4};
+  std::vector<Image> frames;
+  for (int k = 0; k < 6; ++k) {
+    Image img(64, 48, Rgb{255, 255, 255});
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x)
+        if ((x + 3 * k) % 11 < 4 || y == k * 7) img.set(x, y, Rgb{static_cast<std::uint8_t>(40 * k), 120, static_cast<std::uint8_t>(x * 4)});
+    frames.push_back(img);
+  }
+  {
+    EvidenceFiles files(def, table, 1.0);
+    for (const Image& f : frames) files.addFrame(f);
+    files.png("still.png", frames[2]);
+    files.writeAnimation();
+  }
+  std::filesystem::create_directories(dir.file("direct"));
+  GifStreamWriter gif(dir.file("direct/animation.gif"), def.fps);
+  for (const Image& f : frames) gif.add(f);
+  ASSERT_TRUE(gif.finish());
+  // the still is fitted into the folder's one canvas size, as EvidenceFiles does
+  const Image still = readPng(dir.file("queued/still.png"));
+  writePng(dir.file("direct/still.png"), fitInto(frames[2], still.width, still.height));
+  EXPECT_EQ(rearrange::testing::readText(dir.file("queued/animation.gif")),
+            rearrange::testing::readText(dir.file("direct/animation.gif")));
+  EXPECT_EQ(rearrange::testing::readText(dir.file("queued/still.png")),
+            rearrange::testing::readText(dir.file("direct/still.png")));
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ add_library(rearrange_render
   src/canvas.cpp
   src/evidence.cpp
   src/egl_context.cpp
+  src/encode_queue.cpp
   src/evidence_files.cpp
   src/image.cpp
   src/image_limits.cpp
@@ -36,4 +37,4 @@ target_include_directories(rearrange_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CUR
                                                   $<INSTALL_INTERFACE:include>)
 target_link_libraries(rearrange_render
   PUBLIC rearrange::planner rearrange::robots rearrange::sim Eigen3::Eigen
-  PRIVATE PkgConfig::OSMESA PkgConfig::EGL PNG::PNG GIF::GIF Freetype::Freetype)
+  PRIVATE PkgConfig::OSMESA PkgConfig::EGL Threads::Threads PNG::PNG GIF::GIF Freetype::Freetype)

@@ -46,6 +46,7 @@ Camera Camera::topDown(double x0, double y0, double x1, double y1, int width, in
   p(2, 2) = -2.0f / (f - n);
   p(2, 3) = -(f + n) / (f - n);
   c.projection = p;
+  c.keepUnprojection();
   return c;
 }
 
@@ -66,11 +67,21 @@ Camera Camera::obliqueOrthographic(const Eigen::Vector3f& target, double azimuth
   p(2, 2) = -2.0f / (f - n);
   p(2, 3) = -(f + n) / (f - n);
   c.projection = p;
+  c.keepUnprojection();
   return c;
 }
 
+void Camera::keepUnprojection() {
+  unprojection_ = {view, projection, (projection.cast<double>() * view.cast<double>()).inverse()};
+}
+
+Eigen::Matrix4d Camera::inverseViewProjection() const {
+  if (view == unprojection_.view && projection == unprojection_.projection) return unprojection_.inverse;
+  return (projection.cast<double>() * view.cast<double>()).inverse();
+}
+
 Eigen::Vector3d Camera::unproject(double col, double row, double plane_z) const {
-  const Eigen::Matrix4d inv = (projection.cast<double>() * view.cast<double>()).inverse();
+  const Eigen::Matrix4d inv = inverseViewProjection();
   const double x = 2 * col / width - 1, y = 1 - 2 * row / height;
   const auto at = [&](double z) {
     const Eigen::Vector4d h = inv * Eigen::Vector4d(x, y, z, 1);
@@ -98,6 +109,7 @@ Camera Camera::perspective(const Eigen::Vector3f& eye, const Eigen::Vector3f& ta
   p(2, 3) = -2.0f * f * n / (f - n);
   p(3, 2) = -1.0f;
   c.projection = p;
+  c.keepUnprojection();
   return c;
 }
 

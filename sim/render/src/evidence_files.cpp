@@ -65,7 +65,7 @@ EvidenceFiles::EvidenceFiles(const EvidenceDef& def, const tabletop::Table& worl
 
 void EvidenceFiles::png(const std::string& name, const Image& image) {
   const std::string path = inDirectory(directory_, name.c_str());
-  writePng(path, fitInto(image, canvas_width_, canvas_height_));
+  encoder_.add([this, path, image] { writePng(path, fitInto(image, canvas_width_, canvas_height_)); });
   written_.push_back(path);
 }
 
@@ -76,11 +76,14 @@ bool EvidenceFiles::frameDue(double time) {
 }
 
 void EvidenceFiles::addFrame(const Image& image) {
-  gif_.add(image);
-  mp4_.add(image);
+  encoder_.add([this, image] {
+    gif_.add(image);
+    mp4_.add(image);
+  });
 }
 
 void EvidenceFiles::writeAnimation() {
+  encoder_.drain();
   if (gif_.finish()) written_.push_back(gif_.path());
   const std::string mp4 = inDirectory(directory_, "animation.mp4");
   if (mp4_.finish()) written_.push_back(mp4);

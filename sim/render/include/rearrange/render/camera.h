@@ -32,11 +32,23 @@ struct Camera {
   Eigen::Vector2d pixelToTable(double col, double row) const {
     return {x0 + col * (x1 - x0) / width, y1 - row * (y1 - y0) / height};
   }
-  // Any camera: the point at height plane_z seen at a (fractional) pixel position.
+  // Any camera: the point at height plane_z seen at a (fractional) pixel position. The inverse of
+  // P * V is kept from the factories (see unprojection) and used while view and projection are
+  // the ones it was made from; a camera whose matrices were changed since inverts them per call.
   Eigen::Vector3d unproject(double col, double row, double plane_z) const;
   Eigen::Vector2d tableToPixel(double x, double y) const {
     return {(x - x0) * width / (x1 - x0), (y1 - y) * height / (y1 - y0)};
   }
+
+ private:
+  // The inverse of projection * view (in double) and the matrices it inverts.
+  struct Unprojection {
+    Eigen::Matrix4f view, projection;
+    Eigen::Matrix4d inverse;
+  };
+  void keepUnprojection();
+  Eigen::Matrix4d inverseViewProjection() const;
+  Unprojection unprojection_{Eigen::Matrix4f::Zero(), Eigen::Matrix4f::Zero(), Eigen::Matrix4d::Zero()};
 };
 
 }  // namespace rearrange::render

@@ -3,11 +3,14 @@
 // checks the definition and every image size, creates the directory, writes the still images
 // (all at one size), paces the animation (fps frames per simulated second) and encodes each
 // frame as it comes (animation.gif, and animation.mp4 when ffmpeg is installed), and lists every
-// file written.
+// file written. Encoding (PNG, GIF, MP4) runs off the caller's thread, in order, on an
+// EncodeQueue (encode_queue.h): the same bytes as encoding in place; a failure is thrown by a
+// later png(), addFrame() or writeAnimation().
 #include <string>
 #include <vector>
 
 #include "rearrange/render/animation.h"
+#include "rearrange/render/encode_queue.h"
 #include "rearrange/render/image.h"
 #include "rearrange/tabletop/instance.h"
 
@@ -28,7 +31,8 @@ class EvidenceFiles {
   // True (and the next frame scheduled) when an animation frame is due at this simulated time.
   bool frameDue(double time);
   void addFrame(const Image& image);
-  // Renames the finished animation files into place; nothing without frames.
+  // Waits for every encode, then renames the finished animation files into place; nothing
+  // without frames.
   void writeAnimation();
 
   const std::vector<std::string>& written() const { return written_; }
@@ -41,6 +45,7 @@ class EvidenceFiles {
   Mp4StreamWriter mp4_;
   double next_frame_time_ = 0;
   std::vector<std::string> written_;
+  EncodeQueue encoder_;  // last: joined before the writers it uses are destroyed
 };
 
 }  // namespace rearrange::render
