@@ -195,6 +195,22 @@ TEST(GlBackendTest, CommandLineChoosesTheBackEndAndRefusesABadOne) {
   EXPECT_FALSE(std::filesystem::exists(bad));
 }
 
+// Without an EGL vendor library (glvnd pointed at none), a forced EGL exits 2 naming --gl egl
+// and writes nothing; auto falls back to OSMesa.
+TEST(GlBackendTest, ForcedEglThatCannotStartExitsTwoAndAutoFallsBack) {
+  ScratchDir dir;
+  const std::string scene = REARRANGE_SCENES "/swap4.json";
+  ::setenv("__EGL_VENDOR_LIBRARY_FILENAMES", dir.file("no-vendor.json").c_str(), 1);
+  const auto forced = runCli("render " + scene + " --width 64 -o " + dir.file("egl.png") + " --gl egl");
+  const auto fallback = runCli("render " + scene + " --width 64 -o " + dir.file("auto.png"));
+  ::unsetenv("__EGL_VENDOR_LIBRARY_FILENAMES");
+  EXPECT_EQ(forced.exit_code, 2);
+  EXPECT_NE(forced.err.find("--gl egl: cannot start"), std::string::npos) << forced.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("egl.png")));
+  EXPECT_EQ(fallback.exit_code, 0) << fallback.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("auto.png")));
+}
+
 }  // namespace
 }  // namespace rearrange::render
 

@@ -262,6 +262,15 @@ def test_render_gives_an_rgb_array(swap4, swap4_plan):
         rearrange.render(swap4, dict(swap4_plan, actions=swap4_plan["actions"][:1]), width=32, height=32)
 
 
+def test_render_takes_the_gl_back_end(swap4, swap4_plan):
+    egl = rearrange.render(swap4, swap4_plan, width=96, height=64, gl="egl")
+    osmesa = rearrange.render(swap4, swap4_plan, width=96, height=64, gl="osmesa")
+    assert egl.shape == osmesa.shape == (64, 96, 3)
+    assert np.abs(egl.astype(int) - osmesa.astype(int)).mean() <= 1.0
+    with pytest.raises(ValueError, match=r"^gl: must be egl, osmesa or auto, got 'vulkan'"):
+        rearrange.render(swap4, gl="vulkan")
+
+
 def test_render_sizes_are_limited(swap4):
     with pytest.raises(ValueError, match=r"^width: must be between 16 and 8192"):
         rearrange.render(swap4, width=8193)
