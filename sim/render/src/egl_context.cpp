@@ -101,7 +101,7 @@ class EglContext final : public GlContext {
   }
 
   ~EglContext() override {
-    if (eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
+    if (bind()) {
       delete_renderbuffers_(2, rbo_);
       delete_framebuffers_(1, &fbo_);
     }
@@ -109,12 +109,7 @@ class EglContext final : public GlContext {
   }
 
   void makeCurrent(int width, int height) override {
-    // Another context (OSMesa's) may have been made current in Mesa's GL dispatch since this one
-    // was, unknown to EGL, which takes making the current context current again as nothing to
-    // do: then release it first, so that binding it sets the dispatch again.
-    if (eglGetCurrentContext() == context_) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
-      throw std::runtime_error("EGL: cannot make the context current");
+    if (!bind()) throw std::runtime_error("EGL: cannot make the context current");
     bind_framebuffer_(GL_FRAMEBUFFER, fbo_);
     if (width == width_ && height == height_) return;
     bind_renderbuffer_(GL_RENDERBUFFER, rbo_[0]);
@@ -148,7 +143,21 @@ class EglContext final : public GlContext {
   void* procAddress(const char* name) const override { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
 
  private:
+  // Makes the context current unless it is already, as this thread's last (gl_context.h).
+  bool bind() {
+    const bool current = eglGetCurrentContext() == context_;
+    if (current && detail::lastCurrentContext() == this) return true;
+    // Another context (OSMesa's) may have been made current in Mesa's GL dispatch since this one
+    // was, unknown to EGL, which takes making the current context current again as nothing to
+    // do: then release it first, so that binding it sets the dispatch again.
+    if (current) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) return false;
+    detail::lastCurrentContext() = this;
+    return true;
+  }
+
   void release() {
+    if (detail::lastCurrentContext() == this) detail::lastCurrentContext() = nullptr;
     if (display_ == EGL_NO_DISPLAY) return;
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
@@ -180,6 +189,11 @@ class EglContext final : public GlContext {
 }  // namespace
 
 std::unique_ptr<GlContext> createEglContext() { return std::make_unique<EglContext>(); }
+
+const GlContext*& detail::lastCurrentContext() {
+  thread_local const GlContext* last = nullptr;
+  return last;
+}
 
 GlBackend parseGlBackend(const std::string& name) {
   if (name == "auto") return GlBackend::kAuto;

@@ -19,7 +19,10 @@ class OsMesaContext final : public GlContext {
     ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!ctx_) throw GlUnavailable("OSMesa: cannot create a GL 3.3 core context");
   }
-  ~OsMesaContext() override { OSMesaDestroyContext(ctx_); }
+  ~OsMesaContext() override {
+    OSMesaDestroyContext(ctx_);
+    if (detail::lastCurrentContext() == this) detail::lastCurrentContext() = nullptr;
+  }
 
   void makeCurrent(int width, int height) override {
     if (width != width_ || height != height_) {
@@ -29,6 +32,7 @@ class OsMesaContext final : public GlContext {
     }
     if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, width, height))
       throw std::runtime_error("OSMesa: cannot make the context current");
+    detail::lastCurrentContext() = this;
     // rows top first, as images are stored
     OSMesaPixelStore(OSMESA_Y_UP, 0);
   }

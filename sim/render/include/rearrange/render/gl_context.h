@@ -41,6 +41,13 @@ class GlContext {
   virtual void* procAddress(const char* name) const = 0;
 };
 
+namespace detail {
+// The context this thread made current last, whichever back end it is (null: none yet): EGL
+// cannot see OSMesa making its context current in Mesa's shared dispatch, so each back end notes
+// it here and EGL rebinds when another came in between.
+const GlContext*& lastCurrentContext();
+}  // namespace detail
+
 // The back end asked for; auto: EGL, and OSMesa when EGL does not start. Throws GlUnavailable when
 // the forced back end (or, for auto, both) cannot start.
 std::unique_ptr<GlContext> createOffscreenContext(GlBackend backend = GlBackend::kAuto);
