@@ -270,3 +270,22 @@ TEST(EncodeQueueTest, EvidenceFilesWriteTheSameBytesAsEncodingInPlace) {
 
 }  // namespace
 }  // namespace rearrange::render
+
+namespace rearrange::render {
+namespace {
+
+// The inverse of P * V is kept from the factory; a camera whose matrices change afterwards
+// unprojects with the new ones.
+TEST(CameraTest, UnprojectFollowsTheMatricesTheCameraHasNow) {
+  Camera cam = Camera::topDown(0, 0, 1, 1, 100, 100);
+  EXPECT_LT((cam.unproject(25, 75, 0).head<2>() - Eigen::Vector2d(0.25, 0.25)).norm(), 1e-6);
+  const Camera other = Camera::perspective(Eigen::Vector3f(2, -1, 1.5f), Eigen::Vector3f(0.5f, 0.5f, 0), 40, 100, 100);
+  cam.view = other.view;
+  cam.projection = other.projection;
+  cam.eye = other.eye;
+  EXPECT_LT((cam.unproject(30, 60, 0.02) - other.unproject(30, 60, 0.02)).norm(), 1e-12);
+  EXPECT_NEAR(other.unproject(30, 60, 0.02).z(), 0.02, 1e-9);
+}
+
+}  // namespace
+}  // namespace rearrange::render
