@@ -190,7 +190,7 @@ void declareRolloutCommand(Commands& cli) {
                   return render::simulateTabletop(*inst, *plan, c, episodeEvidence(*evidence, k)).json;
                 });
               // each episode's process makes its own renderer on its first look
-              render::usePixelEyes(cfg, *inst);
+              render::usePixelEyes(cfg, *inst, 1.0, render::parseGlBackend(a->evidence.gl));
               return sim::rolloutTabletop(*inst, *plan, cfg, def);
             });
       });

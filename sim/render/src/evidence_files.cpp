@@ -67,7 +67,7 @@ EvidenceFiles::EvidenceFiles(const EvidenceDef& def, const tabletop::Table& worl
 
 void EvidenceFiles::png(const std::string& name, const Image& image) {
   const std::string path = inDirectory(directory_, name.c_str());
-  writePng(path, fitInto(image, canvas_width_, canvas_height_));
+  encoder_.add([this, path, image] { writePng(path, fitInto(image, canvas_width_, canvas_height_)); });
   written_.push_back(path);
 }
 
@@ -78,8 +78,10 @@ bool EvidenceFiles::frameDue(double time) {
 }
 
 void EvidenceFiles::addFrame(const Image& image) {
-  gif_.add(image);
-  mp4_.add(image);
+  encoder_.add([this, image] {
+    gif_.add(image);
+    mp4_.add(image);
+  });
 }
 
 void EvidenceFiles::summary(TextPainter& text, const std::vector<std::pair<std::string, Image>>& panels,
@@ -119,6 +121,7 @@ void EvidenceFiles::replay(const ReplayRecorder& recorder, const ReplayResult& r
 }
 
 void EvidenceFiles::writeAnimation() {
+  encoder_.drain();
   if (gif_.finish()) written_.push_back(gif_.path());
   const std::string mp4 = inDirectory(directory_, "animation.mp4");
   if (mp4_.finish()) written_.push_back(mp4);

@@ -83,6 +83,10 @@ void addEvidence(Json& report, const std::optional<Check>& check,
   std::vector<std::string> written = recorder ? recorder->written() : std::vector<std::string>{};
   written.push_back((std::filesystem::path(directory) / "index.html").string());
   report["evidence"] = written;
+  // which GL drew it (--gl auto picks at run time)
+  if (recorder)
+    report["gl"] = {{"backend", glBackendName(recorder->renderer().backend())},
+                    {"renderer", recorder->renderer().description()}};
   writeEvidenceIndex(directory, report);
 }
 
@@ -186,10 +190,10 @@ Json imageCheckToJson(const LatticeImageCheck& c) {
 
 TabletopSimulation simulateTabletop(const tabletop::Instance& inst, const tabletop::Plan& plan,
                                     sim::SimConfig cfg,
-                                    const std::optional<EvidenceDef>& evidence) {
+                                    const std::optional<EvidenceDef>& evidence, GlBackend gl) {
   checkSimConfig(cfg);
   if (evidence) checkEvidenceDef(*evidence);
-  usePixelEyes(cfg, inst, evidence ? evidence->id_px_per_mm : 1.0);
+  usePixelEyes(cfg, inst, evidence ? evidence->id_px_per_mm : 1.0, evidence ? evidence->gl : gl);
   TabletopSimulation out;
   std::unique_ptr<EvidenceRecorder> recorder;
   if (evidence) {
