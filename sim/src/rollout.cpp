@@ -203,6 +203,18 @@ Json rolloutSummary(const std::vector<Json>& reports, const std::string& family,
       }
     if (any) out[key] = {{"total", total}, {"per_episode", n > 0 ? static_cast<double>(total) / n : 0.0}};
   }
+  // tabletop: objects the robot moved without handling them, and the episodes that did so
+  if (family == "tabletop") {
+    int episodes = 0, objects = 0;
+    for (const Json& r : reports) {
+      if (!r.contains("objects") || !r["objects"].is_array()) continue;
+      int here = 0;
+      for (const Json& o : r["objects"]) here += o.value("disturbed", false) ? 1 : 0;
+      objects += here;
+      episodes += here > 0 ? 1 : 0;
+    }
+    out["disturbed"] = {{"episodes", episodes}, {"objects", objects}};
+  }
   return out;
 }
 
