@@ -18,3 +18,6 @@ rearrange_add_test(custom_planner_test custom_planner_test.cpp)
 rearrange_add_test(tabletop_trlb_test tabletop_trlb_test.cpp)
 # white-box tests of TRLB's internal parts (planner/src/tabletop/*.h)
 target_include_directories(tabletop_trlb_test PRIVATE ${CMAKE_SOURCE_DIR}/planner/src)
+# ORLA* optimal within its model: the exact buffer allocation (planner/src/tabletop) and search
+rearrange_add_test(tabletop_orla_test tabletop_orla_test.cpp)
+target_include_directories(tabletop_orla_test PRIVATE ${CMAKE_SOURCE_DIR}/planner/src)

@@ -66,6 +66,7 @@ PlanStats planStatsFromJson(const Json& j, const std::string& path) {
   }
   if (const Json* v = r.optional("message")) s.message = readString(*v, r.fieldPath("message"));
   if (const Json* v = r.optional("profile")) s.profile = readString(*v, r.fieldPath("profile"));
+  if (const Json* v = r.optional("optimal")) s.optimal = readBool(*v, r.fieldPath("optimal"));
   r.finish();
   return s;
 }
@@ -83,6 +84,7 @@ Json planStatsToJson(const PlanStats& s) {
   if (!s.counters.empty()) stats["counters"] = s.counters;
   if (!s.message.empty()) stats["message"] = s.message;
   if (!s.profile.empty()) stats["profile"] = s.profile;
+  if (s.optimal) stats["optimal"] = *s.optimal;
   return stats;
 }
 

@@ -2,7 +2,9 @@
 #include "rearrange/tabletop/orla.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -10,6 +12,7 @@
 #include "rearrange/common/input_error.h"
 #include "rearrange/tabletop/cost.h"
 #include "tabletop/strap_open_list.h"
+#include "tabletop/buffer_allocation.h"
 #include "tabletop/strap_refine.h"
 #include "rearrange/tabletop/trlb.h"
 
@@ -22,7 +25,10 @@ struct OrlaOptions {
   bool goal_attempt = false;
   std::int64_t goal_attempt_iterations = 20;
   bool goal_attempt_improved = true;  // ours: TrlbOptions{}; false: TrlbOptions::paper()
-  int buffer_samples = 64;
+  bool exact = false;                   // allocation=exact: optimal within the model
+  int buffer_samples = 64;              // allocation=sampled
+  double allocation_gap = 1e-5;        // relative to the table's half perimeter
+  std::size_t allocation_nodes = 200000;  // branch-and-bound boxes per coupled set of buffers
   std::size_t max_open = 500000;
   std::size_t max_closed = 2000000;
 };
@@ -36,10 +42,12 @@ struct Node {
   bool dead = false;
   std::int32_t buffers = 0;  // objects in a buffer; 0: deterministic state
   std::int32_t away = 0;     // objects not at their goal
-  double g = 0;              // exact at a DS, a lower bound at an NDS
+  double g = 0;     // DS: the cost of the path with its buffers allocated; NDS: a lower bound
+  double g_lo = 0;  // certified lower bound on the cost of any allocation of the path (<= g)
   double h = 0;
   Vec2 last_known{0, 0};  // robot's last known waypoint, for the NDS lower bound
-  std::uint64_t key = 0;
+  std::uint64_t status_key = 0;  // hash of every object's status
+  std::uint64_t key = 0;         // duplicate index: DS the statuses and the robot's place
   std::vector<std::pair<int, Vec2>> segment;  // DS: buffer poses fixed for the segment it closes
 };
 
@@ -59,13 +67,16 @@ class OrlaPlanner : public Planner {
 
  private:
   std::uint64_t statusKey(int k, Status s) const { return deriveSeed(static_cast<std::uint64_t>(k), s); }
+  // where the robot stands at a DS: at the goal of the object moved last (-1: its start)
+  std::uint64_t robotKey(int object) const { return deriveSeed(static_cast<std::uint64_t>(object + 1), 0x524f424f54ull); }
   std::uint32_t newNode();
   void dropNode(std::uint32_t id);
   // statuses and path (root first) of node id
   void loadPath(std::uint32_t id);
   // fixes the buffers of the segment that ends with `last` applied on top of the loaded path;
-  // returns false when some buffer cannot be allocated
-  bool fixSegment(const SegMove& last, Node& child);
+  std::uint32_t loadSegment(const SegMove& last);
+  AllocationStatus fixSegment(const SegMove& last, Node& child);
+  bool fixSegmentSampled(const SegMove& last, Node& child);
   void buildActions(std::uint32_t id, std::vector<Action>& out) const;
   Vec2 robotAt(std::uint32_t id) const {
     const Node& nd = nodes_[id];
@@ -87,6 +98,15 @@ class OrlaPlanner : public Planner {
   std::vector<SegMove> seg_;
   std::vector<Circle> obstacles_;
   std::vector<Vec2> anchors_;
+  AllocationProblem alloc_;
+  AllocationParams alloc_params_;
+  double allocation_nodes_ = 0;
+  struct Waypoint {
+    int buffer;  // >= 0: a buffer of the segment
+    Vec2 at;     // else this location
+  };
+  std::vector<Waypoint> waypoints_;
+  std::vector<Status> scratch_status_;
   std::vector<Action> actions_;
 };
 
@@ -104,20 +124,109 @@ void OrlaPlanner::loadPath(std::uint32_t id) {
     if (nodes_[v].object >= 0) status_[nodes_[v].object] = static_cast<Status>(nodes_[v].to);
 }
 
-bool OrlaPlanner::fixSegment(const SegMove& last, Node& child) {
-  const Instance& in = *inst_;
-  const std::size_t n = in.size();
-  // the segment: moves after the last DS on the path, then `last`
+// The segment (the moves after the last DS on the loaded path, then `last`) into seg_; returns
+// that DS.
+std::uint32_t OrlaPlanner::loadSegment(const SegMove& last) {
   std::size_t begin = path_.size();
   while (begin > 1 && nodes_[path_[begin - 1]].buffers > 0) --begin;
-  // path_[begin - 1] is the DS the segment starts from
-  const std::uint32_t ds = path_[begin - 1];
   seg_.clear();
   for (std::size_t p = begin; p < path_.size(); ++p) {
     const Node& nd = nodes_[path_[p]];
     seg_.push_back({nd.object, static_cast<Status>(nd.from), static_cast<Status>(nd.to)});
   }
   seg_.push_back(last);
+  return path_[begin - 1];
+}
+
+// The segment's buffers are allocated jointly and exactly (buffer_allocation.h): the robot's
+// waypoints run from the DS the segment starts at through every pick and place; a pair of
+// waypoints with one buffer is an anchor of it, a pair with two is a link.
+AllocationStatus OrlaPlanner::fixSegment(const SegMove& last, Node& child) {
+  const Instance& in = *inst_;
+  const std::size_t n = in.size();
+  const std::uint32_t ds = loadSegment(last);
+  const std::size_t L = seg_.size();
+
+  // buffers: to-buffer action t, from-buffer action i (every one ends in the segment)
+  struct Buf {
+    int object;
+    std::size_t t, i;
+  };
+  std::vector<Buf> bufs;
+  std::vector<int> buf_of(n, -1);
+  for (std::size_t a = 0; a < L; ++a) {
+    const SegMove& s = seg_[a];
+    if (s.to == kBuffer) {
+      buf_of[s.object] = static_cast<int>(bufs.size());
+      bufs.push_back({s.object, a, L});
+    } else if (s.from == kBuffer) {
+      bufs[buf_of[s.object]].i = a;
+    }
+  }
+  AllocationProblem& prob = alloc_;
+  prob.table = in.table();
+  prob.robot = in.robot().type;
+  prob.buffers.assign(bufs.size(), AllocationBuffer{});
+  prob.links.clear();
+  prob.disjoint.clear();
+  const TravelModel& tc = *tc_;
+  std::vector<Waypoint>& wp = waypoints_;
+  wp.clear();
+  wp.push_back({-1, robotAt(ds)});
+  for (const SegMove& s : seg_) {
+    if (s.from == kBuffer) wp.push_back({buf_of[s.object], Vec2::Zero()});
+    else wp.push_back({-1, in.disk(s.object).start});
+    if (s.to == kBuffer) wp.push_back({buf_of[s.object], Vec2::Zero()});
+    else wp.push_back({-1, in.disk(s.object).goal});
+  }
+  double fixed_travel = 0;
+  for (std::size_t w = 1; w < wp.size(); ++w) {
+    const Waypoint &u = wp[w - 1], &v = wp[w];
+    if (u.buffer < 0 && v.buffer < 0) fixed_travel += tc(u.at, v.at);
+    else if (u.buffer < 0) prob.buffers[v.buffer].anchors.push_back(u.at);
+    else if (v.buffer < 0) prob.buffers[u.buffer].anchors.push_back(v.at);
+    else if (u.buffer != v.buffer) prob.links.emplace_back(u.buffer, v.buffer);
+  }
+  // obstacles: every object at its start or goal when k enters the buffer, and every goal
+  // placed before k leaves it; buffers occupied at the same time must not overlap
+  std::vector<Status> at0(status_);
+  for (const SegMove& s : seg_) at0[s.object] = kStart;
+  std::vector<Status>& st = scratch_status_;
+  for (std::size_t b = 0; b < bufs.size(); ++b) {
+    const Buf& buf = bufs[b];
+    const int k = buf.object;
+    AllocationBuffer& ab = prob.buffers[b];
+    ab.radius = in.radius(k);
+    st = at0;
+    for (std::size_t a = 0; a < buf.t; ++a) st[seg_[a].object] = seg_[a].to;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (static_cast<int>(j) == k) continue;
+      if (st[j] == kStart) ab.obstacles.push_back({in.disk(j).start, in.radius(j)});
+      else if (st[j] == kGoal) ab.obstacles.push_back({in.disk(j).goal, in.radius(j)});
+    }
+    for (std::size_t a = buf.t + 1; a < buf.i; ++a)
+      if (seg_[a].to == kGoal) ab.obstacles.push_back({in.disk(seg_[a].object).goal, in.radius(seg_[a].object)});
+    for (std::size_t c = b + 1; c < bufs.size(); ++c)
+      if (bufs[c].t < buf.i && buf.t < bufs[c].i) prob.disjoint.emplace_back(static_cast<int>(b), static_cast<int>(c));
+  }
+  const AllocationResult r = allocateBuffers(prob, alloc_params_);
+  allocation_nodes_ += static_cast<double>(r.nodes);
+  const double fixed = static_cast<double>(L) * in.manipulationCost() + fixed_travel;
+  const Node& start_ds = nodes_[ds];
+  child.g_lo = start_ds.g_lo + fixed + r.lower_bound;
+  if (r.status == AllocationStatus::kInfeasible || r.status == AllocationStatus::kUnresolved) return r.status;
+  child.g = start_ds.g + fixed + r.cost;
+  child.segment.clear();
+  for (std::size_t b = 0; b < bufs.size(); ++b) child.segment.emplace_back(bufs[b].object, r.poses[b]);
+  return r.status;
+}
+
+// allocation=sampled (the earlier stand-in): one buffer at a time by minimiseBufferPose, in action
+// order, then once more with every neighbour known; no certificate.
+bool OrlaPlanner::fixSegmentSampled(const SegMove& last, Node& child) {
+  const Instance& in = *inst_;
+  const std::size_t n = in.size();
+  const std::uint32_t ds = loadSegment(last);
   const std::size_t L = seg_.size();
 
   // statuses at the segment's start: everything moved in it was at its start
@@ -198,7 +307,7 @@ bool OrlaPlanner::fixSegment(const SegMove& last, Node& child) {
     g += in.manipulationCost() + tc(robot, pick) + tc(pick, place);
     robot = place;
   }
-  child.g = g;
+  child.g = child.g_lo = g;
   child.segment.clear();
   for (const Buf& b : bufs) child.segment.emplace_back(b.object, b.pose);
   return true;
@@ -245,6 +354,9 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   rng_ = &ctx.rng();
   tc_ = std::make_unique<TravelModel>(in);
   const TravelModel& tc = *tc_;
+  alloc_params_.gap = opt_.allocation_gap * (in.table().width + in.table().height);
+  alloc_params_.max_nodes = opt_.allocation_nodes;
+  allocation_nodes_ = 0;
   const std::size_t n = in.size();
   const double mc = in.manipulationCost();
   nodes_.clear();
@@ -271,12 +383,13 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   for (std::size_t k = 0; k < n; ++k) {
     if (samePose(in.disk(k).start, in.disk(k).goal)) root_status_[k] = kGoal;
     else ++nodes_[root].away;
-    nodes_[root].key ^= statusKey(static_cast<int>(k), root_status_[k]);
+    nodes_[root].status_key ^= statusKey(static_cast<int>(k), root_status_[k]);
   }
   if (nodes_[root].away == 0) {
     ctx.offer({});
     return SolveStatus::kSolved;
   }
+  nodes_[root].key = nodes_[root].status_key ^ (opt_.exact ? robotKey(-1) : 0);
   index_[nodes_[root].key] = root;
   OpenList open;
   open.push({nodes_[root].h, 0, root});
@@ -290,7 +403,12 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
     const Node& nd = nodes_[e.node];
     return !nd.dead && !nd.closed && nd.g == e.g;
   };
-  double pruned_cost = 0, pruned_budget = 0, alloc_failures = 0, duplicates = 0;
+  double pruned_cost = 0, pruned_budget = 0, infeasible = 0, unresolved = 0, duplicates = 0;
+  // The certificate: no plan of the model costs less than min(best plan, floor). floor takes
+  // the bound of everything set aside without a proof that it cannot beat the best plan: states
+  // cut by the open-list budget, unresolved allocations, a cheaper path to a state already
+  // expanded, and the certified bound of every complete plan found.
+  double floor = std::numeric_limits<double>::infinity();
   std::size_t closed = 0;
   // Dropping a node erases it from the hash index, and an open-list shrink drops a quarter
   // million: once the limit is reached the rest stay where they are (unreachable garbage, the
@@ -300,6 +418,10 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   auto drop = [&](std::uint32_t v) {
     if (dropping && (++drops & 4095) == 0 && ctx.shouldStopNow()) dropping = false;
     if (dropping) dropNode(v);
+  };
+  auto dropForBudget = [&](std::uint32_t v) {
+    floor = std::min(floor, nodes_[v].g_lo + nodes_[v].h);
+    drop(v);
   };
   auto pruneToBest = [&] { pruned_cost += static_cast<double>(open.pruneAbove(ctx.bestCost(), live, drop)); };
   Arrangement arrangement(n);
@@ -345,7 +467,11 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
 
     const Node parent = nodes_[s];  // copy: nodes_ may grow below
     for (std::size_t kk = 0; kk < n; ++kk) {
-      if (ctx.shouldStopNow()) break;
+      if (ctx.shouldStopNow()) {
+        // the children not generated stay under the parent's bound
+        floor = std::min(floor, parent.g_lo + parent.h);
+        break;
+      }
       const int k = static_cast<int>(kk);
       const Status from = status_[k];
       if (from == kGoal || k == parent.object) continue;
@@ -367,20 +493,34 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
       child.to = to;
       child.away = parent.away - (to == kGoal ? 1 : 0);
       child.buffers = parent.buffers + (to == kBuffer ? 1 : 0) - (from == kBuffer ? 1 : 0);
-      child.key = parent.key ^ statusKey(k, from) ^ statusKey(k, to);
+      child.status_key = parent.status_key ^ statusKey(k, from) ^ statusKey(k, to);
       // h: MC + distance for an object at its start, MC for an undecided buffer
       const double h_from = mc + (from == kStart ? tc(in.disk(k).start, in.disk(k).goal) : 0.0);
       const double h_to = to == kGoal ? 0.0 : mc;
       child.h = child.away == 0 ? 0.0 : std::max(0.0, parent.h - h_from + h_to);
-      if (child.buffers == 0) {
-        if (!fixSegment({k, from, to}, child)) {
-          ++alloc_failures;
+      if (child.buffers == 0 && !opt_.exact) {
+        if (!fixSegmentSampled({k, from, to}, child)) {
+          ++unresolved;
           continue;
         }
         child.last_known = in.disk(k).goal;
+        child.key = child.status_key;
+      } else if (child.buffers == 0) {
+        const AllocationStatus a = fixSegment({k, from, to}, child);
+        if (a == AllocationStatus::kInfeasible) {
+          ++infeasible;
+          continue;
+        }
+        if (a == AllocationStatus::kUnresolved) {
+          ++unresolved;
+          floor = std::min(floor, child.g_lo + child.h);
+          continue;
+        }
+        child.last_known = in.disk(k).goal;
+        child.key = child.status_key ^ robotKey(k);
       } else {
         // lower bound: travel through the known waypoints only
-        double g = parent.g + mc;
+        double g = parent.g_lo + mc;
         Vec2 last = parent.last_known;
         if (from == kStart) {
           g += tc(last, in.disk(k).start);
@@ -390,26 +530,34 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
           g += tc(last, in.disk(k).goal);
           last = in.disk(k).goal;
         }
-        child.g = g;
+        child.g = child.g_lo = g;
         child.last_known = last;
+        child.key = child.status_key;
       }
-      const double f = child.g + child.h;
+      const double f = child.g_lo + child.h;
       if (f >= ctx.bestCost()) {
         ++pruned_cost;
         continue;
       }
-      // duplicates keep the lower f (the same statuses give the same h)
-      auto it = index_.find(child.key);
       std::uint32_t id;
+      // Duplicates: a DS is its statuses and the robot's place, and its future depends on
+      // nothing else, so the cheaper path is kept. An NDS's future depends on the buffers of
+      // its segment, which are not fixed yet: NDSs are never merged.
+      auto it = child.buffers == 0 || !opt_.exact ? index_.find(child.key) : index_.end();
       if (it != index_.end()) {
         Node& old = nodes_[it->second];
-        // a closed complete state is a leaf: a cheaper path to it may replace it
-        if ((old.closed && old.away != 0) || old.g <= child.g) {
-          ++duplicates;
+        ++duplicates;
+        if (old.g <= child.g) {
+          // a cheaper certified bound on the path set aside must stay in the certificate
+          if (child.g_lo < old.g_lo) floor = std::min(floor, f);
+          continue;
+        }
+        // an expanded state keeps its subtree; the cheaper path's bound is kept in the floor
+        if (old.closed && old.away != 0) {
+          floor = std::min(floor, f);
           continue;
         }
         id = it->second;
-        ++duplicates;
       } else {
         // growing the node vector or rehashing the duplicate index moves every entry (up to
         // 120 ms in one child on 1000 objects): when one is due and would outlast the limit,
@@ -420,34 +568,61 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
         if ((rehash_due || growth_due) &&
             ctx.termination().remainingSeconds() < 2e-7 * static_cast<double>(nodes_.size())) {
           growth_stop = true;
+          floor = std::min(floor, f);
           break;
         }
         id = newNode();
-        index_[child.key] = id;
+        if (child.buffers == 0 || !opt_.exact) index_[child.key] = id;
       }
       nodes_[id] = std::move(child);
       Node& c = nodes_[id];
       if (c.away == 0) {
         // a complete plan: offer it; nothing below it can be cheaper
+        floor = std::min(floor, c.g_lo);
         buildActions(id, actions_);
         if (ctx.offer(actions_)) pruneToBest();
         c.closed = true;
         continue;
       }
-      open.push({c.g + c.h, c.g, id});
+      open.push({f, c.g, id});
     }
     if (open.size() > opt_.max_open) {
-      pruned_budget += static_cast<double>(
-          open.shrinkTo(opt_.max_open / 2, live, drop));
+      pruned_budget += static_cast<double>(open.shrinkTo(opt_.max_open / 2, live, dropForBudget));
       ctx.addCounter("open_budget_prunes");
     }
   }
-  if (result == SolveStatus::kSolved && !ctx.hasSolution())
-    ctx.setMessage("search space exhausted without a plan (" + std::to_string(static_cast<long>(alloc_failures)) +
-                   " states whose buffer poses could not be fixed); not a proof of infeasibility");
+  // what is still open bounds the rest
+  while (!open.empty()) {
+    const OpenEntry e = open.pop();
+    if (live(e)) {
+      floor = std::min(floor, e.f);
+      break;
+    }
+  }
+  const double bound = std::min(floor, ctx.bestCost());
+  if (opt_.exact && std::isfinite(bound)) {
+    ctx.setCounter("certified_lower_bound", bound);
+    if (ctx.hasSolution()) {
+      const double gap = ctx.bestCost() - bound;
+      ctx.setCounter("optimality_gap", gap);
+      ctx.setOptimal(result == SolveStatus::kSolved && gap <= alloc_params_.gap * static_cast<double>(n));
+    }
+  }
+  if (result == SolveStatus::kSolved && !ctx.hasSolution()) {
+    if (opt_.exact && unresolved == 0 && pruned_budget == 0) {
+      ctx.setMessage("no plan exists in ORLA*'s model (" + std::to_string(static_cast<long>(infeasible)) +
+                     " buffer allocations proven infeasible)");
+      result = SolveStatus::kInfeasible;
+    } else {
+      ctx.setMessage("search space exhausted without a plan (" + std::to_string(static_cast<long>(unresolved)) +
+                     " buffer allocations unresolved within allocation_nodes); not a proof of infeasibility");
+    }
+  }
   ctx.setCounter("pruned_by_cost", pruned_cost);
   ctx.setCounter("pruned_by_budget", pruned_budget);
-  ctx.setCounter("buffer_allocation_failures", alloc_failures);
+  ctx.setCounter("buffer_allocations_infeasible", infeasible);
+  ctx.setCounter("buffer_allocations_unresolved", unresolved);
+  ctx.setCounter("allocation_nodes", allocation_nodes_);
   ctx.setCounter("duplicates", duplicates);
   ctx.setCounter("expanded", static_cast<double>(closed));
   ctx.setCounter("nodes", static_cast<double>(nodes_.size()));
@@ -465,7 +640,16 @@ std::vector<OptionSpec> orlaOptionSpecs() {
        "ours: goal attempts run TRLB with its repeated-move merge and fewest-buffer retries "
        "(false: TRLB as its paper)",
        "false"},
-      {"buffer_samples", OptionType::kInt, "64", "random candidates per buffer pose when fixing"},
+      {"allocation", OptionType::kString, "sampled",
+       "buffer poses at deterministic states: sampled (a sampling minimiser, one buffer at a time, "
+       "no certificate) or exact (every buffer of the segment jointly by branch and bound, the "
+       "robot's place in the duplicate key, NDSs never merged: optimal within ORLA*'s model, "
+       "stats.optimal when proved)"},
+      {"buffer_samples", OptionType::kInt, "64", "allocation=sampled: random candidates per buffer pose"},
+      {"allocation_gap", OptionType::kDouble, "1e-5",
+       "optimality gap of each buffer allocation, relative to the table's half perimeter"},
+      {"allocation_nodes", OptionType::kInt, "200000",
+       "branch-and-bound boxes per coupled set of buffers; beyond it the allocation reports its gap"},
       {"max_open", OptionType::kInt, "500000", "open-list budget: beyond it the worst half is pruned"},
       {"max_closed", OptionType::kInt, "2000000", "expanded-state budget: the search ends there"},
       profileOptionSpec(),
@@ -482,7 +666,15 @@ std::unique_ptr<Planner> makeOrlaPlanner(const PlannerOptions& o) {
   opt.goal_attempt = o.getBool("goal_attempt");
   opt.goal_attempt_iterations = positive("goal_attempt_iterations");
   opt.goal_attempt_improved = o.getBool("goal_attempt_improved");
+  const std::string allocation = o.getString("allocation");
+  if (allocation != "sampled" && allocation != "exact")
+    throw InputError("--option allocation: must be sampled or exact for orla, got " + allocation);
+  opt.exact = allocation == "exact";
   opt.buffer_samples = static_cast<int>(std::min<std::int64_t>(positive("buffer_samples"), 1000000));
+  opt.allocation_gap = o.getDouble("allocation_gap");
+  if (!(opt.allocation_gap > 0) || opt.allocation_gap > 1)
+    throw InputError("--option allocation_gap: must be in (0, 1] for orla, got " + std::to_string(opt.allocation_gap));
+  opt.allocation_nodes = static_cast<std::size_t>(positive("allocation_nodes"));
   opt.max_open = static_cast<std::size_t>(std::max<std::int64_t>(positive("max_open"), 2));
   opt.max_closed = static_cast<std::size_t>(positive("max_closed"));
   return std::make_unique<OrlaPlanner>(opt);

@@ -1,6 +1,7 @@
 # Tabletop family: disks on a table, stationary arm and mobile base.
 set(REARRANGE_TABLETOP_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/boundary_arcs.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/buffer_allocation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cost.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dependency_graph.cpp
   ${CMAKE_CURRENT_LIST_DIR}/generator.cpp

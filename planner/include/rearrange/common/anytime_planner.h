@@ -73,6 +73,8 @@ class SolveContext {
   // Why there is no plan, when the planner knows better than "no plan within the limit"
   // (e.g. its search space ran out without a proof of infeasibility).
   void setMessage(const std::string& message) { best_.stats.message = message; }
+  // Whether the search proved its best plan optimal within its model (stats.optimal).
+  void setOptimal(bool proved) { best_.stats.optimal = proved; }
 
   // Planner-specific counters that end up in Plan::stats (e.g. "pruned_states").
   void setCounter(const std::string& key, double value) { counters_[key] = value; }

@@ -4,6 +4,7 @@
 // plan file, docs/formats.md).
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,7 @@ struct PlanStats {
   std::map<std::string, double> counters;  // planner-specific figures, by name
   std::string message;                     // why there is no plan, when there is none
   std::string profile;                     // the options' profile (paper, default); empty: none
+  std::optional<bool> optimal;             // set by planners that prove optimality (or say they did not)
 };
 
 // Strict reading of a "stats" object (every field optional); errors name the field under `path`.

@@ -4,17 +4,24 @@
 //
 // Every object is at its start (S), at its goal (G) or in a buffer (B) whose pose is not yet
 // decided. Deterministic states (DS) have no object in a buffer; the others are
-// non-deterministic (NDS). Policy: an object goes to its goal when no object at a known pose
-// (S or G) overlaps it, otherwise, when still at its start, to a buffer; objects are never
-// re-buffered and never leave their goal. g is exact at a DS and a lower bound at an NDS (robot
-// travel through the known waypoints only, by the triangle inequality). When a move reaches a
-// DS, the buffer poses of the segment since the previous DS are fixed by backtracking: each is
-// chosen collision-free over the whole interval its object sits there, minimising the to-buffer
-// plus from-buffer travel (minimiseBufferPose in strap_refine.h: sampling plus compass search,
-// the documented stand-in for ORLA*'s optimal solver; one pass in action order, then one pass
-// with every neighbour known). A DS whose buffers cannot be allocated is dropped.
+// non-deterministic (NDS). Policy: an object goes to its goal when no object at its start
+// overlaps it, otherwise, when still at its start, to a buffer (any point of the table); objects
+// are never re-buffered and never leave their goal. This is the model ORLA* is optimal in.
+//
+// When a move reaches a DS, the buffers of the segment since the previous DS are allocated
+// jointly and exactly (tabletop/buffer_allocation.h: branch and bound to a certified gap of
+// `allocation_gap`): each stays on the table clear of everything present while it is occupied,
+// at the least travel to and from the locations around it (which may be other buffers). An
+// allocation proven infeasible drops the state; one left unresolved by `allocation_nodes` drops
+// it with its bound kept in the certificate. g is the allocated cost at a DS and a lower bound
+// at an NDS (the certified bound of the last DS plus travel through the known waypoints);
 // h = sum over objects not at goal of (MC + TC(pose, goal)), with TC = 0 for an undecided buffer.
-// Duplicate states (the same S/G/B status of every object) keep the lower f.
+// Duplicates: a DS is its statuses and where the robot stands (the goal of the object moved
+// last), since its future depends on nothing else, and the cheaper path is kept; an NDS's future
+// depends on its segment's unallocated buffers, so NDSs are never merged.
+// The result is certified: stats.counters.certified_lower_bound is a bound no plan of the model
+// beats, and stats.optimal is true when the search ended with the best plan within
+// allocation_gap x n of it.
 // Option goal_attempt (the STRAP paper's Fig. 8 ablation): at every expanded DS, TRLB's local
 // solver plans to the goal; its plan, after the path to the DS, is offered, and the open list
 // is pruned against the best cost.
