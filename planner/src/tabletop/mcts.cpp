@@ -21,13 +21,27 @@ struct MctsOptions {
   std::int64_t max_depth = 0;  // 0: 2n + 2
   std::size_t max_nodes = 500000;
   int buffer_attempts = 20;
+  // progressive widening: a node visited N times may hold widening_k * N^widening_alpha
+  // children; 0: off (one sampled pose per object per node, the paper's MCTS)
+  double widening_k = 0;
+  double widening_alpha = 0.5;
 };
 
+// Children of a node: the expansion's children are contiguous from first_child (num_base of
+// them, in the order the actions were listed); children added by widening follow, linked by
+// next_sibling from the last one.
 struct TreeNode {
   std::int32_t parent = -1;
   std::int32_t first_child = -1;
+  std::int32_t last_child = -1;
+  std::int32_t next_sibling = -1;
   std::int32_t num_children = 0;
+  std::int32_t num_base = 0;
+  std::int32_t widen_cursor = 0;  // the next base child whose object widening samples again
   std::int32_t object = -1;  // moved object index; -1 at the root
+  // a move to a sampled buffer pose: the object whose goal the pose keeps clear (-1: none)
+  std::int32_t clears = -1;
+  bool buffer = false;
   Vec2 from{0, 0}, to{0, 0};
   double g = 0;  // cost from the root
   std::uint32_t visits = 0;
@@ -35,6 +49,15 @@ struct TreeNode {
   std::int32_t depth = 0;
   bool expanded = false;
   bool terminal = false;
+};
+
+// A candidate action of the tree: object to `to`; a buffer move samples its pose clear of
+// `clears`'s goal (-1: of no goal).
+struct Act {
+  int object = -1;
+  Vec2 to{0, 0};
+  int clears = -1;
+  bool buffer = false;
 };
 
 // The working state while descending and rolling out: poses, robot, cost, goal counters.
@@ -67,7 +90,11 @@ class MctsPlanner : public Planner {
   bool samplePose(const State& s, int j, int k, Rng& rng, Vec2& out) const;
   int randomBlocker(const State& s, int k, Rng& rng) const;
   // the candidate actions of the tree at s
-  void actions(const State& s, Rng& rng, std::vector<std::pair<int, Vec2>>& out) const;
+  void actions(const State& s, Rng& rng, std::vector<Act>& out) const;
+  // progressive widening at node v (s is its state): while it holds fewer children than
+  // widening_k * visits^widening_alpha, one more sampled pose for the object of one of its
+  // buffer children, taken in turn (one per visit; counted when the sample or the tree fails)
+  void widen(std::vector<TreeNode>& tree, std::int32_t v, const State& s, Rng& rng);
   double reward(const State& s) const;
 
   MctsOptions opt_;
@@ -77,6 +104,7 @@ class MctsPlanner : public Planner {
   double scale_ = 1;
   int max_depth_ = 0;
   mutable std::vector<int> scratch_;
+  double widened_ = 0, widening_failed_ = 0, widening_full_ = 0;
 };
 
 bool MctsPlanner::reset(State& s) const {
@@ -153,7 +181,7 @@ int MctsPlanner::randomBlocker(const State& s, int k, Rng& rng) const {
   return scratch_[uniformIndex(rng, scratch_.size())];
 }
 
-void MctsPlanner::actions(const State& s, Rng& rng, std::vector<std::pair<int, Vec2>>& out) const {
+void MctsPlanner::actions(const State& s, Rng& rng, std::vector<Act>& out) const {
   const Instance& in = *inst_;
   out.clear();
   for (std::size_t kk = 0; kk < in.size(); ++kk) {
@@ -162,14 +190,58 @@ void MctsPlanner::actions(const State& s, Rng& rng, std::vector<std::pair<int, V
     const int k = static_cast<int>(kk);
     if (s.at_goal[k] || k == s.last) continue;
     if (goalFree(s, k)) {
-      out.emplace_back(k, in.disk(k).goal);
+      out.push_back({k, in.disk(k).goal, -1, false});
       continue;
     }
     Vec2 p;
     const int j = randomBlocker(s, k, rng);
-    if (j >= 0 && samplePose(s, j, k, rng, p)) out.emplace_back(j, p);
-    else if (samePose(s.pose[k], in.disk(k).start) && samplePose(s, k, -1, rng, p)) out.emplace_back(k, p);
+    if (j >= 0 && samplePose(s, j, k, rng, p)) out.push_back({j, p, k, true});
+    else if (samePose(s.pose[k], in.disk(k).start) && samplePose(s, k, -1, rng, p)) out.push_back({k, p, -1, true});
   }
+}
+
+void MctsPlanner::widen(std::vector<TreeNode>& tree, std::int32_t v, const State& s, Rng& rng) {
+  if (opt_.widening_k <= 0) return;
+  TreeNode& nd = tree[v];
+  const double allowed = opt_.widening_k * std::pow(static_cast<double>(nd.visits), opt_.widening_alpha);
+  if (static_cast<double>(nd.num_children) >= allowed || nd.widen_cursor < 0) return;
+  // the next base child that moves an object to a buffer, in turn
+  std::int32_t base = -1;
+  for (std::int32_t i = 0; i < nd.num_base && base < 0; ++i) {
+    const std::int32_t c = nd.first_child + (nd.widen_cursor + i) % nd.num_base;
+    if (tree[c].buffer) base = c;
+  }
+  if (base < 0) {
+    nd.widen_cursor = -1;  // only goal moves here: nothing to sample again
+    return;
+  }
+  nd.widen_cursor = (base - nd.first_child + 1) % nd.num_base;
+  if (tree.size() + 1 > opt_.max_nodes) {
+    ++widening_full_;
+    return;
+  }
+  const int j = tree[base].object;
+  const int clears = tree[base].clears;
+  Vec2 p;
+  if (!samplePose(s, j, clears, rng, p)) {
+    ++widening_failed_;
+    return;
+  }
+  TreeNode ch;
+  ch.parent = v;
+  ch.object = j;
+  ch.clears = clears;
+  ch.buffer = true;
+  ch.from = s.pose[j];
+  ch.to = p;
+  ch.depth = nd.depth + 1;
+  ch.g = s.g + inst_->manipulationCost() + (*tc_)(s.robot, ch.from) + (*tc_)(ch.from, p);
+  const std::int32_t id = static_cast<std::int32_t>(tree.size());
+  tree.push_back(ch);  // invalidates nd
+  tree[tree[v].last_child].next_sibling = id;
+  tree[v].last_child = id;
+  ++tree[v].num_children;
+  ++widened_;
 }
 
 double MctsPlanner::reward(const State& s) const {
@@ -197,7 +269,8 @@ SolveStatus MctsPlanner::doSolve(SolveContext& ctx) {
   }
   std::vector<TreeNode> tree(1);
   tree.reserve(std::min<std::size_t>(opt_.max_nodes, 1 << 16));
-  std::vector<std::pair<int, Vec2>> acts;
+  std::vector<Act> acts;
+  widened_ = widening_failed_ = widening_full_ = 0;
   std::vector<std::int32_t> path;
   std::vector<Action> plan;
   double tree_full = 0, rollouts_complete = 0;
@@ -219,11 +292,12 @@ SolveStatus MctsPlanner::doSolve(SolveContext& ctx) {
         stopped = true;
         break;
       }
+      widen(tree, v, s, rng);
       const TreeNode& nd = tree[v];
       std::int32_t best = -1;
       double best_score = -std::numeric_limits<double>::infinity();
       const double log_n = std::log(static_cast<double>(std::max<std::uint32_t>(nd.visits, 1)));
-      for (std::int32_t c = nd.first_child; c < nd.first_child + nd.num_children; ++c) {
+      for (std::int32_t c = nd.first_child; c >= 0; c = tree[c].next_sibling) {
         const TreeNode& ch = tree[c];
         const double score = ch.visits == 0 ? std::numeric_limits<double>::infinity()
                                             : ch.value / ch.visits + opt_.exploration * std::sqrt(log_n / ch.visits);
@@ -254,15 +328,22 @@ SolveStatus MctsPlanner::doSolve(SolveContext& ctx) {
           tree[v].expanded = false;  // the tree is full: roll out from here instead
           ++tree_full;
         } else {
-          tree[v].first_child = static_cast<std::int32_t>(tree.size());
-          tree[v].num_children = static_cast<std::int32_t>(acts.size());
-          for (const auto& a : acts) {
+          const std::int32_t first = static_cast<std::int32_t>(tree.size());
+          const std::int32_t count = static_cast<std::int32_t>(acts.size());
+          tree[v].first_child = first;
+          tree[v].last_child = first + count - 1;
+          tree[v].num_children = tree[v].num_base = count;
+          for (const Act& a : acts) {
             TreeNode ch;
             ch.parent = v;
-            ch.object = a.first;
-            ch.from = s.pose[a.first];
-            ch.to = a.second;
+            ch.object = a.object;
+            ch.clears = a.clears;
+            ch.buffer = a.buffer;
+            ch.from = s.pose[a.object];
+            ch.to = a.to;
             ch.depth = tree[v].depth + 1;
+            const std::int32_t id = static_cast<std::int32_t>(tree.size());
+            ch.next_sibling = id + 1 < first + count ? id + 1 : -1;
             tree.push_back(ch);
           }
           v = tree[v].first_child;
@@ -325,6 +406,25 @@ SolveStatus MctsPlanner::doSolve(SolveContext& ctx) {
   ctx.setCounter("tree_nodes", static_cast<double>(tree.size()));
   ctx.setCounter("tree_full", tree_full);
   ctx.setCounter("complete_rollouts", rollouts_complete);
+  ctx.setCounter("widened_children", widened_);
+  ctx.setCounter("widening_failed", widening_failed_);
+  ctx.setCounter("widening_tree_full", widening_full_);
+  // the most buffer poses one node offers one object for one goal it clears (1 without widening:
+  // an object may still have two buffer children there, each clearing another goal)
+  std::size_t most = 0;
+  std::vector<std::pair<std::int32_t, std::int32_t>> choices;
+  for (const TreeNode& nd : tree) {
+    if (nd.num_children == 0) continue;
+    choices.clear();
+    for (std::int32_t c = nd.first_child; c >= 0; c = tree[c].next_sibling)
+      if (tree[c].buffer) choices.emplace_back(tree[c].object, tree[c].clears);
+    std::sort(choices.begin(), choices.end());
+    for (std::size_t i = 0, j = 0; i < choices.size(); i = j) {
+      while (j < choices.size() && choices[j] == choices[i]) ++j;
+      most = std::max(most, j - i);
+    }
+  }
+  ctx.setCounter("max_buffer_samples", static_cast<double>(most));
   return SolveStatus::kTimedOut;
 }
 
@@ -338,6 +438,12 @@ std::vector<OptionSpec> mctsOptionSpecs() {
       {"max_depth", OptionType::kInt, "0", "rollout depth limit (0: 2n + 2)"},
       {"max_nodes", OptionType::kInt, "500000", "tree-node budget; beyond it leaves are not expanded"},
       {"buffer_attempts", OptionType::kInt, "20", "samples per free-pose draw"},
+      {"widening_k", OptionType::kDouble, "0",
+       "progressive widening: a node visited N times may hold widening_k * N^widening_alpha "
+       "children, the added ones further sampled buffer poses for the objects its buffer children "
+       "move; 0: off, one sampled pose per object and node (the paper's MCTS)",
+       "0"},
+      {"widening_alpha", OptionType::kDouble, "0.5", "progressive widening exponent, in (0, 1]"},
       profileOptionSpec(),
   };
 }
@@ -357,6 +463,10 @@ std::unique_ptr<Planner> makeMctsPlanner(const PlannerOptions& o) {
   if (opt.max_depth < 0) bad("max_depth: must be >= 0");
   if (nodes < 2) bad("max_nodes: must be >= 2");
   if (attempts < 1 || attempts > 1000000) bad("buffer_attempts: must be in [1, 1000000]");
+  opt.widening_k = o.getDouble("widening_k");
+  opt.widening_alpha = o.getDouble("widening_alpha");
+  if (!(opt.widening_k >= 0) || !std::isfinite(opt.widening_k)) bad("widening_k: must be >= 0");
+  if (!(opt.widening_alpha > 0 && opt.widening_alpha <= 1)) bad("widening_alpha: must be in (0, 1]");
   opt.max_nodes = static_cast<std::size_t>(nodes);
   opt.buffer_attempts = static_cast<int>(attempts);
   return std::make_unique<MctsPlanner>(opt);

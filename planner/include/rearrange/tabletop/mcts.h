@@ -15,6 +15,15 @@
 // they stop at completion or at max_depth = 2n + 2. Every complete rollout is offered as a
 // plan (tree path + rollout), so the planner is anytime: the cheapest complete plan so far.
 // The tree is bounded by max_nodes; when full, leaves are no longer expanded (counted in stats).
+//
+// Progressive widening (widening_k > 0; off under profile=paper, whose MCTS samples one pose
+// per object and node): a node visited N times may hold widening_k * N^widening_alpha
+// children. While it holds fewer, each visit adds one: a further sampled buffer pose for the
+// object that one of its expansion's buffer children moves (clear of the same goal), those
+// children taken in turn. stats.counters: widened_children (children added so),
+// widening_failed (no free pose within buffer_attempts samples), widening_tree_full (max_nodes
+// reached), max_buffer_samples (the most buffer poses one node offers one object for clearing
+// one goal: 1 without widening).
 #include <memory>
 #include <vector>
 
