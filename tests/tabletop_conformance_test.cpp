@@ -48,7 +48,8 @@ const ConformanceEntry kPlanners[] = {
     {"orla", 20000, 8, 0.3},
     {"mcts", 400, 10},
     // as their papers have them: TRLB without the repeated-move merge and the fewest-buffer
-    // retries (in trlb and itrlb, and in the goal attempts of strap and orla); mcts is the same
+    // retries (in trlb and itrlb, and in the goal attempts of strap and orla); mcts without
+    // progressive widening (one sampled buffer pose per object and node)
     {"trlb", 2000, 14, 0.4, true, "paper"},
     {"itrlb", 40, 14, 0.4, true, "paper"},
     {"strap", 300, 12, 0.4, true, "paper"},

@@ -13,7 +13,9 @@
 
 #include "rearrange/tabletop/cost.h"
 #include "rearrange/tabletop/dependency_graph.h"
+#include "rearrange/common/input_error.h"
 #include "rearrange/tabletop/generator.h"
+#include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/strap.h"
 #include "rearrange/tabletop/validator.h"
@@ -328,6 +330,94 @@ TEST(SearchTest, AlreadySolvedInstanceGivesTheEmptyPlan) {
     const Plan p = run(name, inst, Termination::iterations(10), 1);
     EXPECT_EQ(p.status, SolveStatus::kSolved) << name;
     EXPECT_TRUE(p.actions.empty()) << name;
+  }
+}
+
+// ---- MCTS progressive widening (widening_k, widening_alpha) ---------------------------------
+
+// Plan JSON without the fields that measure time.
+std::string timelessJson(const Plan& plan) {
+  Json j = planToJson(plan);
+  Json& stats = j["stats"];
+  stats.erase("planning_time_s");
+  stats.erase("time_to_first_s");
+  stats.erase("time_to_best_s");
+  for (Json& point : stats["trace"]) point[0] = 0;
+  return j.dump();
+}
+
+// Widening gives one node several buffer poses for one object clearing one goal; without it
+// (profile=paper) every such choice has one sampled pose.
+TEST(SearchTest, MctsWideningSamplesMoreThanOneBufferPosePerObjectAtANode) {
+  for (RobotType robot : {RobotType::kStationary, RobotType::kMobile}) {
+    const Instance inst = randomInstance(7, 0.3, robot, 17);
+    const Termination budget = Termination::iterations(3000);
+    const Plan wide = run("mcts", inst, budget, 4, {"widening_k=1", "widening_alpha=0.5"});
+    expectSound(inst, wide, "mcts widening");
+    EXPECT_GT(wide.stats.counters.at("widened_children"), 0);
+    EXPECT_GE(wide.stats.counters.at("max_buffer_samples"), 2);
+    const Plan paper = run("mcts", inst, budget, 4, {"profile=paper"});
+    expectSound(inst, paper, "mcts paper");
+    EXPECT_EQ(paper.stats.counters.at("widened_children"), 0);
+    EXPECT_EQ(paper.stats.counters.at("max_buffer_samples"), 1);
+    EXPECT_LT(wide.stats.counters.at("widened_children"), wide.stats.counters.at("tree_nodes"));
+  }
+}
+
+// A larger k or alpha widens more within the same budget.
+TEST(SearchTest, MctsWideningGrowsWithKAndAlpha) {
+  const Instance inst = randomInstance(7, 0.3, RobotType::kStationary, 23);
+  const Termination budget = Termination::iterations(2000);
+  auto widened = [&](const std::vector<std::string>& o) {
+    return run("mcts", inst, budget, 2, o).stats.counters.at("widened_children");
+  };
+  EXPECT_LT(widened({"widening_k=0.5", "widening_alpha=0.5"}), widened({"widening_k=2", "widening_alpha=0.5"}));
+  EXPECT_LT(widened({"widening_k=1", "widening_alpha=0.25"}), widened({"widening_k=1", "widening_alpha=0.75"}));
+}
+
+TEST(SearchTest, MctsWithWideningSameSeedSameBytes) {
+  for (RobotType robot : {RobotType::kStationary, RobotType::kMobile}) {
+    const Instance inst = randomInstance(8, 0.3, robot, 29);
+    const Termination budget = Termination::iterations(1500);
+    const std::vector<std::string> o = {"widening_k=2", "widening_alpha=0.5"};
+    const Plan a = run("mcts", inst, budget, 9, o);
+    const Plan b = run("mcts", inst, budget, 9, o);
+    expectSound(inst, a, "mcts widening");
+    EXPECT_GT(a.stats.counters.at("widened_children"), 0);
+    EXPECT_EQ(timelessJson(a), timelessJson(b));
+  }
+}
+
+// profile=paper is the paper's MCTS, one sampled pose per object and node, whatever the
+// default widening: the same bytes as widening switched off explicitly; and widening_k wins
+// over the profile when given.
+TEST(SearchTest, MctsPaperProfileHasNoWidening) {
+  const Instance inst = randomInstance(7, 0.3, RobotType::kMobile, 31);
+  const Termination budget = Termination::iterations(1500);
+  const Plan paper = run("mcts", inst, budget, 6, {"profile=paper"});
+  const Plan off = run("mcts", inst, budget, 6, {"widening_k=0"});
+  const Json a = planToJson(paper), b = planToJson(off);
+  EXPECT_EQ(a["actions"], b["actions"]);
+  EXPECT_EQ(a["stats"]["counters"], b["stats"]["counters"]);
+  EXPECT_EQ(a["stats"]["iterations"], b["stats"]["iterations"]);
+  EXPECT_EQ(a["cost"], b["cost"]);
+  const Plan given = run("mcts", inst, budget, 6, {"profile=paper", "widening_k=1"});
+  EXPECT_GT(given.stats.counters.at("widened_children"), 0);
+}
+
+TEST(SearchTest, MctsWideningOptionsAreChecked) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"widening_k=-1", "widening_k: must be >= 0"},
+      {"widening_k=inf", "widening_k"},
+      {"widening_alpha=0", "widening_alpha: must be in (0, 1]"},
+      {"widening_alpha=1.5", "widening_alpha: must be in (0, 1]"}};
+  for (const auto& [option, message] : bad) {
+    try {
+      tabletopPlanners().create("mcts", {option});
+      ADD_FAILURE() << option << " was taken";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -23,7 +23,7 @@ struct MctsOptions {
   int buffer_attempts = 20;
   // progressive widening: a node visited N times may hold widening_k * N^widening_alpha
   // children; 0: off (one sampled pose per object per node, the paper's MCTS)
-  double widening_k = 0;
+  double widening_k = 1;
   double widening_alpha = 0.5;
 };
 
@@ -438,10 +438,11 @@ std::vector<OptionSpec> mctsOptionSpecs() {
       {"max_depth", OptionType::kInt, "0", "rollout depth limit (0: 2n + 2)"},
       {"max_nodes", OptionType::kInt, "500000", "tree-node budget; beyond it leaves are not expanded"},
       {"buffer_attempts", OptionType::kInt, "20", "samples per free-pose draw"},
-      {"widening_k", OptionType::kDouble, "0",
+      {"widening_k", OptionType::kDouble, "1",
        "progressive widening: a node visited N times may hold widening_k * N^widening_alpha "
        "children, the added ones further sampled buffer poses for the objects its buffer children "
-       "move; 0: off, one sampled pose per object and node (the paper's MCTS)",
+       "move; 0: off, one sampled pose per object and node (the paper's MCTS; defaults from the "
+       "mcts-widening sweep, docs/results.md)",
        "0"},
       {"widening_alpha", OptionType::kDouble, "0.5", "progressive widening exponent, in (0, 1]"},
       profileOptionSpec(),

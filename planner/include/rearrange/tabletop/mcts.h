@@ -16,8 +16,9 @@
 // plan (tree path + rollout), so the planner is anytime: the cheapest complete plan so far.
 // The tree is bounded by max_nodes; when full, leaves are no longer expanded (counted in stats).
 //
-// Progressive widening (widening_k > 0; off under profile=paper, whose MCTS samples one pose
-// per object and node): a node visited N times may hold widening_k * N^widening_alpha
+// Progressive widening (widening_k > 0, by default k = 1, alpha = 0.5 from the mcts-widening
+// sweep; off under profile=paper, whose MCTS samples one pose per object and node): a node
+// visited N times may hold widening_k * N^widening_alpha
 // children. While it holds fewer, each visit adds one: a further sampled buffer pose for the
 // object that one of its expansion's buffer children moves (clear of the same goal), those
 // children taken in turn. stats.counters: widened_children (children added so),
