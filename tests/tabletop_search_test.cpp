@@ -335,15 +335,11 @@ TEST(SearchTest, AlreadySolvedInstanceGivesTheEmptyPlan) {
 
 // ---- MCTS progressive widening (widening_k, widening_alpha) ---------------------------------
 
-// Plan JSON without the fields that measure time.
-std::string timelessJson(const Plan& plan) {
-  Json j = planToJson(plan);
-  Json& stats = j["stats"];
-  stats.erase("planning_time_s");
-  stats.erase("time_to_first_s");
-  stats.erase("time_to_best_s");
-  for (Json& point : stats["trace"]) point[0] = 0;
-  return j.dump();
+// A plan's bytes with the fields that measure time zeroed.
+std::string bytesWithoutTimes(Plan plan) {
+  plan.stats.planning_time_s = plan.stats.time_to_first_s = plan.stats.time_to_best_s = 0;
+  for (TracePoint& point : plan.stats.trace) point.seconds = 0;
+  return planToJson(plan).dump();
 }
 
 // Widening gives one node several buffer poses for one object clearing one goal; without it
@@ -384,7 +380,7 @@ TEST(SearchTest, MctsWithWideningSameSeedSameBytes) {
     const Plan b = run("mcts", inst, budget, 9, o);
     expectSound(inst, a, "mcts widening");
     EXPECT_GT(a.stats.counters.at("widened_children"), 0);
-    EXPECT_EQ(timelessJson(a), timelessJson(b));
+    EXPECT_EQ(bytesWithoutTimes(a), bytesWithoutTimes(b));
   }
 }
 
