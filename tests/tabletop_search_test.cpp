@@ -367,8 +367,10 @@ TEST(SearchTest, MctsWideningGrowsWithKAndAlpha) {
   auto widened = [&](const std::vector<std::string>& o) {
     return run("mcts", inst, budget, 2, o).stats.counters.at("widened_children");
   };
-  EXPECT_LT(widened({"widening_k=0.5", "widening_alpha=0.5"}), widened({"widening_k=2", "widening_alpha=0.5"}));
-  EXPECT_LT(widened({"widening_k=1", "widening_alpha=0.25"}), widened({"widening_k=1", "widening_alpha=0.75"}));
+  EXPECT_LT(widened({"widening_k=0.5", "widening_alpha=0.5"}),
+            widened({"widening_k=2", "widening_alpha=0.5"}));
+  EXPECT_LT(widened({"widening_k=1", "widening_alpha=0.25"}),
+            widened({"widening_k=1", "widening_alpha=0.75"}));
 }
 
 TEST(SearchTest, MctsWithWideningSameSeedSameBytes) {

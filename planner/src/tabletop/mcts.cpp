@@ -196,14 +196,16 @@ void MctsPlanner::actions(const State& s, Rng& rng, std::vector<Act>& out) const
     Vec2 p;
     const int j = randomBlocker(s, k, rng);
     if (j >= 0 && samplePose(s, j, k, rng, p)) out.push_back({j, p, k, true});
-    else if (samePose(s.pose[k], in.disk(k).start) && samplePose(s, k, -1, rng, p)) out.push_back({k, p, -1, true});
+    else if (samePose(s.pose[k], in.disk(k).start) && samplePose(s, k, -1, rng, p))
+      out.push_back({k, p, -1, true});
   }
 }
 
 void MctsPlanner::widen(std::vector<TreeNode>& tree, std::int32_t v, const State& s, Rng& rng) {
   if (opt_.widening_k <= 0) return;
   TreeNode& nd = tree[v];
-  const double allowed = opt_.widening_k * std::pow(static_cast<double>(nd.visits), opt_.widening_alpha);
+  const double allowed =
+      opt_.widening_k * std::pow(static_cast<double>(nd.visits), opt_.widening_alpha);
   if (static_cast<double>(nd.num_children) >= allowed || nd.widen_cursor < 0) return;
   // the next base child that moves an object to a buffer, in turn
   std::int32_t base = -1;
@@ -467,7 +469,8 @@ std::unique_ptr<Planner> makeMctsPlanner(const PlannerOptions& o) {
   opt.widening_k = o.getDouble("widening_k");
   opt.widening_alpha = o.getDouble("widening_alpha");
   if (!(opt.widening_k >= 0) || !std::isfinite(opt.widening_k)) bad("widening_k: must be >= 0");
-  if (!(opt.widening_alpha > 0 && opt.widening_alpha <= 1)) bad("widening_alpha: must be in (0, 1]");
+  if (!(opt.widening_alpha > 0 && opt.widening_alpha <= 1))
+    bad("widening_alpha: must be in (0, 1]");
   opt.max_nodes = static_cast<std::size_t>(nodes);
   opt.buffer_attempts = static_cast<int>(attempts);
   return std::make_unique<MctsPlanner>(opt);
