@@ -7,6 +7,7 @@ set(REARRANGE_TABLETOP_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/instance.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mcts.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mobile_reach.cpp
   ${CMAKE_CURRENT_LIST_DIR}/orla.cpp
   ${CMAKE_CURRENT_LIST_DIR}/planner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/registry.cpp
