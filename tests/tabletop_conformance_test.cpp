@@ -1,7 +1,8 @@
 // What every tabletop planner promises, checked over each registered planner: valid plans on
 // seeded random instances of both robot types, the reported cost is the validator's, never
 // below the lower bound, anytime traces never get worse, determinism for a seed, iteration
-// budgets, the time limit within 50 ms, and a sensible status when no plan can be found. Every
+// budgets, the time limit within 50 ms, and a sensible status when no plan can be found; the
+// same on mobile instances with robot.reach (their plans may carry stands). Every
 // planner is checked in both profiles (profile=default and profile=paper, docs/planners.md).
 //
 // A new planner joins with two lines in kPlanners below, one per profile.
@@ -47,6 +48,9 @@ const ConformanceEntry kPlanners[] = {
     // space runs out on seed 1 (the paper runs it at D = 0.2 only)
     {"orla", 20000, 8, 0.3},
     {"mcts", 400, 10},
+    // our own planner: STRAP itself without robot.reach (every instance above), its own search
+    // with it (ValidPlansWithReach); profile=paper is the same planner
+    {"mobile-reach", 300, 12, 0.4, true},
     // as their papers have them: TRLB without the repeated-move merge and the fewest-buffer
     // retries (in trlb and itrlb, and in the goal attempts of strap and orla); mcts is the same
     {"trlb", 2000, 14, 0.4, true, "paper"},
@@ -54,6 +58,7 @@ const ConformanceEntry kPlanners[] = {
     {"strap", 300, 12, 0.4, true, "paper"},
     {"orla", 20000, 8, 0.3, false, "paper"},
     {"mcts", 400, 10, 0.4, false, "paper"},
+    {"mobile-reach", 300, 12, 0.4, true, "paper"},
 };
 // clang-format on
 
@@ -62,7 +67,9 @@ constexpr double kTerminationSlack = 0.050;  // the promise: stop within 50 ms o
 
 std::string entryName(const ::testing::TestParamInfo<ConformanceEntry>& info) {
   const std::string profile = info.param.profile;
-  return std::string(info.param.planner) + (profile == "default" ? "" : "_" + profile);
+  std::string name = info.param.planner;
+  std::replace(name.begin(), name.end(), '-', '_');  // test names take letters, digits and _
+  return name + (profile == "default" ? "" : "_" + profile);
 }
 
 Instance randomInstance(int n, double density, RobotType robot, std::uint64_t seed) {
@@ -200,6 +207,66 @@ TEST_P(PlannerConformance, SameSeedGivesTheSamePlan) {
     ASSERT_EQ(a.status, SolveStatus::kSolved);
     EXPECT_EQ(timelessJson(a), timelessJson(b));
   }
+}
+
+// Mobile instances with robot.reach 0.6 on a 2 x 1 table (every location within reach of its
+// closest boundary point, so the closest-point plans of every planner are valid too). The
+// instance's lower_bound is the closest-point model's, which a plan with stands may beat: the
+// bound checked here is MC per object away from its goal.
+Instance reachInstance(int n, double density, std::uint64_t seed) {
+  GeneratorDef def;
+  def.objects = n;
+  def.density = density;
+  def.robot = RobotType::kMobile;
+  def.table = {2.0, 1.0};
+  def.robot_start = Vec2(1.0, 0.0);
+  def.reach = 0.6;
+  Rng rng(seed);
+  return generateInstance(def, rng);
+}
+
+TEST_P(PlannerConformance, ValidPlansWithReach) {
+  for (int n : {5, 7})
+    for (double density : {0.2, 0.3}) {
+      const std::uint64_t seed = static_cast<std::uint64_t>(n) * 10 + (density > 0.25 ? 1 : 0);
+      const Instance inst = reachInstance(n, density, seed);
+      const Plan plan = solve(inst, planBudget(), seed);
+      SCOPED_TRACE("reach 0.6 n=" + std::to_string(n) + " D=" + std::to_string(density));
+      ASSERT_EQ(plan.status, SolveStatus::kSolved) << plan.stats.message;
+      const ValidationResult v = validatePlan(inst, plan.actions);
+      ASSERT_TRUE(v.valid) << v.reason;
+      EXPECT_NEAR(plan.cost.total, v.cost.total, 1e-9 * (1.0 + v.cost.total));
+      EXPECT_NEAR(plan.cost.travel, v.cost.travel, 1e-9 * (1.0 + v.cost.total));
+      EXPECT_GE(plan.cost.total, inst.manipulationCost() * n * (1 - 1e-12));
+      EXPECT_EQ(plan.stats.counters.count("rejected_invalid_plans"), 0u);
+      ASSERT_FALSE(plan.stats.trace.empty());
+      EXPECT_DOUBLE_EQ(plan.stats.trace.back().cost, plan.cost.total);
+      EXPECT_LE(plan.stats.iterations, GetParam().iterations);
+    }
+}
+
+TEST_P(PlannerConformance, SameSeedGivesTheSamePlanWithReach) {
+  const Instance inst = reachInstance(7, 0.3, 17);
+  const Plan a = solve(inst, planBudget(), 9);
+  const Plan b = solve(inst, planBudget(), 9);
+  ASSERT_EQ(a.status, SolveStatus::kSolved);
+  EXPECT_EQ(timelessJson(a), timelessJson(b));
+}
+
+TEST_P(PlannerConformance, HonoursTheTimeLimitWithReach) {
+  static const Instance inst = reachInstance(40, 0.3, 5);
+  Plan plan;
+  double wall = 0;
+  for (int attempt = 0; attempt < 2; ++attempt) {  // once more on a busy machine, as above
+    const auto t0 = std::chrono::steady_clock::now();
+    plan = solve(inst, Termination::timeLimit(0.2), 1);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (wall <= 0.2 + kTerminationSlack) break;
+  }
+  EXPECT_LE(wall, 0.2 + kTerminationSlack);
+  EXPECT_LE(plan.stats.planning_time_s, 0.2 + kTerminationSlack);
+  if (plan.status == SolveStatus::kSolved) EXPECT_TRUE(validatePlan(inst, plan.actions).valid);
+  else EXPECT_EQ(plan.status, SolveStatus::kTimedOut);
 }
 
 TEST_P(PlannerConformance, HonoursAnIterationBudget) {
