@@ -1,0 +1,144 @@
+// mobile-reach against STRAP (issue 16): seeded mobile instances on a 2 x 1 table with robot.reach
+// R (default 0.6: every location within reach of its closest boundary point, so every point of
+// the table is reachable from some stand), the base starting at the middle of the side y = 0.
+// For each (n, D, instance): STRAP under the closest-point model (the instance without reach:
+// today's cost), the same STRAP plan with optimal stands (optimizeStands), and mobile-reach on the
+// instance with reach, each with the same time limit. Every plan is re-checked by the validator
+// on the instance it was planned for (mobile-reach's and the fitted one on the instance with
+// reach). Prints one row per instance and a summary per (n, D): mean costs and the ratio
+// mobile-reach / STRAP (issue 16's target: at most 0.7).
+//
+//   mobile_reach_bench [--time-limit S] [--instances K] [--n 9,11,13] [--density 0.2,0.3]
+//                      [--reach R] [--seed S]
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "rearrange/common/rng.h"
+#include "rearrange/tabletop/generator.h"
+#include "rearrange/tabletop/planner.h"
+#include "rearrange/tabletop/stands.h"
+#include "rearrange/tabletop/validator.h"
+
+using namespace rearrange;
+using namespace rearrange::tabletop;
+
+namespace {
+
+[[noreturn]] void usage(const std::string& flag, const std::string& why) {
+  std::fprintf(stderr, "mobile_reach_bench: %s: %s\n", flag.c_str(), why.c_str());
+  std::exit(2);
+}
+
+double number(const std::string& flag, const std::string& text, double lo, double hi) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno != 0 || !(v >= lo && v <= hi))
+    usage(flag, "must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + text + "'");
+  return v;
+}
+
+std::vector<double> numbers(const std::string& flag, const std::string& text, double lo, double hi) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(number(flag, item, lo, hi));
+  if (out.empty()) usage(flag, "needs at least one value");
+  return out;
+}
+
+struct Run {
+  bool valid = false;
+  double cost = 0;
+  std::size_t actions = 0;
+};
+
+Run planOnce(const std::string& planner, const Instance& inst, double limit, std::uint64_t seed) {
+  Rng rng(seed);
+  const Plan p = tabletopPlanners().create(planner, {})->solve(inst, Termination::timeLimit(limit), rng);
+  Run r;
+  r.valid = p.status == SolveStatus::kSolved && validatePlan(inst, p.actions).valid;
+  r.cost = p.cost.total;
+  r.actions = p.actions.size();
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double limit = 10, reach = 0.6;
+  int instances = 3;
+  std::uint64_t seed = 1;
+  std::vector<double> sizes = {9, 11, 13}, densities = {0.2, 0.3};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) usage(a, "missing value");
+    const std::string v = argv[++i];
+    if (a == "--time-limit") limit = number(a, v, 0.01, 3600);
+    else if (a == "--instances") instances = static_cast<int>(number(a, v, 1, 1000));
+    else if (a == "--reach") reach = number(a, v, 1e-3, 1e6);
+    else if (a == "--seed") seed = static_cast<std::uint64_t>(number(a, v, 0, 1e15));
+    else if (a == "--n") sizes = numbers(a, v, 1, 1000);
+    else if (a == "--density") densities = numbers(a, v, 0.01, 0.6);
+    else usage(a, "unknown flag (--time-limit, --instances, --n, --density, --reach, --seed)");
+  }
+  std::printf("# 2 x 1 table, robot.reach %g, MC 0.001, time limit %g s per planner, base seed %llu\n", reach,
+              limit, static_cast<unsigned long long>(seed));
+  std::printf("%4s %5s %4s %14s %18s %20s %8s\n", "n", "D", "inst", "strap (closest)", "strap + stands",
+              "mobile-reach", "ratio");
+  for (double n : sizes)
+    for (double density : densities) {
+      double sum_strap = 0, sum_fitted = 0, sum_mine = 0, worst = 0;
+      int counted = 0;
+      for (int k = 0; k < instances; ++k) {
+        const std::uint64_t inst_seed =
+            deriveSeed(seed, static_cast<std::uint64_t>(n) * 1000 + static_cast<std::uint64_t>(density * 100) * 10 + k);
+        GeneratorDef def;
+        def.objects = static_cast<int>(n);
+        def.density = density;
+        def.table = {2.0, 1.0};
+        def.robot = RobotType::kMobile;
+        def.robot_start = Vec2(1.0, 0.0);
+        Rng gen(inst_seed);
+        const Instance closest = generateInstance(def, gen);  // today's model: no reach
+        InstanceDef with = closest.definition();
+        with.robot.reach = reach;
+        const Instance reachable = Instance::create(with);
+
+        // STRAP under the closest-point model; its plan again with optimal stands
+        Rng rng(deriveSeed(inst_seed, 1));
+        const Plan strap = tabletopPlanners().create("strap", {})->solve(closest, Termination::timeLimit(limit), rng);
+        const bool strap_ok = strap.status == SolveStatus::kSolved && validatePlan(closest, strap.actions).valid;
+        Run fitted;
+        if (strap_ok) {
+          const StandsResult s = optimizeStands(reachable, strap.actions);
+          fitted.valid = s.feasible && validatePlan(reachable, s.actions).valid;
+          fitted.cost = s.cost.total;
+          fitted.actions = s.actions.size();
+        }
+        const Run mine = planOnce("mobile-reach", reachable, limit, deriveSeed(inst_seed, 2));
+        const bool ok = strap_ok && fitted.valid && mine.valid;
+        const double ratio = ok ? mine.cost / strap.cost.total : 0;
+        std::printf("%4g %5.2f %4d %9.3f (%2zu) %13.3f (%2zu) %15.3f (%2zu) %8.3f%s\n", n, density, k,
+                    strap.cost.total, strap.actions.size(), fitted.cost, fitted.actions, mine.cost, mine.actions,
+                    ratio, ok ? "" : "  (a plan missing or invalid)");
+        std::fflush(stdout);
+        if (!ok) continue;
+        ++counted;
+        sum_strap += strap.cost.total;
+        sum_fitted += fitted.cost;
+        sum_mine += mine.cost;
+        worst = std::max(worst, ratio);
+      }
+      if (counted > 0)
+        std::printf("mean n=%g D=%.2f (%d instances): strap %.3f, strap + stands %.3f, mobile-reach %.3f, "
+                    "ratio of means %.3f, worst ratio %.3f\n",
+                    n, density, counted, sum_strap / counted, sum_fitted / counted, sum_mine / counted,
+                    sum_mine / sum_strap, worst);
+    }
+  return 0;
+}
