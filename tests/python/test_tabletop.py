@@ -53,6 +53,27 @@ def test_generate_bad_input_names_the_field(kwargs, field):
         rearrange.generate(**kwargs)
 
 
+def test_mobile_reach_plans_with_stands_within_reach():
+    # the generator's instance with robot.reach 0.6 on a 2 x 1 table: mobile-reach plans from stands
+    inst = rearrange.generate(6, 0.25, robot="mobile", seed=3, table=(2.0, 1.0))
+    inst["robot"]["reach"] = 0.6
+    plan = rearrange.plan(inst, "mobile-reach", iterations=30, seed=2)
+    assert plan["planner"] == "mobile-reach"
+    assert plan["status"] == "solved"
+    assert all("pick_stand" in a and "place_stand" in a for a in plan["actions"])
+    checked = rearrange.validate(inst, plan)
+    assert checked["valid"], checked["reason"]
+    assert checked["cost"]["total"] == pytest.approx(plan["cost"]["total"], rel=1e-12)
+    assert without_times(plan) == without_times(rearrange.plan(inst, "mobile-reach", iterations=30, seed=2))
+    # without reach it is STRAP: the same actions for the same seed
+    del inst["robot"]["reach"]
+    mine = rearrange.plan(inst, "mobile-reach", iterations=30, seed=2)
+    strap = rearrange.plan(inst, "strap", iterations=30, seed=2)
+    assert mine["actions"] == strap["actions"]
+    with pytest.raises(ValueError, match=r"reachable_buffer_share"):
+        rearrange.plan(inst, "mobile-reach", options={"reachable_buffer_share": 2.0})
+
+
 def test_planners_are_listed_with_typed_options():
     listed = rearrange.planners()
     names = [p["name"] for p in listed]
