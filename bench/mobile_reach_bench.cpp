@@ -39,11 +39,13 @@ double number(const std::string& flag, const std::string& text, double lo, doubl
   errno = 0;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || errno != 0 || !(v >= lo && v <= hi))
-    usage(flag, "must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + text + "'");
+    usage(flag, "must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                    "], got '" + text + "'");
   return v;
 }
 
-std::vector<double> numbers(const std::string& flag, const std::string& text, double lo, double hi) {
+std::vector<double> numbers(const std::string& flag, const std::string& text, double lo,
+                            double hi) {
   std::vector<double> out;
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ',');) out.push_back(number(flag, item, lo, hi));
@@ -59,7 +61,8 @@ struct Run {
 
 Run planOnce(const std::string& planner, const Instance& inst, double limit, std::uint64_t seed) {
   Rng rng(seed);
-  const Plan p = tabletopPlanners().create(planner, {})->solve(inst, Termination::timeLimit(limit), rng);
+  const Plan p =
+      tabletopPlanners().create(planner, {})->solve(inst, Termination::timeLimit(limit), rng);
   Run r;
   r.valid = p.status == SolveStatus::kSolved && validatePlan(inst, p.actions).valid;
   r.cost = p.cost.total;
@@ -78,25 +81,34 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (i + 1 >= argc) usage(a, "missing value");
     const std::string v = argv[++i];
-    if (a == "--time-limit") limit = number(a, v, 0.01, 3600);
-    else if (a == "--instances") instances = static_cast<int>(number(a, v, 1, 1000));
-    else if (a == "--reach") reach = number(a, v, 1e-3, 1e6);
-    else if (a == "--seed") seed = static_cast<std::uint64_t>(number(a, v, 0, 1e15));
-    else if (a == "--n") sizes = numbers(a, v, 1, 1000);
-    else if (a == "--density") densities = numbers(a, v, 0.01, 0.6);
-    else usage(a, "unknown flag (--time-limit, --instances, --n, --density, --reach, --seed)");
+    if (a == "--time-limit")
+      limit = number(a, v, 0.01, 3600);
+    else if (a == "--instances")
+      instances = static_cast<int>(number(a, v, 1, 1000));
+    else if (a == "--reach")
+      reach = number(a, v, 1e-3, 1e6);
+    else if (a == "--seed")
+      seed = static_cast<std::uint64_t>(number(a, v, 0, 1e15));
+    else if (a == "--n")
+      sizes = numbers(a, v, 1, 1000);
+    else if (a == "--density")
+      densities = numbers(a, v, 0.01, 0.6);
+    else
+      usage(a, "unknown flag (--time-limit, --instances, --n, --density, --reach, --seed)");
   }
-  std::printf("# 2 x 1 table, robot.reach %g, MC 0.001, time limit %g s per planner, base seed %llu\n", reach,
-              limit, static_cast<unsigned long long>(seed));
-  std::printf("%4s %5s %4s %14s %18s %20s %8s\n", "n", "D", "inst", "strap (closest)", "strap + stands",
-              "mobile-reach", "ratio");
+  std::printf(
+      "# 2 x 1 table, robot.reach %g, MC 0.001, time limit %g s per planner, base seed %llu\n",
+      reach, limit, static_cast<unsigned long long>(seed));
+  std::printf("%4s %5s %4s %14s %18s %20s %8s\n", "n", "D", "inst", "strap (closest)",
+              "strap + stands", "mobile-reach", "ratio");
   for (double n : sizes)
     for (double density : densities) {
       double sum_strap = 0, sum_fitted = 0, sum_mine = 0, worst = 0;
       int counted = 0;
       for (int k = 0; k < instances; ++k) {
         const std::uint64_t inst_seed =
-            deriveSeed(seed, static_cast<std::uint64_t>(n) * 1000 + static_cast<std::uint64_t>(density * 100) * 10 + k);
+            deriveSeed(seed, static_cast<std::uint64_t>(n) * 1000 +
+                                 static_cast<std::uint64_t>(density * 100) * 10 + k);
         GeneratorDef def;
         def.objects = static_cast<int>(n);
         def.density = density;
@@ -111,8 +123,11 @@ int main(int argc, char** argv) {
 
         // STRAP under the closest-point model; its plan again with optimal stands
         Rng rng(deriveSeed(inst_seed, 1));
-        const Plan strap = tabletopPlanners().create("strap", {})->solve(closest, Termination::timeLimit(limit), rng);
-        const bool strap_ok = strap.status == SolveStatus::kSolved && validatePlan(closest, strap.actions).valid;
+        const Plan strap = tabletopPlanners()
+                               .create("strap", {})
+                               ->solve(closest, Termination::timeLimit(limit), rng);
+        const bool strap_ok =
+            strap.status == SolveStatus::kSolved && validatePlan(closest, strap.actions).valid;
         Run fitted;
         if (strap_ok) {
           const StandsResult s = optimizeStands(reachable, strap.actions);
@@ -123,9 +138,9 @@ int main(int argc, char** argv) {
         const Run mine = planOnce("mobile-reach", reachable, limit, deriveSeed(inst_seed, 2));
         const bool ok = strap_ok && fitted.valid && mine.valid;
         const double ratio = ok ? mine.cost / strap.cost.total : 0;
-        std::printf("%4g %5.2f %4d %9.3f (%2zu) %13.3f (%2zu) %15.3f (%2zu) %8.3f%s\n", n, density, k,
-                    strap.cost.total, strap.actions.size(), fitted.cost, fitted.actions, mine.cost, mine.actions,
-                    ratio, ok ? "" : "  (a plan missing or invalid)");
+        std::printf("%4g %5.2f %4d %9.3f (%2zu) %13.3f (%2zu) %15.3f (%2zu) %8.3f%s\n", n, density,
+                    k, strap.cost.total, strap.actions.size(), fitted.cost, fitted.actions,
+                    mine.cost, mine.actions, ratio, ok ? "" : "  (a plan missing or invalid)");
         std::fflush(stdout);
         if (!ok) continue;
         ++counted;
@@ -135,10 +150,11 @@ int main(int argc, char** argv) {
         worst = std::max(worst, ratio);
       }
       if (counted > 0)
-        std::printf("mean n=%g D=%.2f (%d instances): strap %.3f, strap + stands %.3f, mobile-reach %.3f, "
-                    "ratio of means %.3f, worst ratio %.3f\n",
-                    n, density, counted, sum_strap / counted, sum_fitted / counted, sum_mine / counted,
-                    sum_mine / sum_strap, worst);
+        std::printf(
+            "mean n=%g D=%.2f (%d instances): strap %.3f, strap + stands %.3f, mobile-reach %.3f, "
+            "ratio of means %.3f, worst ratio %.3f\n",
+            n, density, counted, sum_strap / counted, sum_fitted / counted, sum_mine / counted,
+            sum_mine / sum_strap, worst);
     }
   return 0;
 }

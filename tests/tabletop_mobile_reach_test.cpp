@@ -26,8 +26,8 @@
 namespace rearrange::tabletop {
 namespace {
 
-Instance generated(int n, double density, RobotType robot, std::optional<double> reach, std::uint64_t seed,
-                   Table table = {2.0, 1.0}) {
+Instance generated(int n, double density, RobotType robot, std::optional<double> reach,
+                   std::uint64_t seed, Table table = {2.0, 1.0}) {
   GeneratorDef def;
   def.objects = n;
   def.density = density;
@@ -47,7 +47,8 @@ Plan plan(Planner& planner, const Instance& inst, std::uint64_t iterations, std:
 // plan JSON without the fields that measure time and without the profile's name
 std::string timelessAnyProfile(const Plan& p) {
   Json j = planToJson(p);
-  for (const char* key : {"planning_time_s", "time_to_first_s", "time_to_best_s", "profile"}) j["stats"].erase(key);
+  for (const char* key : {"planning_time_s", "time_to_first_s", "time_to_best_s", "profile"})
+    j["stats"].erase(key);
   for (Json& point : j["stats"]["trace"]) point[0] = 0;
   return j.dump();
 }
@@ -96,7 +97,8 @@ double bruteForce(const Instance& inst) {
   double best = std::numeric_limits<double>::infinity();
   do {
     std::vector<Action> actions;
-    for (int k : order) actions.emplace_back(inst.disk(k).id, inst.disk(k).start, inst.disk(k).goal);
+    for (int k : order)
+      actions.emplace_back(inst.disk(k).id, inst.disk(k).start, inst.disk(k).goal);
     const StandsResult r = optimizeStands(inst, actions);
     if (r.feasible) best = std::min(best, r.cost.total);
   } while (std::next_permutation(order.begin(), order.end()));
@@ -136,7 +138,8 @@ TEST(MobileReachTest, SeveralActionsPerStandAndCheaperThanStrapsClosestPointPlan
     std::optional<Vec2> at;
     for (const Action& act : a.actions) {
       ASSERT_TRUE(act.pick_stand && act.place_stand);
-      shared += (at && (*at - *act.pick_stand).norm() < 1e-12) + ((*act.pick_stand - *act.place_stand).norm() < 1e-12);
+      shared += (at && (*at - *act.pick_stand).norm() < 1e-12) +
+                ((*act.pick_stand - *act.place_stand).norm() < 1e-12);
       at = act.place_stand;
     }
     EXPECT_GT(shared, 0) << "seed " << seed;
@@ -159,10 +162,12 @@ TEST(MobileReachTest, AGoalOutOfReachOfTheWholeBoundaryIsInfeasible) {
   def.robot = Robot{RobotType::kMobile, {1.0, 0.0}, 0.3};
   def.manipulation_cost = 0.001;
   def.disks = {{3, 0.05, {0.1, 0.1}, {1.0, 0.5}}};  // the centre: 0.5 from every side
-  const Plan p = plan(*tabletopPlanners().create("mobile-reach", {}), Instance::create(def), 100, 1);
+  const Plan p =
+      plan(*tabletopPlanners().create("mobile-reach", {}), Instance::create(def), 100, 1);
   EXPECT_EQ(p.status, SolveStatus::kInfeasible);
   EXPECT_TRUE(p.actions.empty());
-  EXPECT_NE(p.stats.message.find("object 3: its goal [1, 0.5] is farther than robot.reach 0.3"), std::string::npos)
+  EXPECT_NE(p.stats.message.find("object 3: its goal [1, 0.5] is farther than robot.reach 0.3"),
+            std::string::npos)
       << p.stats.message;
 }
 
@@ -170,7 +175,8 @@ TEST(MobileReachTest, OptionsAndProfiles) {
   const auto& entry = tabletopPlanners();
   const Instance inst = generated(6, 0.3, RobotType::kMobile, 0.6, 9);
   // STRAP's options and the share of reachable buffers; paper == default (our own planner)
-  for (const char* option : {"goal_attempt_iterations", "buffer_samples", "refine_time_s", "reachable_buffer_share"})
+  for (const char* option :
+       {"goal_attempt_iterations", "buffer_samples", "refine_time_s", "reachable_buffer_share"})
     EXPECT_NO_THROW(entry.create("mobile-reach", {std::string(option) + "=1"})) << option;
   const Plan paper = plan(*entry.create("mobile-reach", {"profile=paper"}), inst, 40, 3);
   const Plan deflt = plan(*entry.create("mobile-reach", {"profile=default"}), inst, 40, 3);
@@ -178,9 +184,11 @@ TEST(MobileReachTest, OptionsAndProfiles) {
   EXPECT_EQ(paper.stats.profile, "paper");
   EXPECT_EQ(timelessAnyProfile(paper), timelessAnyProfile(deflt));
   for (const auto& [text, needle] :
-       {std::pair("reachable_buffer_share=1.5", "--option reachable_buffer_share: must be in [0, 1]"),
+       {std::pair("reachable_buffer_share=1.5",
+                  "--option reachable_buffer_share: must be in [0, 1]"),
         std::pair("duplicate_tolerance=0", "--option duplicate_tolerance: must be in (0, 1)"),
-        std::pair("goal_attempt_iterations=0", "--option goal_attempt_iterations: must be in [1,")}) {
+        std::pair("goal_attempt_iterations=0",
+                  "--option goal_attempt_iterations: must be in [1,")}) {
     try {
       entry.create("mobile-reach", {text});
       ADD_FAILURE() << text << " was taken";
@@ -189,7 +197,8 @@ TEST(MobileReachTest, OptionsAndProfiles) {
     }
   }
   // a different share of reachable buffers is a different search, still valid
-  const Plan uniform = plan(*entry.create("mobile-reach", {"reachable_buffer_share=0"}), inst, 40, 3);
+  const Plan uniform =
+      plan(*entry.create("mobile-reach", {"reachable_buffer_share=0"}), inst, 40, 3);
   ASSERT_EQ(uniform.status, SolveStatus::kSolved);
   EXPECT_TRUE(validatePlan(inst, uniform.actions).valid);
 }
@@ -198,13 +207,20 @@ TEST(MobileReachTest, FromTheCommandLine) {
   using rearrange::testing::runCli;
   rearrange::testing::ScratchDir dir;
   const std::string inst = dir.file("i.json"), out = dir.file("p.json");
-  ASSERT_EQ(runCli("generate --objects 6 --density 0.25 --robot mobile --table 2,1 --reach 0.6 --seed 3 -o " + inst).exit_code, 0);
-  const auto solved = runCli("plan " + inst + " --planner mobile-reach --iterations 30 --seed 2 -o " + out);
+  ASSERT_EQ(runCli("generate --objects 6 --density 0.25 --robot mobile --table 2,1 --reach 0.6 "
+                   "--seed 3 -o " +
+                   inst)
+                .exit_code,
+            0);
+  const auto solved =
+      runCli("plan " + inst + " --planner mobile-reach --iterations 30 --seed 2 -o " + out);
   ASSERT_EQ(solved.exit_code, 0) << solved.err;
   const auto checked = runCli("validate " + inst + " " + out);
   EXPECT_EQ(checked.exit_code, 0) << checked.out;
   EXPECT_NE(rearrange::testing::readText(out).find("pick_stand"), std::string::npos);
-  const auto bad = runCli("plan " + inst + " --planner mobile-reach --option reachable_buffer_share=2 -o " + dir.file("q.json"));
+  const auto bad =
+      runCli("plan " + inst + " --planner mobile-reach --option reachable_buffer_share=2 -o " +
+             dir.file("q.json"));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("reachable_buffer_share"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("q.json")));

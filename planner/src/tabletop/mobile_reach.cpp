@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
-#include <utility>
 #include <unordered_map>
+#include <utility>
 
 #include "rearrange/common/input_error.h"
 #include "rearrange/tabletop/cost.h"
@@ -104,13 +104,18 @@ struct Node {
 
 // The counters a search reports in the plan's stats.
 struct SearchStats {
-  double expanded = 0, generated = 0, duplicates = 0, reexplored = 0, pruned_cost = 0, pruned_budget = 0;
+  double expanded = 0, generated = 0, duplicates = 0, reexplored = 0, pruned_cost = 0,
+         pruned_budget = 0;
   double goal_attempts = 0, goal_attempt_plans = 0, plans_out_of_reach = 0;
   std::vector<std::pair<const char*, double>> named() const {
-    return {{"expanded", expanded},           {"generated", generated},
-            {"duplicates", duplicates},       {"reexplored", reexplored},
-            {"pruned_by_cost", pruned_cost},  {"pruned_by_budget", pruned_budget},
-            {"goal_attempts", goal_attempts}, {"goal_attempt_plans", goal_attempt_plans},
+    return {{"expanded", expanded},
+            {"generated", generated},
+            {"duplicates", duplicates},
+            {"reexplored", reexplored},
+            {"pruned_by_cost", pruned_cost},
+            {"pruned_by_budget", pruned_budget},
+            {"goal_attempts", goal_attempts},
+            {"goal_attempt_plans", goal_attempt_plans},
             {"plans_out_of_reach", plans_out_of_reach}};
   }
 };
@@ -133,9 +138,12 @@ class MobileReachPlanner : public Planner {
   // the closest-point model and the stationary robot: STRAP itself
   SolveStatus solveAsStrap(SolveContext& ctx);
   std::uint64_t poseCode(int k, const Vec2& p) const;
-  std::uint64_t lastCode(int k) const { return deriveSeed(0x3EAC4ull + static_cast<std::uint64_t>(k + 1), 11); }
+  std::uint64_t lastCode(int k) const {
+    return deriveSeed(0x3EAC4ull + static_cast<std::uint64_t>(k + 1), 11);
+  }
   std::uint64_t standCode(double s) const {
-    return deriveSeed(0x57A2Dull, static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(s / cell_))));
+    return deriveSeed(0x57A2Dull,
+                      static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(s / cell_))));
   }
   void loadPath(std::uint32_t id);
   void pathActions(std::vector<Action>& out) const;
@@ -190,10 +198,11 @@ SolveStatus MobileReachPlanner::solveAsStrap(SolveContext& ctx) {
   const auto catchUp = [&ctx](std::uint64_t iterations) {
     while (ctx.iterations() < iterations) ctx.countIteration();
   };
-  const Plan plan = makeStrapPlanner(p_.strap)->solve(ctx.instance(), ctx.termination(), ctx.rng(), [&](const Plan& best) {
-    catchUp(best.stats.iterations);
-    ctx.offer(best.actions);
-  });
+  const Plan plan = makeStrapPlanner(p_.strap)->solve(ctx.instance(), ctx.termination(), ctx.rng(),
+                                                      [&](const Plan& best) {
+                                                        catchUp(best.stats.iterations);
+                                                        ctx.offer(best.actions);
+                                                      });
   catchUp(plan.stats.iterations);
   for (const auto& [key, value] : plan.stats.counters) ctx.setCounter(key, value);
   ctx.setCounter("closest_point_model", 1);
@@ -215,7 +224,8 @@ void MobileReachPlanner::loadPath(std::uint32_t id) {
   const Instance& in = *inst_;
   moves_.clear();
   for (std::int32_t v = static_cast<std::int32_t>(id); nodes_[v].object >= 0; v = nodes_[v].parent)
-    moves_.push_back({nodes_[v].object, Vec2(0, 0), nodes_[v].to, nodes_[v].pick_stand, nodes_[v].stand});
+    moves_.push_back(
+        {nodes_[v].object, Vec2(0, 0), nodes_[v].to, nodes_[v].pick_stand, nodes_[v].stand});
   std::reverse(moves_.begin(), moves_.end());
   arr_ = in.startArrangement();
   std::fill(last_move_.begin(), last_move_.end(), -1);
@@ -227,9 +237,12 @@ void MobileReachPlanner::loadPath(std::uint32_t id) {
   }
   stand_ = nodes_[id].stand;
   for (std::size_t k = 0; k < in.size(); ++k) {
-    if (last_move_[k] < 0) cur_sets_[k] = start_sets_[k];
-    else if (samePose(arr_[k], in.disk(k).goal)) cur_sets_[k] = goal_sets_[k];
-    else cur_sets_[k] = ReachSet(in.table(), arr_[k], reach_);
+    if (last_move_[k] < 0)
+      cur_sets_[k] = start_sets_[k];
+    else if (samePose(arr_[k], in.disk(k).goal))
+      cur_sets_[k] = goal_sets_[k];
+    else
+      cur_sets_[k] = ReachSet(in.table(), arr_[k], reach_);
   }
 }
 
@@ -241,8 +254,8 @@ void MobileReachPlanner::pathActions(std::vector<Action>& out) const {
                      boundaryPoint(t, m.place_stand));
 }
 
-double MobileReachPlanner::heuristic(int moved, const ReachSet& moved_set, bool moved_home, double s,
-                                     int away) const {
+double MobileReachPlanner::heuristic(int moved, const ReachSet& moved_set, bool moved_home,
+                                     double s, int away) const {
   if (away == 0) return 0;
   double farthest = 0;
   for (std::size_t kk = 0; kk < inst_->size(); ++kk) {
@@ -257,7 +270,8 @@ double MobileReachPlanner::heuristic(int moved, const ReachSet& moved_set, bool 
 
 bool MobileReachPlanner::offerWithStands(SolveContext& ctx, const std::vector<Action>& actions) {
   // MC per action is paid whatever the stands: a plan that cannot beat the best is not fitted
-  if (inst_->manipulationCost() * static_cast<double>(actions.size()) >= ctx.bestCost()) return false;
+  if (inst_->manipulationCost() * static_cast<double>(actions.size()) >= ctx.bestCost())
+    return false;
   const StandsResult fitted = optimizeStands(*inst_, actions);
   if (!fitted.feasible) {
     ++stats_.plans_out_of_reach;
@@ -272,8 +286,8 @@ void MobileReachPlanner::pruneToBest(SolveContext& ctx) {
       [&](std::uint32_t v) { releaseNode(v, nodes_, free_, index_); }));
 }
 
-void MobileReachPlanner::addChildren(SolveContext& ctx, std::uint32_t parent_id, int k, const Vec2& to,
-                                     bool to_goal, const ReachSet& to_set) {
+void MobileReachPlanner::addChildren(SolveContext& ctx, std::uint32_t parent_id, int k,
+                                     const Vec2& to, bool to_goal, const ReachSet& to_set) {
   const Instance& in = *inst_;
   const double mc = in.manipulationCost();
   const double length = in.table().perimeter();
@@ -308,12 +322,13 @@ void MobileReachPlanner::addChildren(SolveContext& ctx, std::uint32_t parent_id,
         // the goal arrangement: the stands of this sequence are the optimiser's, whichever
         // stands the search chose, so one offer serves every choice
         pathActions(actions_);
-        actions_.emplace_back(in.disk(k).id, from, to, boundaryPoint(in.table(), ps), boundaryPoint(in.table(), qs));
+        actions_.emplace_back(in.disk(k).id, from, to, boundaryPoint(in.table(), ps),
+                              boundaryPoint(in.table(), qs));
         if (offerWithStands(ctx, actions_)) pruneToBest(ctx);
         return;
       }
-      c.key = parent.key ^ poseCode(k, from) ^ poseCode(k, to) ^ lastCode(parent.object) ^ lastCode(k) ^
-              standCode(parent.stand) ^ standCode(qs);
+      c.key = parent.key ^ poseCode(k, from) ^ poseCode(k, to) ^ lastCode(parent.object) ^
+              lastCode(k) ^ standCode(parent.stand) ^ standCode(qs);
       std::uint32_t id;
       const auto it = index_.find(c.key);
       if (it != index_.end()) {
@@ -344,7 +359,8 @@ Vec2 MobileReachPlanner::sampleNear(const Vec2& stand, double r, Rng& rng) const
   // take; a few rejections, then a uniform sample on the table
   const Table& t = inst_->table();
   const double x0 = std::max(r, stand.x() - reach_), x1 = std::min(t.width - r, stand.x() + reach_);
-  const double y0 = std::max(r, stand.y() - reach_), y1 = std::min(t.height - r, stand.y() + reach_);
+  const double y0 = std::max(r, stand.y() - reach_),
+               y1 = std::min(t.height - r, stand.y() + reach_);
   if (x0 <= x1 && y0 <= y1) {
     for (int attempt = 0; attempt < 8; ++attempt) {
       const Vec2 p(uniformReal(rng, x0, x1), uniformReal(rng, y0, y1));
@@ -362,8 +378,9 @@ bool MobileReachPlanner::setUp(SolveContext& ctx) {
   reach_ = *in.robot().reach;
   cell_ = p_.strap.duplicate_tolerance * std::max(table.width, table.height);
   if (!(cell_ > 0)) cell_ = kPoseTolerance;
-  samples_ = p_.strap.buffer_samples > 0 ? p_.strap.buffer_samples
-                                         : p_.strap.buffer_samples_factor * static_cast<int>(std::max<std::size_t>(n, 1));
+  samples_ = p_.strap.buffer_samples > 0
+                 ? p_.strap.buffer_samples
+                 : p_.strap.buffer_samples_factor * static_cast<int>(std::max<std::size_t>(n, 1));
   near_samples_ = static_cast<int>(std::lround(p_.reachable_buffer_share * samples_));
   nodes_.clear();
   free_.clear();
@@ -376,7 +393,8 @@ bool MobileReachPlanner::setUp(SolveContext& ctx) {
   stats_ = {};
   local_.reset();
   if (p_.strap.goal_attempt)
-    local_ = std::make_unique<TrlbSolver>(in, p_.strap.goal_attempt_improved ? TrlbOptions{} : TrlbOptions::paper());
+    local_ = std::make_unique<TrlbSolver>(
+        in, p_.strap.goal_attempt_improved ? TrlbOptions{} : TrlbOptions::paper());
   // where each object may be picked at its start and placed at its goal; an object that must
   // move from or to a location no stand reaches has no plan
   for (std::size_t k = 0; k < n; ++k) {
@@ -386,9 +404,10 @@ bool MobileReachPlanner::setUp(SolveContext& ctx) {
     if (samePose(d.start, d.goal)) continue;
     const bool start_out = start_sets_.back().empty();
     if (start_out || goal_sets_.back().empty()) {
-      ctx.setMessage("object " + std::to_string(d.id) + ": its " + (start_out ? "start " : "goal ") +
-                     pointText(start_out ? d.start : d.goal) + " is farther than robot.reach " +
-                     numberText(reach_) + " from every point of the table's boundary");
+      ctx.setMessage("object " + std::to_string(d.id) + ": its " +
+                     (start_out ? "start " : "goal ") + pointText(start_out ? d.start : d.goal) +
+                     " is farther than robot.reach " + numberText(reach_) +
+                     " from every point of the table's boundary");
       return false;
     }
   }
@@ -411,8 +430,8 @@ bool MobileReachPlanner::setUp(SolveContext& ctx) {
 
 bool MobileReachPlanner::goalAttempt(SolveContext& ctx, const Termination& budget) {
   ++stats_.goal_attempts;
-  const TrlbStatus st =
-      local_->solve(arr_, boundaryPoint(inst_->table(), stand_), budget, ctx.rng(), local_result_, 0);
+  const TrlbStatus st = local_->solve(arr_, boundaryPoint(inst_->table(), stand_), budget,
+                                      ctx.rng(), local_result_, 0);
   if (st == TrlbStatus::kSolved) {
     ++stats_.goal_attempt_plans;
     pathActions(actions_);
@@ -451,10 +470,14 @@ void MobileReachPlanner::explore(SolveContext& ctx, std::uint32_t s, int k) {
   for (int q = 0; q < count; ++q) {
     // the first samples within reach of a stand the object is picked from
     Vec2 p;
-    if (!fixed.empty()) p = fixed[q];
-    else if (q < near_samples_) p = sampleNear(boundaryPoint(table, picks.s[q % picks.count]), r, ctx.rng());
-    else p = sampleOnTable(table, r, ctx.rng());
-    const bool usable = diskOnTable(table, p, r) && !samePose(p, arr_[k]) && (t < 0 || !clear(anc_, p)) && clear(arr_, p);
+    if (!fixed.empty())
+      p = fixed[q];
+    else if (q < near_samples_)
+      p = sampleNear(boundaryPoint(table, picks.s[q % picks.count]), r, ctx.rng());
+    else
+      p = sampleOnTable(table, r, ctx.rng());
+    const bool usable = diskOnTable(table, p, r) && !samePose(p, arr_[k]) &&
+                        (t < 0 || !clear(anc_, p)) && clear(arr_, p);
     if (!usable) continue;
     const ReachSet to_set(table, p, reach_);
     if (!to_set.empty()) addChildren(ctx, s, k, p, false, to_set);
@@ -466,7 +489,9 @@ void MobileReachPlanner::refineBest(SolveContext& ctx) {
   // the stands), then the stands are fitted again; kept when cheaper
   const Termination& t = ctx.termination();
   const Termination stop =
-      t.hasTimeLimit() ? t.withTimeLimit(std::max(t.timeLimitSeconds(), ctx.elapsedSeconds()) + p_.strap.refine_time_s) : t;
+      t.hasTimeLimit() ? t.withTimeLimit(std::max(t.timeLimitSeconds(), ctx.elapsedSeconds()) +
+                                         p_.strap.refine_time_s)
+                       : t;
   InstanceDef def = inst_->definition();
   def.robot.reach.reset();
   const Instance closest_point = Instance::create(std::move(def));
@@ -522,7 +547,8 @@ SolveStatus MobileReachPlanner::doSolve(SolveContext& ctx) {
     }
     // every object not at its goal except the one moved last (STRAP's rule 1)
     for (std::size_t k = 0; k < in.size(); ++k) {
-      if (static_cast<int>(k) == nodes_[top.node].object || samePose(arr_[k], in.disk(k).goal)) continue;
+      if (static_cast<int>(k) == nodes_[top.node].object || samePose(arr_[k], in.disk(k).goal))
+        continue;
       if (ctx.shouldStopNow()) {
         result = SolveStatus::kTimedOut;
         break;
@@ -531,10 +557,13 @@ SolveStatus MobileReachPlanner::doSolve(SolveContext& ctx) {
     }
     if (result != SolveStatus::kSolved) break;
     if (local_ && top.node != root)
-      goalAttempt(ctx, ctx.termination().withIterations(static_cast<std::uint64_t>(p_.strap.goal_attempt_iterations)));
+      goalAttempt(ctx, ctx.termination().withIterations(
+                           static_cast<std::uint64_t>(p_.strap.goal_attempt_iterations)));
     if (open_.size() > p_.strap.max_open)
-      stats_.pruned_budget += static_cast<double>(open_.shrinkTo(
-          p_.strap.max_open / 2, live, [&](std::uint32_t v) { releaseNode(v, nodes_, free_, index_); }));
+      stats_.pruned_budget +=
+          static_cast<double>(open_.shrinkTo(p_.strap.max_open / 2, live, [&](std::uint32_t v) {
+            releaseNode(v, nodes_, free_, index_);
+          }));
   }
   if (p_.strap.refine && ctx.hasSolution() && !ctx.bestSteps().empty()) refineBest(ctx);
   for (const auto& [key, value] : stats_.named()) ctx.setCounter(key, value);
@@ -555,7 +584,8 @@ std::vector<OptionSpec> mobileReachOptionSpecs() {
     specs.push_back(std::move(spec));
     if (specs.back().name == "buffer_samples_factor")
       specs.push_back({"reachable_buffer_share", OptionType::kDouble, "0.5",
-                       "share of the buffer samples drawn within robot.reach of the stand the object is picked from"});
+                       "share of the buffer samples drawn within robot.reach of the stand the "
+                       "object is picked from"});
   }
   specs.push_back(profileOptionSpec());
   return specs;
@@ -566,12 +596,16 @@ std::unique_ptr<Planner> makeMobileReachPlanner(const MobileReachParams& params)
 }
 
 std::unique_ptr<Planner> makeMobileReachPlanner(const PlannerOptions& o) {
-  const auto range = [](const std::string& name, const std::string& interval, const std::string& got) {
-    return InputError("--option " + name + ": must be in " + interval + " for mobile-reach, got " + got);
+  const auto range = [](const std::string& name, const std::string& interval,
+                        const std::string& got) {
+    return InputError("--option " + name + ": must be in " + interval + " for mobile-reach, got " +
+                      got);
   };
   const auto whole = [&](const char* name, std::int64_t lo, std::int64_t hi) {
     const std::int64_t v = o.getInt(name);
-    if (v < lo || v > hi) throw range(name, "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]", std::to_string(v));
+    if (v < lo || v > hi)
+      throw range(name, "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+                  std::to_string(v));
     return v;
   };
   // a real number in [lo, hi], or (lo, hi) when `open`
@@ -579,7 +613,9 @@ std::unique_ptr<Planner> makeMobileReachPlanner(const PlannerOptions& o) {
     const double v = o.getDouble(name);
     const bool inside = open ? v > lo && v < hi : v >= lo && v <= hi;
     if (!inside)
-      throw range(name, (open ? "(" : "[") + numberText(lo) + ", " + numberText(hi) + (open ? ")" : "]"), numberText(v));
+      throw range(name,
+                  (open ? "(" : "[") + numberText(lo) + ", " + numberText(hi) + (open ? ")" : "]"),
+                  numberText(v));
     return v;
   };
   MobileReachParams p;
