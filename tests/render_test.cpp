@@ -4,16 +4,21 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <set>
 
 #include "rearrange/common/input_error.h"
 #include "rearrange/lattice/instance.h"
 #include "rearrange/render/animation.h"
 #include "rearrange/render/canvas.h"
+#include "rearrange/render/evidence.h"
+#include "rearrange/render/text.h"
+#include "rearrange/render/timelapse.h"
 #include "rearrange/render/lattice_view.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/tabletop/generator.h"
 #include "support/cli_runner.h"
+#include "support/gif_reader.h"
 
 namespace rearrange::render {
 namespace {
@@ -175,6 +180,75 @@ TEST(ImageFilesTest, PngAndGifRoundTrip) {
   EXPECT_EQ(info.frames, 2);
   EXPECT_EQ(dir.count(), 2u);
   EXPECT_THROW(readPng(dir.file("a.gif")), rearrange::InputError);
+}
+
+// Noise (seeded, our own bytes from the generator) compresses badly: a few frames fill a budget.
+Image noiseFrame(int w, int h, std::mt19937_64& rng) {
+  Image img(w, h);
+  for (std::uint8_t& v : img.rgb) v = static_cast<std::uint8_t>(rng() >> 56);
+  return img;
+}
+
+TEST(TimelapseGifTest, KeepsEvenlySpacedFramesFitsItsLengthAndShrinksToItsSize) {
+  testing::ScratchDir dir;
+  TimelapseDef def;
+  def.fps = 10;
+  def.max_seconds = 2;
+  def.max_frames = 16;
+  def.max_bytes = 60'000;
+  TextPainter text;
+  const auto write = [&](const std::string& name) {
+    std::mt19937_64 rng(7);
+    TimelapseGif gif(dir.file(name), def);
+    for (int k = 0; k < 61; ++k) gif.add(noiseFrame(96, 64, rng), k / def.fps, "step " + std::to_string(k / 10 + 1));
+    EXPECT_TRUE(gif.finish(text));
+    return gif.result();
+  };
+  const TimelapseResult r = write("a.gif");
+  const testing::ReadGif back = testing::readGifBack(dir.file("a.gif"));
+  // 61 frames of 6 s: every fourth kept (0, 4, ..., 60), shown 2 s in all
+  EXPECT_EQ(back.frames, 16);
+  EXPECT_EQ(r.frames, back.frames);
+  EXPECT_LE(back.duration_cs, 200);
+  EXPECT_GE(back.duration_cs, 190);
+  EXPECT_EQ(back.duration_cs, r.duration_cs);
+  EXPECT_NEAR(r.speedup, 6.4 / 1.95, 1e-9);
+  // scaled down to fit the bytes, keeping the aspect
+  EXPECT_LE(back.bytes, def.max_bytes);
+  EXPECT_LT(back.width, 96);
+  EXPECT_NEAR(back.height, back.width * 64.0 / 96, 1.0);
+  EXPECT_EQ(back.width, r.width);
+  // the same frames give the same bytes
+  write("b.gif");
+  EXPECT_EQ(testing::readText(dir.file("a.gif")), testing::readText(dir.file("b.gif")));
+
+  // a speedup of its own: the length follows the simulated time, whatever max_seconds says
+  def.speedup = 0.5;
+  def.max_bytes = 3'000'000;
+  write("slow.gif");
+  const testing::ReadGif slow = testing::readGifBack(dir.file("slow.gif"));
+  EXPECT_EQ(slow.width, 96);
+  EXPECT_NEAR(slow.duration_cs, 6.4 / 0.5 * 100, 1);
+
+  TimelapseGif empty(dir.file("c.gif"), def);
+  EXPECT_FALSE(empty.finish(text));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.gif")));
+  def.speedup = -1;
+  EXPECT_THROW(TimelapseGif(dir.file("d.gif"), def), std::invalid_argument);
+}
+
+TEST(StepNamesTest, EveryNewActionIsTheNextStepNamedByItsLabel) {
+  StepNames names("action");
+  names.setLabels({"action 0: pick 3 -> goal (0.10, 0.20)", "action 1: pick 5 -> buffer (0.40, 0.60)"});
+  EXPECT_EQ(names.name(-1), "start");
+  EXPECT_EQ(names.name(0), "step 1 - action 0: pick 3 -> goal (0.10, 0.20)");
+  EXPECT_EQ(names.name(0), "step 1 - action 0: pick 3 -> goal (0.10, 0.20)");
+  EXPECT_EQ(names.name(-1), "after step 1");
+  EXPECT_EQ(names.name(1), "step 2 - action 1: pick 5 -> buffer (0.40, 0.60)");
+  // a re-grasp of action 0 after action 1 is a step of its own; indices beyond the labels too
+  EXPECT_EQ(names.name(0), "step 3 - action 0: pick 3 -> goal (0.10, 0.20)");
+  EXPECT_EQ(names.name(7), "step 4 - action 7");
+  EXPECT_EQ(names.steps(), 4);
 }
 
 TEST(ImageFilesTest, FitIntoCentresSmallerImagesAndShrinksLargerOnes) {

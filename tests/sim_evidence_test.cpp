@@ -9,6 +9,7 @@
 #include "rearrange/render/image.h"
 #include "support/cli_runner.h"
 #include "support/evidence_folder.h"
+#include "support/gif_reader.h"
 
 namespace rearrange::testing {
 namespace {
@@ -92,6 +93,55 @@ TEST(EvidenceViewTest, TopViewFramesAndCameraFlagsAreHonouredAndCheckedBeforeSim
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_NE(r.err.find(std::string(bad).substr(1, std::string(bad).find(' ', 1) - 1)), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir.file("report.json"))) << bad;
+  }
+}
+
+// The first five actions of a strap plan of the default scene: about 25 s simulated.
+const char* const kDefaultScenePrefix = R"({"type": "tabletop-plan", "planner": "strap", "status": "solved", "actions": [
+{"object": 7, "pick": [0.4108767384501511, 0.10302094599454359], "place": [0.24574970827771442, 0.10048401978729449]},
+{"object": 10, "pick": [0.4595340505770665, 0.6887407680442463], "place": [0.5772597049549365, 0.5479595354591332]},
+{"object": 0, "pick": [0.625716446381555, 0.3513595285214988], "place": [0.9099536299372237, 0.5275636095041041]},
+{"object": 5, "pick": [0.759782365036805, 0.6285085339293757], "place": [0.4043898123313917, 0.6562057897978224]},
+{"object": 11, "pick": [0.634404993892185, 0.8101023466079792], "place": [0.7165386417204026, 0.6993786972854632]}]})";
+
+TEST(EvidenceGifTest, TheAnimationIsATimeLapseOfAtMost20sAnd3MBAndSpeedupScalesIt) {
+  ScratchDir dir;
+  const std::string plan = dir.write("plan.json", kDefaultScenePrefix);
+  const auto run = [&](const std::string& name, const std::string& extra) {
+    // the prefix leaves objects off their goals: exit 1 (failure), evidence written all the same
+    const CliResult r = runCli("simulate " + kScenes + "/default.json " + plan + " -o " + dir.file(name + ".json") +
+                               " --render " + dir.file(name) + " --fps 5 --width 160 --height 120 --no-replay" + extra);
+    EXPECT_LE(r.exit_code, 1) << r.err;
+    return readJsonFile(dir.file(name + ".json"))["sim_time_s"].get<double>();
+  };
+  const double simulated = run("default", "");
+  ASSERT_GT(simulated, 21.0) << "the episode must be longer than the GIF may be";
+  const ReadGif fit = readGifBack(dir.file("default") + "/animation.gif");
+  EXPECT_LE(fit.duration_cs, 2000);
+  EXPECT_GE(fit.duration_cs, 1900) << "the time-lapse fills its 20 s";
+  EXPECT_LE(fit.bytes, 3'000'000u);
+  EXPECT_EQ(fit.width, 160);
+  EXPECT_GT(fit.frames, 20);
+  // the step counter along the top: dark text on a light band
+  int dark = 0;
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 80; ++x) dark += fit.first.at(x, y).r < 100;
+  EXPECT_GT(dark, 10) << "no caption on the first frame";
+
+  // --speedup X: the GIF lasts the simulated time / X (within a frame interval of 0.2 s), the
+  // same frames
+  run("fast", " --speedup 2");
+  const ReadGif fast = readGifBack(dir.file("fast") + "/animation.gif");
+  EXPECT_NEAR(fast.duration_cs / 100.0, simulated / 2, 0.15);
+  EXPECT_EQ(fast.frames, fit.frames);
+
+  for (const char* bad : {"0", "-2", "abc", "1e9"}) {
+    const CliResult r = runCli("simulate " + kScenes + "/default.json " + plan + " -o " + dir.file("bad.json") +
+                               " --render " + dir.file("bad") + " --speedup " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("--speedup"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("bad.json"))) << bad;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("bad"))) << bad;
   }
 }
 

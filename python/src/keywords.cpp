@@ -100,13 +100,13 @@ std::optional<render::EvidenceDef> evidenceArgument(Keywords& kw,
                                                     const render::EvidenceDef& defaults) {
   render::EvidenceDef d = defaults;
   const auto width = kw.integer("width"), height = kw.integer("height");
-  const auto fps = kw.number("fps"), id = kw.number("id_resolution");
+  const auto fps = kw.number("fps"), id = kw.number("id_resolution"), speedup = kw.number("speedup");
   const auto view = kw.text("view");
   const auto replay = kw.boolean("replay");
   d.camera = orbitArgument(kw, d.camera);
   d.gl = glArgument(kw);
   if (!render_dir) {
-    for (const char* name : {"width", "height", "fps", "id_resolution", "view", "azimuth",
+    for (const char* name : {"width", "height", "fps", "speedup", "id_resolution", "view", "azimuth",
                              "elevation", "distance", "fov", "replay"})
       if (kw.has(name))
         throw InputError(std::string(name) + ": applies to rendered evidence; give render_dir too");
@@ -123,6 +123,11 @@ std::optional<render::EvidenceDef> evidenceArgument(Keywords& kw,
   d.width = width ? side(*width) : d.width;
   d.height = height ? side(*height) : d.height;
   d.fps = fps.value_or(d.fps);
+  // 0 is the C++ default (fit into 20 s), not a value to pass
+  if (speedup && !(*speedup > 0 && *speedup <= 1e6))
+    throw InputError("speedup: must be in (0, 1e6] simulated seconds per second of the GIF, got " +
+                     Json(*speedup).dump());
+  d.speedup = speedup.value_or(d.speedup);
   d.id_px_per_mm = id.value_or(d.id_px_per_mm);
   d.replay = replay.value_or(d.replay);
   return d;

@@ -209,7 +209,8 @@ void defineTabletop(py::module_& m) {
       "list: pushes and drops, docs/formats.md); closed_loop=True with\n"
       "observe ('pixels' or 'physics'), correct_mm, max_corrections, max_replans, place_adjustments,\n"
       "replan_planner, replan_time_limit; with render_dir the evidence (and report.image_check, evidence):\n"
-      "width, height, fps, id_resolution, view ('perspective' or 'top'), azimuth, elevation,\n"
+      "width, height, fps, speedup (of animation.gif; default: at most 20 s), id_resolution, view\n"
+      "('perspective' or 'top'), azimuth, elevation,\n"
       "distance, fov; gl ('egl', 'osmesa' or 'auto': EGL when it starts, else OSMesa) for the evidence\n"
       "and the pixel observer; report.gl says which drew the evidence.");
   m.def("rollout", &rollout, py::arg("instance"), py::arg("plan"), py::arg("episodes") = 10, py::arg("seed") = 1,

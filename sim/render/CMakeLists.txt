@@ -7,6 +7,7 @@ pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_package(PNG REQUIRED)
 find_package(GIF REQUIRED)
 find_package(Freetype REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_library(rearrange_render
   src/animation.cpp
@@ -33,10 +34,11 @@ add_library(rearrange_render
   src/simulation_report.cpp
   src/tabletop_view.cpp
   src/text.cpp
+  src/timelapse.cpp
 )
 add_library(rearrange::render ALIAS rearrange_render)
 target_include_directories(rearrange_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                   $<INSTALL_INTERFACE:include>)
 target_link_libraries(rearrange_render
   PUBLIC rearrange::planner rearrange::robots rearrange::sim Eigen3::Eigen
-  PRIVATE PkgConfig::OSMESA PkgConfig::EGL Threads::Threads PNG::PNG GIF::GIF Freetype::Freetype)
+  PRIVATE PkgConfig::OSMESA PkgConfig::EGL Threads::Threads PNG::PNG GIF::GIF Freetype::Freetype ZLIB::ZLIB)

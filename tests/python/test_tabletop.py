@@ -228,7 +228,7 @@ def test_simulate_with_evidence(tmp_path, swap4, swap4_plan):
     assert {"start.png", "goal.png", "final.png", "animation.gif", "summary.png", "replay.html", "index.html"} <= names
     assert all(pathlib.Path(p).is_file() for p in report["evidence"])
     bare = rearrange.simulate(swap4, swap4_plan, render_dir=str(tmp_path / "bare"), width=160, fps=1, view="top",
-                              replay=False)
+                              replay=False, speedup=4.0)
     assert "replay.html" not in {pathlib.Path(p).name for p in bare["evidence"]}
     assert not (tmp_path / "bare" / "replay.html").exists()
 
@@ -239,6 +239,7 @@ def test_simulate_bad_options_name_the_keyword(tmp_path, swap4, swap4_plan):
         (dict(world_scale=1000), r"^world_scale: must be in"),
         (dict(disk_height=-1), r"^disk_height: must be in"),
         (dict(render_dir=str(tmp_path / "e"), fps=100), r"^fps: must be in"),
+        (dict(render_dir=str(tmp_path / "e"), speedup=0), r"^speedup: must be in"),
         (dict(render_dir=str(tmp_path / "e"), width=5), r"^width/height: must be between 16"),
         (dict(render_dir=str(tmp_path / "e"), width=8000, height=8000), r"^width/height: .*beyond the limit"),
         (dict(render_dir=str(tmp_path / "e"), view="side"), r"^view: must be perspective or top"),
@@ -246,6 +247,7 @@ def test_simulate_bad_options_name_the_keyword(tmp_path, swap4, swap4_plan):
         (dict(render_dir=str(tmp_path / "e"), id_resolution=20), r"^id_resolution: must be in"),
         (dict(width=320), r"^width: applies to rendered evidence"),
         (dict(replay=False), r"^replay: applies to rendered evidence"),
+        (dict(speedup=2), r"^speedup: applies to rendered evidence"),
     ]
     for kwargs, message in cases:
         with pytest.raises(ValueError, match=message):

@@ -44,6 +44,11 @@ void addEvidenceOptions(CLI::App& app, EvidenceArgs& a) {
   option(app, "--fps", a.def.fps, "F", "animation frames per simulated second")
       ->check(halfOpenRange(0, 60))
       ->group(group);
+  option(app, "--speedup", a.def.speedup, "X",
+         "animation.gif plays X simulated seconds per second")
+      ->check(halfOpenRange(0, 1e6))
+      ->default_str("fit into 20 s")
+      ->group(group);
   option(app, "--id-resolution", a.def.id_px_per_mm, "PX_PER_MM", "the ID render's resolution")
       ->check(closedRange(1, 8, "pixels per mm"))
       ->group(group);

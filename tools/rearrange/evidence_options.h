@@ -1,6 +1,6 @@
 #pragma once
 // The evidence options shared by `simulate` and `lattice simulate`:
-//   --render DIR [--width PX] [--height PX] [--fps F] [--id-resolution PX_PER_MM]
+//   --render DIR [--width PX] [--height PX] [--fps F] [--speedup X] [--id-resolution PX_PER_MM]
 //   [--view perspective|top] [--azimuth DEG] [--elevation DEG] [--distance D] [--fov DEG]
 //   [--no-replay]
 // and the three-quarter camera's options alone, which `render` takes too; the options of the

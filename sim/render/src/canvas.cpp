@@ -4,9 +4,7 @@
 #include <cmath>
 
 namespace rearrange::render {
-namespace {
 
-// The image at w x h (not larger than it): every pixel the mean of the source pixels it covers.
 Image shrink(const Image& src, int w, int h) {
   Image out(w, h);
   for (int y = 0; y < h; ++y) {
@@ -25,8 +23,6 @@ Image shrink(const Image& src, int w, int h) {
   }
   return out;
 }
-
-}  // namespace
 
 Image fitInto(const Image& image, int width, int height, Rgb background) {
   const double scale = std::min({1.0, static_cast<double>(width) / image.width, static_cast<double>(height) / image.height});

@@ -23,6 +23,17 @@ std::string fixed(double v, int digits) {
 
 }  // namespace
 
+std::string StepNames::name(int action) {
+  if (action < 0) return steps_ == 0 ? "start" : "after step " + std::to_string(steps_);
+  if (action != action_) {
+    ++steps_;
+    action_ = action;
+  }
+  const std::size_t a = static_cast<std::size_t>(action);
+  return "step " + std::to_string(steps_) + " - " +
+         (a < labels_.size() ? labels_[a] : unit_ + " " + std::to_string(action));
+}
+
 EvidenceRecorder::EvidenceRecorder(const tabletop::Instance& instance, double world_scale, double disk_height,
                                    const robots::RobotModel& robot, EvidenceDef def)
     : instance_(instance),
@@ -47,6 +58,7 @@ EvidenceRecorder::EvidenceRecorder(const tabletop::Instance& instance, double wo
 }
 
 void EvidenceRecorder::setActionLabels(std::vector<std::string> labels) {
+  steps_.setLabels(labels);
   if (replay_) replay_->setActionLabels(std::move(labels));
 }
 
@@ -89,7 +101,7 @@ std::vector<LegendEntry> EvidenceRecorder::legend(const std::vector<std::string>
 Image EvidenceRecorder::frameView(const EvidenceSnapshot& s, const std::string& title) {
   Image img = def_.top_frames ? renderer_.topDown(frameOf(s, true, true), def_.width, 0.04, 1)
                               : renderer_.perspective(frameOf(s, true, true), def_.width, def_.height, 1, def_.camera);
-  text_.draw(img, 8, 6, title, std::clamp(def_.height / 28, 10, 20), Rgb{30, 30, 30});
+  if (!title.empty()) text_.draw(img, 8, 6, title, std::clamp(def_.height / 28, 10, 20), Rgb{30, 30, 30});
   return img;
 }
 
@@ -110,14 +122,14 @@ void EvidenceRecorder::start(const EvidenceSnapshot& s) {
 
 void EvidenceRecorder::frame(const EvidenceSnapshot& s) {
   if (!files_.frameDue(s.time)) return;
-  files_.addFrame(frameView(s, "t = " + fixed(s.time, 1) + " s"));
+  files_.addFrame(frameView(s, ""), s.time, steps_.name(s.action) + "   t = " + fixed(s.time, 1) + " s");
   if (replay_) replay_->frame(s);
 }
 
 void EvidenceRecorder::placed(int action, const EvidenceSnapshot& s) {
   char name[32];
   std::snprintf(name, sizeof name, "place_%03d.png", action);
-  files_.png(name, frameView(s, "after action " + std::to_string(action) + ", t = " + fixed(s.time, 1) + " s"));
+  files_.png(name, frameView(s, steps_.name(action) + ", t = " + fixed(s.time, 1) + " s"));
 }
 
 ImageCheck EvidenceRecorder::finish(const EvidenceSnapshot& s, const std::vector<Eigen::Vector2d>& physics_xy,

@@ -45,18 +45,34 @@ std::pair<int, int> canvasSize(const EvidenceDef& def, const tabletop::Table& ta
   return {static_cast<int>(cw * s), static_cast<int>(ch * s)};
 }
 
+// The GIF's definition; a bad rate or speedup is refused by the constructor, naming the flag.
+TimelapseDef timelapseDef(const EvidenceDef& def) {
+  TimelapseDef t;
+  t.fps = def.fps > 0 && def.fps <= 60 ? def.fps : 1;
+  t.speedup = def.speedup >= 0 && std::isfinite(def.speedup) ? def.speedup : 0;
+  return t;
+}
+
 }  // namespace
+
+void checkSpeedup(double speedup) {
+  // 0 (the default) fits the episode into 20 s; a factor is at most 10^6
+  if (!(speedup == 0 || (speedup > 0 && speedup <= 1e6)))
+    throw InputError("--speedup: must be positive and at most 1e6 (simulated seconds per second of the GIF), got " +
+                     std::to_string(speedup));
+}
 
 EvidenceFiles::EvidenceFiles(const EvidenceDef& def, const tabletop::Table& world_table, double id_px_per_mm)
     : directory_(def.directory),
       fps_(def.fps),
       // a bad rate is refused below, naming --fps
-      gif_(inDirectory(def.directory, "animation.gif"), def.fps > 0 ? def.fps : 1),
+      gif_(inDirectory(def.directory, "animation.gif"), timelapseDef(def)),
       mp4_(inDirectory(def.directory, "animation.mp4"), def.fps > 0 ? def.fps : 1) {
   if (!(def.id_px_per_mm >= 1.0)) throw InputError("--id-resolution: must be at least 1 pixel per mm");
   if (def.width < 16 || def.height < 16 || def.top_width < 16)
     throw InputError("--width/--height: must be at least 16 pixels");
   if (!(def.fps > 0 && def.fps <= 60)) throw InputError("--fps: must be in (0, 60]");
+  checkSpeedup(def.speedup);
   checkSizes(def, world_table, id_px_per_mm);
   std::tie(canvas_width_, canvas_height_) = canvasSize(def, world_table);
   std::error_code ec;
@@ -77,10 +93,13 @@ bool EvidenceFiles::frameDue(double time) {
   return true;
 }
 
-void EvidenceFiles::addFrame(const Image& image) {
-  encoder_.add([this, image] {
-    gif_.add(image);
-    mp4_.add(image);
+void EvidenceFiles::addFrame(const Image& image, double time, const std::string& caption) {
+  encoder_.add([this, image, time, caption] {
+    gif_.add(image, time, caption);
+    if (!mp4_.enabled()) return;
+    Image captioned = image;
+    drawCaption(caption_text_, captioned, caption);
+    mp4_.add(captioned);
   });
 }
 
@@ -122,7 +141,7 @@ void EvidenceFiles::replay(const ReplayRecorder& recorder, const ReplayResult& r
 
 void EvidenceFiles::writeAnimation() {
   encoder_.drain();
-  if (gif_.finish()) written_.push_back(gif_.path());
+  if (gif_.finish(caption_text_)) written_.push_back(gif_.path());
   const std::string mp4 = inDirectory(directory_, "animation.mp4");
   if (mp4_.finish()) written_.push_back(mp4);
 }

@@ -82,6 +82,7 @@ LatticeEvidenceRecorder::LatticeEvidenceRecorder(LatticeScene scene, const robot
 }
 
 void LatticeEvidenceRecorder::setActionLabels(std::vector<std::string> labels) {
+  steps_.setLabels(labels);
   if (replay_) replay_->setActionLabels(std::move(labels));
 }
 
@@ -110,7 +111,7 @@ std::vector<LegendEntry> LatticeEvidenceRecorder::legend() const {
 Image LatticeEvidenceRecorder::view(const EvidenceSnapshot& s, const std::string& title) {
   Image img = def_.top_frames ? renderer_.topDown(frameOf(s, true), def_.width, 0.04, 1)
                               : renderer_.perspective(frameOf(s, true), def_.width, def_.height, 1, def_.camera);
-  text_.draw(img, 8, 6, title, std::clamp(def_.height / 28, 10, 20), Rgb{30, 30, 30});
+  if (!title.empty()) text_.draw(img, 8, 6, title, std::clamp(def_.height / 28, 10, 20), Rgb{30, 30, 30});
   return img;
 }
 
@@ -134,7 +135,7 @@ void LatticeEvidenceRecorder::start(const EvidenceSnapshot& s) {
 
 void LatticeEvidenceRecorder::frame(const EvidenceSnapshot& s) {
   if (!files_.frameDue(s.time)) return;
-  files_.addFrame(view(s, "t = " + fixed(s.time, 1) + " s"));
+  files_.addFrame(view(s, ""), s.time, steps_.name(s.action) + "   t = " + fixed(s.time, 1) + " s");
   if (replay_) replay_->frame(s);
 }
 
@@ -145,7 +146,7 @@ void LatticeEvidenceRecorder::operation(int index, const EvidenceSnapshot& s) {
   std::string held;
   for (std::size_t i = 0; i < s.disks.size(); ++i)
     if (s.disks[i].translation().z() > scene_.object_height) held += " " + std::to_string(i + 1);
-  files_.png(name, view(s, "after operation " + std::to_string(index) + ", t = " + fixed(s.time, 1) + " s, cups hold:" +
+  files_.png(name, view(s, steps_.name(index) + ", t = " + fixed(s.time, 1) + " s, cups hold:" +
                           (held.empty() ? std::string(" nothing") : held)));
 }
 

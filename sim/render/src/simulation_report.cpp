@@ -135,6 +135,7 @@ void checkEvidenceDef(const EvidenceDef& d) {
   if (!d.top_frames) requireImageSize(d.width, d.height, "--width/--height");
   if (!(d.fps > 0 && d.fps <= 60))
     throw InputError("--fps: must be in (0, 60], got " + Json(d.fps).dump());
+  checkSpeedup(d.speedup);
   requireIn(d.id_px_per_mm, 1, 8, "--id-resolution", " pixels per mm");
   checkOrbitView(d.camera);
   if (d.replay) requireThreeJs();

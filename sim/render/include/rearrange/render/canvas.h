@@ -5,6 +5,9 @@
 
 namespace rearrange::render {
 
+// The image at w x h, not larger than it: every pixel the mean of the source pixels it covers.
+Image shrink(const Image& image, int w, int h);
+
 Image fitInto(const Image& image, int width, int height, Rgb background = Rgb{255, 255, 255});
 
 }  // namespace rearrange::render

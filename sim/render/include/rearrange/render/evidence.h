@@ -6,7 +6,9 @@
 //   goal.png       top-down view of the start with the goal outlines
 //   place_NNN.png  the same view after action NNN released its object
 //   final.png      top-down view of the final state, goal outlines, per-object goal error
-//   animation.gif  the whole rollout in the same view (animation.mp4 too when ffmpeg is
+//   animation.gif  the whole rollout in the same view as a time-lapse (timelapse.h: at most
+//                  20 s and 3 MB unless EvidenceDef::speedup says otherwise), the step counter
+//                  and action on every frame (animation.mp4 too, in real time, when ffmpeg is
 //                  installed)
 //   summary.png    start, goal and final side by side under the verdict
 //   replay.html    the interactive 3D replay (replay.h), unless EvidenceDef::replay is false
@@ -40,12 +42,30 @@ struct EvidenceSnapshot {
   int action = -1;  // the plan index being executed (the observer's), -1 outside actions
 };
 
+// Names the steps of an episode on its frames: each new action index the observer reports is the
+// next step, so re-grasps and re-plans count. name(): "step 12 - action 3: pick 5 -> goal (0.41,
+// 0.66)" with the plan's labels (actionLabels or operationLabels, replay.h), else "step 12 -
+// action 3"; "start" before the first action, "after step 12" between and after actions.
+class StepNames {
+ public:
+  explicit StepNames(std::string unit) : unit_(std::move(unit)) {}
+  void setLabels(std::vector<std::string> labels) { labels_ = std::move(labels); }
+  std::string name(int action);
+  int steps() const { return steps_; }
+
+ private:
+  std::string unit_;
+  std::vector<std::string> labels_;
+  int steps_ = 0, action_ = -1;
+};
+
 struct EvidenceDef {
   std::string directory;
   int width = 640;            // three-quarter frames and the animation
   int height = 480;
   int top_width = 800;        // top-down images
   double fps = 10;            // animation frames per simulated second
+  double speedup = 0;         // --speedup: simulated seconds per GIF second; 0: at most 20 s
   double id_px_per_mm = 1.0;  // ID render: pixels per instance millimetre (>= 1)
   double flag_mm = 1.0;       // image vs physics disagreement that is flagged
   OrbitView camera;           // the three-quarter camera
@@ -85,6 +105,7 @@ class EvidenceRecorder {
   RobotDrawer robot_;
   MeshId pedestal_;
   TextPainter text_;
+  StepNames steps_{"action"};
   EvidenceFiles files_;
   std::unique_ptr<ReplayRecorder> replay_;
   Image start_image_, goal_image_;

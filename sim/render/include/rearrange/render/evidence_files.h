@@ -1,9 +1,9 @@
 #pragma once
 // The directory of one episode's evidence, shared by the tabletop and lattice recorders: it
 // checks the definition and every image size, creates the directory, writes the still images
-// (all at one size), paces the animation (fps frames per simulated second) and encodes each
-// frame as it comes (animation.gif, and animation.mp4 when ffmpeg is installed), and lists every
-// file written. Encoding (PNG, GIF, MP4) runs off the caller's thread, in order, on an
+// (all at one size), paces the animation (fps frames per simulated second), keeps its frames for
+// the time-lapse animation.gif (timelapse.h) and encodes each one as it comes into animation.mp4
+// (when ffmpeg is installed, in real time), each with its caption, and lists every file written. Encoding (PNG, GIF, MP4) runs off the caller's thread, in order, on an
 // EncodeQueue (encode_queue.h): the same bytes as encoding in place; a failure is thrown by a
 // later png(), addFrame() or writeAnimation().
 #include <string>
@@ -13,6 +13,8 @@
 #include "rearrange/render/animation.h"
 #include "rearrange/render/encode_queue.h"
 #include "rearrange/render/image.h"
+#include "rearrange/render/text.h"
+#include "rearrange/render/timelapse.h"
 #include "rearrange/tabletop/instance.h"
 
 namespace rearrange::render {
@@ -20,7 +22,9 @@ namespace rearrange::render {
 struct EvidenceDef;
 class ReplayRecorder;
 struct ReplayResult;
-class TextPainter;
+
+// --speedup: 0 (fit the GIF into 20 s) or a factor in (0, 1e6]; InputError naming the flag.
+void checkSpeedup(double speedup);
 
 class EvidenceFiles {
  public:
@@ -34,10 +38,14 @@ class EvidenceFiles {
   void png(const std::string& name, const Image& image);
   // True (and the next frame scheduled) when an animation frame is due at this simulated time.
   bool frameDue(double time);
-  void addFrame(const Image& image);
-  // Waits for every encode, then renames the finished animation files into place; nothing
-  // without frames.
+  // An animation frame at this simulated time; the caption (the step counter and the action) is
+  // drawn along its top.
+  void addFrame(const Image& image, double time, const std::string& caption);
+  // Waits for every encode, then writes the time-lapse GIF and renames the MP4 into place;
+  // nothing without frames.
   void writeAnimation();
+  // What the GIF came to (after writeAnimation).
+  const TimelapseResult& gif() const { return gif_.result(); }
   // summary.png: the panels (caption, image) side by side under the verdict, on the one canvas.
   void summary(TextPainter& text, const std::vector<std::pair<std::string, Image>>& panels,
                const std::string& verdict, bool success);
@@ -50,8 +58,9 @@ class EvidenceFiles {
   std::string directory_;
   double fps_;
   int canvas_width_ = 0, canvas_height_ = 0;
-  GifStreamWriter gif_;
+  TimelapseGif gif_;
   Mp4StreamWriter mp4_;
+  TextPainter caption_text_;  // the captions' painter: used by encode jobs, then by writeAnimation
   double next_frame_time_ = 0;
   std::vector<std::string> written_;
   EncodeQueue encoder_;  // last: joined before the writers it uses are destroyed

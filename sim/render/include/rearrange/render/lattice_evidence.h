@@ -4,7 +4,8 @@
 //   start.png    three-quarter view of the start: tray, objects, arm and its cups
 //   goal.png     the tray from above: cell numbers, each object labelled, the goal object of
 //                every cell as an outline in its colour
-//   op_NNN.png   three-quarter view after operation NNN (objects held by the cups visible)
+//   op_NNN.png   three-quarter view after operation NNN (objects held by the cups visible), named
+//                with its step and operation
 //   final.png    the final state from above with the per-cell verdict from pixels
 //   animation.gif (and animation.mp4 when ffmpeg is installed)
 //   summary.png  start, goal and final side by side under the verdict
@@ -75,6 +76,7 @@ class LatticeEvidenceRecorder {
   RobotDrawer robot_;
   LatticeTrayDrawer tray_;
   TextPainter text_;
+  StepNames steps_{"operation"};
   EvidenceFiles files_;
   std::unique_ptr<ReplayRecorder> replay_;
   Image start_image_, goal_image_;
