@@ -10,6 +10,7 @@
 #include "rearrange/common/input_error.h"
 #include "rearrange/lattice/instance.h"
 #include "rearrange/render/animation.h"
+#include "rearrange/render/annotate.h"
 #include "rearrange/render/canvas.h"
 #include "rearrange/render/evidence.h"
 #include "rearrange/render/text.h"
@@ -235,6 +236,32 @@ TEST(TimelapseGifTest, KeepsEvenlySpacedFramesFitsItsLengthAndShrinksToItsSize) 
   EXPECT_FALSE(std::filesystem::exists(dir.file("c.gif")));
   def.speedup = -1;
   EXPECT_THROW(TimelapseGif(dir.file("d.gif"), def), std::invalid_argument);
+}
+
+TEST(RobotPathTest, TheTopViewDrawsThePathSoFarAndIsFramedToHoldIt) {
+  const Camera cam = Camera::topDown(0, 0, 1, 1, 100, 100);
+  Image img(100, 100, Rgb{200, 200, 200});
+  drawPath(img, cam, {{0.1, 0.5}, {0.9, 0.5}, {0.9, 0.1}}, Rgb{0, 0, 0}, 3, 1.0);
+  for (const auto& [x, y] : std::vector<std::pair<int, int>>{{10, 50}, {50, 50}, {89, 50}, {90, 70}, {90, 89}})
+    EXPECT_EQ(img.at(x, y), Rgb{}) << x << ", " << y;
+  for (const auto& [x, y] : std::vector<std::pair<int, int>>{{50, 45}, {50, 20}, {5, 5}, {50, 95}, {95, 30}})
+    EXPECT_EQ(img.at(x, y), (Rgb{200, 200, 200})) << x << ", " << y;
+  // blended, each pixel once however many segments cover it
+  Image half(100, 100, Rgb{200, 200, 200});
+  drawPath(half, cam, {{0.5, 0.5}, {0.5, 0.5001}, {0.5, 0.5}}, Rgb{0, 0, 0}, 3, 0.5);
+  EXPECT_EQ(half.at(50, 50), (Rgb{100, 100, 100}));
+  // snapshots closer than 1 mm add no point
+  std::vector<Eigen::Vector2d> path;
+  EvidenceSnapshot s;
+  for (double x : {0.0, 0.0005, 0.002, 0.0025}) {
+    s.path_point = Eigen::Vector3d(x, 0, 0.3);
+    extendPath(path, s);
+  }
+  EXPECT_EQ(path.size(), 2u);
+  // a mobile base 0.3 m off a 1 x 0.5 m table: the view reaches 0.04 table sides beyond it
+  const tabletop::Table table{1.0, 0.5};
+  EXPECT_DOUBLE_EQ(pathMargin(table, {{0.5, 0.25}}), 0.04);
+  EXPECT_NEAR(pathMargin(table, {{0.5, 0.25}, {1.3, 0.25}, {0.5, -0.1}}), 0.34, 1e-12);
 }
 
 TEST(StepNamesTest, EveryNewActionIsTheNextStepNamedByItsLabel) {

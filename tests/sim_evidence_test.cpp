@@ -127,6 +127,9 @@ TEST(EvidenceGifTest, TheAnimationIsATimeLapseOfAtMost20sAnd3MBAndSpeedupScalesI
   for (int y = 0; y < 10; ++y)
     for (int x = 0; x < 80; ++x) dark += fit.first.at(x, y).r < 100;
   EXPECT_GT(dark, 10) << "no caption on the first frame";
+  // start, goal, five step frames (each named by its step and action), final and summary: one
+  // size, none blank
+  expectEvidenceFramesOfOneSizeNotBlank(dir.file("default"), 9);
 
   // --speedup X: the GIF lasts the simulated time / X (within a frame interval of 0.2 s), the
   // same frames

@@ -1,6 +1,7 @@
 #include "rearrange/render/annotate.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace rearrange::render {
 namespace {
@@ -56,6 +57,42 @@ void labelAt(TextPainter& text, Image& image, const Camera& cam, const Eigen::Ve
         text.draw(image, static_cast<int>(px.x()) + dx, static_cast<int>(px.y()) + dy, label, pixel_size,
                   Rgb{255, 255, 255}, Anchor::kCentre);
   text.draw(image, static_cast<int>(px.x()), static_cast<int>(px.y()), label, pixel_size, Rgb{20, 20, 20}, Anchor::kCentre);
+}
+
+}  // namespace rearrange::render
+
+namespace rearrange::render {
+
+void drawPath(Image& img, const Camera& cam, const std::vector<Eigen::Vector2d>& path, Rgb colour, double thickness,
+              double opacity) {
+  if (path.empty()) return;
+  // each pixel is painted once, however many segments cover it, so the line blends evenly
+  std::vector<std::uint8_t> covered(static_cast<std::size_t>(img.width) * img.height, 0);
+  const double r = thickness / 2;
+  const auto disc = [&](const Eigen::Vector2d& c, double radius) {
+    for (int y = static_cast<int>(std::floor(c.y() - radius)); y <= static_cast<int>(std::ceil(c.y() + radius)); ++y)
+      for (int x = static_cast<int>(std::floor(c.x() - radius)); x <= static_cast<int>(std::ceil(c.x() + radius)); ++x) {
+        if (x < 0 || y < 0 || x >= img.width || y >= img.height) continue;
+        if ((Eigen::Vector2d(x + 0.5, y + 0.5) - c).squaredNorm() > radius * radius) continue;
+        covered[static_cast<std::size_t>(y) * img.width + x] = 1;
+      }
+  };
+  Eigen::Vector2d last = cam.tableToPixel(path.front().x(), path.front().y());
+  disc(last, r);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector2d p = cam.tableToPixel(path[i].x(), path[i].y());
+    const int steps = static_cast<int>(std::ceil((p - last).norm() / std::max(0.5, r / 2)));
+    for (int k = 1; k <= steps; ++k) disc(last + (p - last) * (static_cast<double>(k) / steps), r);
+    last = p;
+  }
+  disc(last, r * 2.5);  // where the robot is now
+  const auto mix = [opacity](int fg, int bg) { return static_cast<std::uint8_t>(std::lround(fg * opacity + bg * (1 - opacity))); };
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      if (covered[static_cast<std::size_t>(y) * img.width + x]) {
+        const Rgb u = img.at(x, y);
+        img.set(x, y, Rgb{mix(colour.r, u.r), mix(colour.g, u.g), mix(colour.b, u.b)});
+      }
 }
 
 }  // namespace rearrange::render

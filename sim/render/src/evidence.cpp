@@ -9,6 +9,7 @@
 
 #include "rearrange/common/input_error.h"
 #include "rearrange/render/annotate.h"
+#include "rearrange/render/timelapse.h"
 
 namespace rearrange::render {
 namespace {
@@ -22,6 +23,19 @@ std::string fixed(double v, int digits) {
 }
 
 }  // namespace
+
+double pathMargin(const tabletop::Table& table, const std::vector<Eigen::Vector2d>& path) {
+  double out = 0;
+  for (const Eigen::Vector2d& p : path)
+    out = std::max({out, -p.x(), p.x() - table.width, -p.y(), p.y() - table.height});
+  return 0.04 + out / std::max(table.width, table.height);
+}
+
+void extendPath(std::vector<Eigen::Vector2d>& path, const EvidenceSnapshot& s) {
+  if (!s.path_point) return;
+  const Eigen::Vector2d p = s.path_point->head<2>();
+  if (path.empty() || (p - path.back()).norm() >= 1e-3) path.push_back(p);
+}
 
 std::string StepNames::name(int action) {
   if (action < 0) return steps_ == 0 ? "start" : "after step " + std::to_string(steps_);
@@ -99,13 +113,21 @@ std::vector<LegendEntry> EvidenceRecorder::legend(const std::vector<std::string>
 }
 
 Image EvidenceRecorder::frameView(const EvidenceSnapshot& s, const std::string& title) {
-  Image img = def_.top_frames ? renderer_.topDown(frameOf(s, true, true), def_.width, 0.04, 1)
-                              : renderer_.perspective(frameOf(s, true, true), def_.width, def_.height, 1, def_.camera);
-  if (!title.empty()) text_.draw(img, 8, 6, title, std::clamp(def_.height / 28, 10, 20), Rgb{30, 30, 30});
+  Image img;
+  if (def_.top_frames) {
+    const TabletopFrame f = frameOf(s, true, true);
+    img = renderer_.topDown(f, def_.width, 0.04, 1);
+    drawPath(img, TabletopRenderer::topDownCamera(f.table, def_.width, 0.04), path_, kPathColour, pathThickness(img));
+  } else {
+    img = renderer_.perspective(frameOf(s, true, true), def_.width, def_.height, 1, def_.camera);
+  }
+  drawCaption(text_, img, title);  // on a light band, so it reads over the robot
   return img;
 }
 
 void EvidenceRecorder::start(const EvidenceSnapshot& s) {
+  base_path_ = !s.pedestal_top;
+  extendPath(path_, s);
   start_image_ = frameView(s, "start");
   files_.png("start.png", withLegend(text_, start_image_, "", legend()));
   // goal outlines over the start, from above, each labelled with its object
@@ -121,6 +143,7 @@ void EvidenceRecorder::start(const EvidenceSnapshot& s) {
 }
 
 void EvidenceRecorder::frame(const EvidenceSnapshot& s) {
+  extendPath(path_, s);
   if (!files_.frameDue(s.time)) return;
   files_.addFrame(frameView(s, ""), s.time, steps_.name(s.action) + "   t = " + fixed(s.time, 1) + " s");
   if (replay_) replay_->frame(s);
@@ -129,6 +152,7 @@ void EvidenceRecorder::frame(const EvidenceSnapshot& s) {
 void EvidenceRecorder::placed(int action, const EvidenceSnapshot& s) {
   char name[32];
   std::snprintf(name, sizeof name, "place_%03d.png", action);
+  extendPath(path_, s);
   files_.png(name, frameView(s, steps_.name(action) + ", t = " + fixed(s.time, 1) + " s"));
 }
 
@@ -144,14 +168,20 @@ ImageCheck EvidenceRecorder::finish(const EvidenceSnapshot& s, const std::vector
     extra.push_back(o.seen ? ": " + fixed(o.goal_error_mm, 2) + " mm" : ": not seen");
   // final state from above with goal outlines and each object's error from pixels
   const TabletopFrame f = frameOf(s, true, false);
-  Image top = renderer_.topDown(f, def_.top_width);
-  const Camera cam = TabletopRenderer::topDownCamera(f.table, def_.top_width, 0.04);
+  extendPath(path_, s);
+  // wide enough for the whole path (a mobile base drives around the table)
+  const double margin = pathMargin(f.table, path_);
+  Image top = renderer_.topDown(f, def_.top_width, margin);
+  const Camera cam = TabletopRenderer::topDownCamera(f.table, def_.top_width, margin);
   const int size = std::max(9, static_cast<int>(cam.width * f.disks.front().radius / (cam.x1 - cam.x0) * 0.55));
+  drawPath(top, cam, path_, kPathColour, pathThickness(top));
   for (std::size_t i = 0; i < instance_.size(); ++i)
     labelAt(text_, top, cam, s.disks[i].translation().head<2>(), std::to_string(instance_.disk(i).id), size);
   const std::string title = std::string("final: ") + (check.success ? "all" : "NOT all") + " within " +
                             fixed(tolerance_mm, 1) + " mm (from pixels), max " + fixed(check.max_goal_error_mm, 2) + " mm";
-  files_.png("final.png", withLegend(text_, top, title, legend(extra)));
+  std::vector<LegendEntry> entries = legend(extra);
+  entries.push_back({kPathColour, base_path_ ? "path of the base" : "path of the tool"});
+  files_.png("final.png", withLegend(text_, top, title, entries));
   const std::string verdict = std::string(check.success ? "SUCCESS" : "FAILURE") + ": " + title.substr(7);
   files_.summary(text_, {{"start", start_image_}, {"goal", goal_image_}, {"final", top}}, verdict, check.success);
   frame(s);

@@ -109,31 +109,43 @@ std::vector<LegendEntry> LatticeEvidenceRecorder::legend() const {
 }
 
 Image LatticeEvidenceRecorder::view(const EvidenceSnapshot& s, const std::string& title) {
-  Image img = def_.top_frames ? renderer_.topDown(frameOf(s, true), def_.width, 0.04, 1)
-                              : renderer_.perspective(frameOf(s, true), def_.width, def_.height, 1, def_.camera);
-  if (!title.empty()) text_.draw(img, 8, 6, title, std::clamp(def_.height / 28, 10, 20), Rgb{30, 30, 30});
+  Image img;
+  if (def_.top_frames) {
+    const TabletopFrame f = frameOf(s, true);
+    img = renderer_.topDown(f, def_.width, 0.04, 1);
+    drawPath(img, TabletopRenderer::topDownCamera(f.table, def_.width, 0.04), path_, kPathColour, pathThickness(img));
+  } else {
+    img = renderer_.perspective(frameOf(s, true), def_.width, def_.height, 1, def_.camera);
+  }
+  drawCaption(text_, img, title);  // on a light band, so it reads over the robot
   return img;
 }
 
-Image LatticeEvidenceRecorder::topView(const EvidenceSnapshot& s, bool goal_outlines) {
+Image LatticeEvidenceRecorder::topView(const EvidenceSnapshot& s, bool goal_outlines, bool with_path) {
   TabletopFrame f = frameOf(s, false);
   if (goal_outlines) addGoalRings(scene_, f);
-  Image top = renderer_.topDown(f, def_.top_width);
+  // the final view is wide enough for the whole path (the cups leave the tray)
+  const double margin = with_path ? pathMargin(f.table, path_) : 0.04;
+  Image top = renderer_.topDown(f, def_.top_width, margin);
+  const Camera cam = TabletopRenderer::topDownCamera(f.table, def_.top_width, margin);
+  if (with_path) drawPath(top, cam, path_, kPathColour, pathThickness(top));
   std::vector<Eigen::Vector2d> xy;
   for (const Eigen::Isometry3d& p : s.disks) xy.push_back(p.translation().head<2>());
-  labelLatticeTop(text_, top, TabletopRenderer::topDownCamera(f.table, def_.top_width, 0.04), scene_, xy);
+  labelLatticeTop(text_, top, cam, scene_, xy);
   return top;
 }
 
 void LatticeEvidenceRecorder::start(const EvidenceSnapshot& s) {
+  extendPath(path_, s);
   start_image_ = view(s, "start");
-  goal_image_ = topView(s, true);
+  goal_image_ = topView(s, true, false);
   files_.png("start.png", withLegend(text_, start_image_, "", legend()));
   files_.png("goal.png", withLegend(text_, goal_image_, "start; rings: the object each cell must hold", legend()));
   frame(s);
 }
 
 void LatticeEvidenceRecorder::frame(const EvidenceSnapshot& s) {
+  extendPath(path_, s);
   if (!files_.frameDue(s.time)) return;
   files_.addFrame(view(s, ""), s.time, steps_.name(s.action) + "   t = " + fixed(s.time, 1) + " s");
   if (replay_) replay_->frame(s);
@@ -142,6 +154,7 @@ void LatticeEvidenceRecorder::frame(const EvidenceSnapshot& s) {
 void LatticeEvidenceRecorder::operation(int index, const EvidenceSnapshot& s) {
   char name[32];
   std::snprintf(name, sizeof name, "op_%03d.png", index);
+  extendPath(path_, s);
   // objects above the floor hang from the cups
   std::string held;
   for (std::size_t i = 0; i < s.disks.size(); ++i)
@@ -165,8 +178,11 @@ LatticeImageCheck LatticeEvidenceRecorder::finish(const EvidenceSnapshot& s, con
   const std::string title = "final (from pixels): " + std::to_string(correct) + " of " +
                             std::to_string(check.cells.size()) + " cells correct, max error " +
                             fixed(check.max_position_error_mm, 2) + " mm" + (check.flagged.empty() ? "" : ", DISAGREES with physics");
-  const Image final_top = topView(s, true);
-  files_.png("final.png", withLegend(text_, final_top, title, legend()));
+  extendPath(path_, s);
+  const Image final_top = topView(s, true, true);
+  std::vector<LegendEntry> entries = legend();
+  entries.push_back({kPathColour, "path of the cups"});
+  files_.png("final.png", withLegend(text_, final_top, title, entries));
   const std::string verdict = std::string(check.success ? "SUCCESS" : "FAILURE") + ": " + title.substr(21) + " (from pixels)";
   files_.summary(text_, {{"start", start_image_}, {"goal", goal_image_}, {"final", final_top}}, verdict, check.success);
   frame(s);

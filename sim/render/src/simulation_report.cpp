@@ -35,6 +35,11 @@ EvidenceSnapshot snapshotOf(const sim::World& world, bool with_pedestal, int act
   for (std::size_t i = 0; i < world.diskCount(); ++i) snap.disks.push_back(world.diskPose(i));
   snap.links = world.robot().linkPoses(world.robotBase(), world.jointPositions());
   if (with_pedestal) snap.pedestal_top = world.robotBase().translation();
+  // the path the top views draw: the tool's of a stationary arm; a mobile base's planar joints
+  // (x, y: the first two) move its centre in the base frame
+  const Eigen::VectorXd q = world.jointPositions();
+  snap.path_point = with_pedestal || q.size() < 2 ? world.robot().toolPose(world.robotBase(), q).translation()
+                                                  : Eigen::Vector3d(world.robotBase() * Eigen::Vector3d(q[0], q[1], 0));
   return snap;
 }
 

@@ -28,4 +28,9 @@ Image withLegend(TextPainter& text, const Image& view, const std::string& title,
 void labelAt(TextPainter& text, Image& image, const Camera& top_down, const Eigen::Vector2d& point,
              const std::string& label, int pixel_size);
 
+// The robot's path so far over a top-down camera's image: a polyline through the points (table
+// plane, world metres) blended at `opacity`, `thickness` pixels wide, with a dot at its end.
+void drawPath(Image& image, const Camera& top_down, const std::vector<Eigen::Vector2d>& path, Rgb colour,
+              double thickness, double opacity = 0.75);
+
 }  // namespace rearrange::render

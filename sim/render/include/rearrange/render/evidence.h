@@ -5,7 +5,10 @@
 //   start.png      three-quarter view (or top-down, EvidenceDef::top_frames) of the start
 //   goal.png       top-down view of the start with the goal outlines
 //   place_NNN.png  the same view after action NNN released its object
-//   final.png      top-down view of the final state, goal outlines, per-object goal error
+//   final.png      top-down view of the final state, goal outlines, per-object goal error, and
+//                  the path of the tool (stationary arm) or base (mobile) over the episode,
+//                  framed to show all of it; top-down frames (EvidenceDef::top_frames) draw
+//                  that path so far where it crosses their view of the table
 //   animation.gif  the whole rollout in the same view as a time-lapse (timelapse.h: at most
 //                  20 s and 3 MB unless EvidenceDef::speedup says otherwise), the step counter
 //                  and action on every frame (animation.mp4 too, in real time, when ffmpeg is
@@ -13,6 +16,7 @@
 //   summary.png    start, goal and final side by side under the verdict
 //   replay.html    the interactive 3D replay (replay.h), unless EvidenceDef::replay is false
 // At the end it returns the image check of the final state (image_check.h).
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,6 +44,9 @@ struct EvidenceSnapshot {
   // stationary arm: the centre of its base plate, drawn standing on a pedestal down to the floor
   std::optional<Eigen::Vector3d> pedestal_top;
   int action = -1;  // the plan index being executed (the observer's), -1 outside actions
+  // the point whose path the top views draw (world): the tool centre point of a stationary arm,
+  // the base's centre (on the floor) of a mobile one
+  std::optional<Eigen::Vector3d> path_point;
 };
 
 // Names the steps of an episode on its frames: each new action index the observer reports is the
@@ -109,6 +116,18 @@ class EvidenceRecorder {
   EvidenceFiles files_;
   std::unique_ptr<ReplayRecorder> replay_;
   Image start_image_, goal_image_;
+  std::vector<Eigen::Vector2d> path_;  // the path point's, so far (world xy)
+  bool base_path_ = false;             // the path is the base's (mobile), not the tool's
 };
+
+// The path's colour, and its width in an image: 2.7 pixels on an 800-pixel image, wider on
+// larger ones.
+constexpr Rgb kPathColour{25, 25, 25};
+inline double pathThickness(const Image& img) { return std::max(2.5, img.width / 300.0); }
+// The margin of a top-down view (topDownCamera's: a fraction of the table's larger side) that
+// shows the whole path as well as the table: 0.04 beyond the farthest point off the table.
+double pathMargin(const tabletop::Table& table, const std::vector<Eigen::Vector2d>& path);
+// Appends the snapshot's path point unless it is within 1 mm of the last one.
+void extendPath(std::vector<Eigen::Vector2d>& path, const EvidenceSnapshot& s);
 
 }  // namespace rearrange::render

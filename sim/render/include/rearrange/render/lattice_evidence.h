@@ -6,7 +6,8 @@
 //                every cell as an outline in its colour
 //   op_NNN.png   three-quarter view after operation NNN (objects held by the cups visible), named
 //                with its step and operation
-//   final.png    the final state from above with the per-cell verdict from pixels
+//   final.png    the final state from above with the per-cell verdict from pixels and the
+//                path of the tool over the episode (top-down frames draw it so far)
 //   animation.gif (and animation.mp4 when ffmpeg is installed)
 //   summary.png  start, goal and final side by side under the verdict
 //   replay.html  the interactive 3D replay (replay.h), unless EvidenceDef::replay is false
@@ -67,7 +68,7 @@ class LatticeEvidenceRecorder {
  private:
   TabletopFrame frameOf(const EvidenceSnapshot& s, bool with_robot) const;
   Image view(const EvidenceSnapshot& s, const std::string& title);
-  Image topView(const EvidenceSnapshot& s, bool goal_outlines);
+  Image topView(const EvidenceSnapshot& s, bool goal_outlines, bool with_path);
   std::vector<LegendEntry> legend() const;
 
   LatticeScene scene_;
@@ -80,6 +81,7 @@ class LatticeEvidenceRecorder {
   EvidenceFiles files_;
   std::unique_ptr<ReplayRecorder> replay_;
   Image start_image_, goal_image_;
+  std::vector<Eigen::Vector2d> path_;  // the tool's, so far (world xy)
 };
 
 }  // namespace rearrange::render
