@@ -109,7 +109,7 @@ TEST(BoundedMemory, SimulateRenderPeakMemoryDoesNotGrowWithThePlan) {
   ASSERT_EQ(long_run.exit_code, 0) << long_run.err;
   const render::GifInfo short_gif = render::readGifInfo(dir.file("short") + "/animation.gif");
   const render::GifInfo long_gif = render::readGifInfo(dir.file("long") + "/animation.gif");
-  EXPECT_EQ(long_gif.width, 640);
+  EXPECT_EQ(long_gif.width, 640 + 2 + 480);  // the top view of the square table beside the frame
   EXPECT_EQ(long_gif.height, 480);
   ASSERT_GT(long_gif.frames, short_gif.frames + 40) << "the long plan must make many more frames";
   if (kMeasuresMemory) {

@@ -251,14 +251,17 @@ TEST(EncodeQueueTest, EvidenceFilesWriteTheSameBytesAsEncodingInPlace) {
   }
   {
     EvidenceFiles files(def, table, 1.0);
-    for (const Image& f : frames) files.addFrame(f);
+    for (std::size_t k = 0; k < frames.size(); ++k) files.addFrame(frames[k], k / def.fps, "step " + std::to_string(k));
     files.png("still.png", frames[2]);
     files.writeAnimation();
   }
   std::filesystem::create_directories(dir.file("direct"));
-  GifStreamWriter gif(dir.file("direct/animation.gif"), def.fps);
-  for (const Image& f : frames) gif.add(f);
-  ASSERT_TRUE(gif.finish());
+  TimelapseDef timelapse;
+  timelapse.fps = def.fps;
+  TimelapseGif gif(dir.file("direct/animation.gif"), timelapse);
+  for (std::size_t k = 0; k < frames.size(); ++k) gif.add(frames[k], k / def.fps, "step " + std::to_string(k));
+  TextPainter text;
+  ASSERT_TRUE(gif.finish(text));
   // the still is fitted into the folder's one canvas size, as EvidenceFiles does
   const Image still = readPng(dir.file("queued/still.png"));
   writePng(dir.file("direct/still.png"), fitInto(frames[2], still.width, still.height));

@@ -141,6 +141,38 @@ TEST(RenderTest, OrbitViewDefaultsKeepTheThreeQuarterViewAndMoveTheCamera) {
   EXPECT_NE(sharedRenderer().perspective(f, 160, 120, 1).rgb, sharedRenderer().perspective(f, 160, 120, 1, side).rgb);
 }
 
+// Where a world point lands in a camera's image (column, row).
+Eigen::Vector2d pixelOf(const Camera& cam, const Eigen::Vector3d& p) {
+  const Eigen::Vector4f clip = cam.projection * cam.view * Eigen::Vector4f(p.x(), p.y(), p.z(), 1);
+  return {(clip.x() / clip.w() + 1) / 2 * cam.width, (1 - clip.y() / clip.w()) / 2 * cam.height};
+}
+
+TEST(RenderTest, ThePerspectiveViewStandsTheTableOnLegsOverAFloorWithItsShadow) {
+  const tt::Table table{1.0, 1.0};  // as `rearrange render` draws an instance: the floor 0.6 below
+  TabletopFrame f;
+  f.table = table;
+  const Image img = sharedRenderer().perspective(f, 320, 240, 1);
+  const Camera cam = TabletopRenderer::perspectiveCamera(table, 320, 240);
+  const double floor = -TabletopRenderer::kFloorDepth;
+  const auto at = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d px = pixelOf(cam, p);
+    EXPECT_TRUE(px.x() >= 0 && px.y() >= 0 && px.x() < img.width && px.y() < img.height) << p.transpose() << " at " << px.transpose();
+    return img.at(std::clamp(static_cast<int>(px.x()), 0, img.width - 1), std::clamp(static_cast<int>(px.y()), 0, img.height - 1));
+  };
+  const auto grey = [](Rgb c) { return std::abs(c.r - c.b) < 16 && std::abs(c.r - c.g) < 16; };
+  // the floor beside the table: grey, not the background
+  const Rgb open_floor = at({1.4, 0.5, floor});
+  EXPECT_NE(open_floor, (Rgb{236, 240, 245}));
+  EXPECT_TRUE(grey(open_floor)) << int{open_floor.r} << " " << int{open_floor.g} << " " << int{open_floor.b};
+  // the shadow under the table's edge is darker floor
+  const Rgb shadow = at({0.97, 0.5, floor});
+  EXPECT_TRUE(grey(shadow));
+  EXPECT_LT(shadow.r + 20, open_floor.r);
+  // the near leg, half-way down: brown wood
+  const Rgb leg = at({1 - 0.06, 1 - 0.06, floor / 2});
+  EXPECT_GT(leg.r, leg.b + 20) << int{leg.r} << " " << int{leg.g} << " " << int{leg.b};
+}
+
 TEST(RenderTest, ObjectColoursAreDistinct) {
   std::set<std::uint32_t> seen;
   for (std::size_t i = 0; i < 64; ++i) {

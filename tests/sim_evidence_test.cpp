@@ -48,7 +48,8 @@ TEST_P(EvidenceTest, SimulateWritesDecodableEvidenceAndTheImageVerdictAgreesWith
   expectEvidenceFramesOfOneSizeNotBlank(ev, 8);
   EXPECT_FALSE(std::filesystem::exists(ev + "/place_005.png"));
   const render::GifInfo gif = render::readGifInfo(ev + "/animation.gif");
-  EXPECT_EQ(gif.width, 160);
+  EXPECT_EQ(gif.width, 160 + 2 + 120);  // the three-quarter view, a rule, the square table from above
+  EXPECT_EQ(gif.height, 120);
   EXPECT_GT(gif.frames, 10);
   const bool mp4 = render::ffmpegAvailable();
   // + summary.png, replay.html, index.html
@@ -120,7 +121,7 @@ TEST(EvidenceGifTest, TheAnimationIsATimeLapseOfAtMost20sAnd3MBAndSpeedupScalesI
   EXPECT_LE(fit.duration_cs, 2000);
   EXPECT_GE(fit.duration_cs, 1900) << "the time-lapse fills its 20 s";
   EXPECT_LE(fit.bytes, 3'000'000u);
-  EXPECT_EQ(fit.width, 160);
+  EXPECT_EQ(fit.width, 160 + 2 + 120);  // the top view beside the three-quarter one
   EXPECT_GT(fit.frames, 20);
   // the step counter along the top: dark text on a light band
   int dark = 0;

@@ -226,7 +226,8 @@ TEST(SimLattice, EvidenceDecodesAndThePixelVerdictAgreesWithPhysics) {
   for (const Json& f : report["evidence"]) EXPECT_TRUE(std::filesystem::is_regular_file(f.get<std::string>())) << f;
   EXPECT_NE(testing::readText(ev + "/replay.html").find("operation 0: cell"), std::string::npos);
   const render::GifInfo gif = render::readGifInfo(ev + "/animation.gif");
-  EXPECT_EQ(gif.width, 160);
+  // the three-quarter view, a rule, and the tray from above (as wide as the view at most)
+  EXPECT_EQ(gif.width, 160 + 2 + 160);
   EXPECT_GT(gif.frames, 5);
 }
 

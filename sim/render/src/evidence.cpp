@@ -119,7 +119,14 @@ Image EvidenceRecorder::frameView(const EvidenceSnapshot& s, const std::string& 
     img = renderer_.topDown(f, def_.width, 0.04, 1);
     drawPath(img, TabletopRenderer::topDownCamera(f.table, def_.width, 0.04), path_, kPathColour, pathThickness(img));
   } else {
+    // the three-quarter view, and the table from above beside it with nothing hiding it
     img = renderer_.perspective(frameOf(s, true, true), def_.width, def_.height, 1, def_.camera);
+    const TabletopFrame f = frameOf(s, true, false);
+    const int w = besideWidth(def_, f.table);
+    Image top = renderer_.topDownFitted(f, w, def_.height, 0.04, 1);
+    drawPath(top, TabletopRenderer::topDownFittedCamera(f.table, w, def_.height, 0.04), path_, kPathColour,
+             pathThickness(top));
+    img = besideTopView(img, top);
   }
   drawCaption(text_, img, title);  // on a light band, so it reads over the robot
   return img;

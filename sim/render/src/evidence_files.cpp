@@ -25,7 +25,7 @@ void checkSizes(const EvidenceDef& def, const tabletop::Table& table, double id_
     const Camera cam = TabletopRenderer::topDownCamera(table, def.width, 0.04);
     requireImageSize(cam.width, cam.height, "--width (with --view top; the height follows the table)");
   } else {
-    requireImageSize(def.width, def.height, "--width/--height");
+    requireImageSize(def.width + besideWidth(def, table) + 2, def.height, "--width/--height");
   }
   const Camera top = TabletopRenderer::topDownCamera(table, def.top_width, 0.04);
   requireImageSize(top.width, top.height, "table size (top-down images " + std::to_string(def.top_width) + " px wide)");
@@ -38,8 +38,9 @@ void checkSizes(const EvidenceDef& def, const tabletop::Table& table, double id_
 // drawn images (then the canvas shrinks, and the images with it).
 std::pair<int, int> canvasSize(const EvidenceDef& def, const tabletop::Table& table) {
   const int frame_h = def.top_frames ? TabletopRenderer::topDownCamera(table, def.width, 0.04).height : def.height;
+  const int frame_w = def.top_frames ? def.width : def.width + besideWidth(def, table) + 2;
   const Camera top = TabletopRenderer::topDownCamera(table, def.top_width, 0.04);
-  const double w = std::max(def.width, top.width), h = std::max(frame_h, top.height);
+  const double w = std::max(frame_w, top.width), h = std::max(frame_h, top.height);
   const double cw = w * 1.35, ch = h + 2 * std::clamp(static_cast<int>(h) / 40, 11, 22);
   const double s = std::min({1.0, kMaxImageSide / cw, kMaxImageSide / ch, std::sqrt(kMaxImagePixels / (cw * ch))});
   return {static_cast<int>(cw * s), static_cast<int>(ch * s)};
@@ -54,6 +55,25 @@ TimelapseDef timelapseDef(const EvidenceDef& def) {
 }
 
 }  // namespace
+
+int besideWidth(const EvidenceDef& def, const tabletop::Table& t) {
+  if (def.top_frames) return 0;
+  const double aspect = t.height > 0 ? t.width / t.height : 1;
+  return std::clamp(static_cast<int>(std::lround(def.height * aspect)), std::max(16, def.height / 2),
+                    std::max(16, def.width));
+}
+
+Image besideTopView(const Image& frame, const Image& top) {
+  Image out(frame.width + 2 + top.width, std::max(frame.height, top.height), Rgb{210, 214, 220});
+  const auto paste = [&out](const Image& img, int left) {
+    for (int y = 0; y < img.height; ++y)
+      std::copy_n(&img.rgb[static_cast<std::size_t>(y) * img.width * 3], img.width * 3,
+                  &out.rgb[(static_cast<std::size_t>(y) * out.width + left) * 3]);
+  };
+  paste(frame, 0);
+  paste(top, frame.width + 2);
+  return out;
+}
 
 void checkSpeedup(double speedup) {
   // 0 (the default) fits the episode into 20 s; a factor is at most 10^6

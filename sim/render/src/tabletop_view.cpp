@@ -191,13 +191,35 @@ Camera TabletopRenderer::perspectiveCamera(const tabletop::Table& t, int width, 
   return Camera::perspective(eye.cast<float>(), target.cast<float>(), static_cast<float>(view.fov_y_deg), width, height);
 }
 
+std::vector<DrawItem> TabletopRenderer::scenery(const tabletop::Table& t) const {
+  const double W = t.width, H = t.height, s = std::max(W, H);
+  const double z = -kFloorDepth;
+  std::vector<DrawItem> out;
+  // the floor, a square six table sides wide under the table
+  out.push_back({table_, placed(W / 2, H / 2, z - 0.005, 6 * s, 6 * s, 0.01), Rgb{200, 203, 208}, false});
+  // the table's shadow: its footprint darkened on the floor, a lighter fringe around a darker core
+  out.push_back({table_, placed(W / 2, H / 2, z + 0.0005, W * 1.08, H * 1.08, 0.001), Rgb{178, 181, 186}, true});
+  out.push_back({table_, placed(W / 2, H / 2, z + 0.001, W * 0.96, H * 0.96, 0.001), Rgb{158, 161, 166}, true});
+  // four legs, inset from the corners, from under the top down to the floor
+  const double leg = std::clamp(0.06 * s, 0.02, 0.06), inset = leg;
+  const double top = -kTableThickness, length = top - z;
+  for (const double x : {inset, W - inset})
+    for (const double y : {inset, H - inset})
+      out.push_back({table_, placed(x, y, z + length / 2, leg, leg, length), Rgb{150, 120, 90}, false});
+  return out;
+}
+
 Image TabletopRenderer::perspective(const TabletopFrame& frame, int width, int height, int supersample,
                                     const OrbitView& view) {
   RenderOptions o;
   o.supersample = supersample;
   o.background = Rgb{236, 240, 245};
-  // seen from the side, outlines lie on the table rather than float above the disks
-  return renderer_.render(items(frame, true, 0.0005), perspectiveCamera(frame.table, width, height, view), o);
+  // seen from the side, outlines lie on the table rather than float above the disks; the floor,
+  // the legs and the shadow show where the table stands
+  std::vector<DrawItem> drawn = scenery(frame.table);
+  const std::vector<DrawItem> scene = items(frame, true, 0.0005);
+  drawn.insert(drawn.end(), scene.begin(), scene.end());
+  return renderer_.render(drawn, perspectiveCamera(frame.table, width, height, view), o);
 }
 
 std::pair<std::int64_t, std::int64_t> TabletopRenderer::idImageSize(const tabletop::Table& t, double px_per_mm) {

@@ -2,7 +2,9 @@
 // Rendered evidence of one executed episode, and the verdict read back from pixels.
 // The recorder is fed snapshots (poses only, so it knows nothing of the physics engine) and
 // writes into one directory:
-//   start.png      three-quarter view (or top-down, EvidenceDef::top_frames) of the start
+//   start.png      three-quarter view of the start with the table from above beside it (robot
+//                  hidden, so nothing hides the table; evidence_files.h), or top-down alone
+//                  (EvidenceDef::top_frames)
 //   goal.png       top-down view of the start with the goal outlines
 //   place_NNN.png  the same view after action NNN released its object
 //   final.png      top-down view of the final state, goal outlines, per-object goal error, and

@@ -23,6 +23,12 @@ struct EvidenceDef;
 class ReplayRecorder;
 struct ReplayResult;
 
+// Three-quarter frames carry a top view of the table beside them (robot hidden, so nothing
+// hides the table): this wide, as high as the frame; 0 for top-down frames (top_frames).
+int besideWidth(const EvidenceDef& def, const tabletop::Table& world_table);
+// The frame with the top view to its right, a 2-pixel light grey rule between them.
+Image besideTopView(const Image& frame, const Image& top);
+
 // --speedup: 0 (fit the GIF into 20 s) or a factor in (0, 1e6]; InputError naming the flag.
 void checkSpeedup(double speedup);
 

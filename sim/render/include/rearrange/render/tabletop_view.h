@@ -90,7 +90,10 @@ class TabletopRenderer {
   Image topDownFitted(const TabletopFrame& frame, int width, int height, double margin = 0.04,
                       int supersample = 2);
   static Camera topDownFittedCamera(const tabletop::Table& table, int width, int height, double margin);
-  // Three-quarter perspective view, robot included.
+  // The floor's depth below the table top [world m] (pedestals and columns reach down to it).
+  static constexpr double kFloorDepth = 0.6;
+  // Three-quarter perspective view, robot included, over a floor: the table stands on four legs
+  // and casts a shadow (its footprint darkened) on the floor below.
   Image perspective(const TabletopFrame& frame, int width, int height, int supersample = 2,
                     const OrbitView& view = {});
   static Camera perspectiveCamera(const tabletop::Table& table, int width, int height, const OrbitView& view = {});
@@ -118,6 +121,8 @@ class TabletopRenderer {
  private:
   // overlays (outlines, arrows) at height overlay_z; none without it
   std::vector<DrawItem> items(const TabletopFrame& frame, bool with_robot, std::optional<double> overlay_z) const;
+  // the floor, the table's legs and its shadow (perspective views)
+  std::vector<DrawItem> scenery(const tabletop::Table& table) const;
   // The ID image exactly over the table (robot drawn as occluder when asked) and its camera.
   std::pair<Image, Camera> idRender(const TabletopFrame& frame, double px_per_mm, bool with_robot);
   Image idImage(const TabletopFrame& frame, const Camera& camera, bool with_robot);
