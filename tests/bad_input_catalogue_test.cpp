@@ -420,6 +420,8 @@ TEST(BadInputCatalogue, SimulateFlags) {
       {sim + " -o {d}/report.json --world-scale 1e300", "--world-scale: must be in [0.001, 100]"},
       {sim + " -o {d}/report.json --disk-height -0.04", "--disk-height: must be in (0, 10]"},
       {sim + " -o {d}/report.json --render {d}/ev --fps 0", "--fps: must be in (0, 60]"},
+      {sim + " -o {d}/report.json --render {d}/ev --speedup 0", "--speedup: must be in (0, 1e+06]"},
+      {sim + " -o {d}/report.json --render {d}/ev --speedup inf", "--speedup: must be a finite number"},
       {sim + " -o {d}/report.json --render {d}/ev --id-resolution 100", "--id-resolution: must be in [1, 8]"},
       {sim + " -o {d}/report.json --render {d}/ev --width 4", "--width: must be between 16 and 8192"},
       {sim + " -o {d}/report.json --render {d}/inst.json/ev", "--render: cannot create directory"},
