@@ -4,16 +4,22 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <set>
 
 #include "rearrange/common/input_error.h"
 #include "rearrange/lattice/instance.h"
 #include "rearrange/render/animation.h"
+#include "rearrange/render/annotate.h"
 #include "rearrange/render/canvas.h"
+#include "rearrange/render/evidence.h"
+#include "rearrange/render/text.h"
+#include "rearrange/render/timelapse.h"
 #include "rearrange/render/lattice_view.h"
 #include "rearrange/render/tabletop_view.h"
 #include "rearrange/tabletop/generator.h"
 #include "support/cli_runner.h"
+#include "support/gif_reader.h"
 
 namespace rearrange::render {
 namespace {
@@ -135,6 +141,38 @@ TEST(RenderTest, OrbitViewDefaultsKeepTheThreeQuarterViewAndMoveTheCamera) {
   EXPECT_NE(sharedRenderer().perspective(f, 160, 120, 1).rgb, sharedRenderer().perspective(f, 160, 120, 1, side).rgb);
 }
 
+// Where a world point lands in a camera's image (column, row).
+Eigen::Vector2d pixelOf(const Camera& cam, const Eigen::Vector3d& p) {
+  const Eigen::Vector4f clip = cam.projection * cam.view * Eigen::Vector4f(p.x(), p.y(), p.z(), 1);
+  return {(clip.x() / clip.w() + 1) / 2 * cam.width, (1 - clip.y() / clip.w()) / 2 * cam.height};
+}
+
+TEST(RenderTest, ThePerspectiveViewStandsTheTableOnLegsOverAFloorWithItsShadow) {
+  const tt::Table table{1.0, 1.0};  // as `rearrange render` draws an instance: the floor 0.6 below
+  TabletopFrame f;
+  f.table = table;
+  const Image img = sharedRenderer().perspective(f, 320, 240, 1);
+  const Camera cam = TabletopRenderer::perspectiveCamera(table, 320, 240);
+  const double floor = -TabletopRenderer::kFloorDepth;
+  const auto at = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d px = pixelOf(cam, p);
+    EXPECT_TRUE(px.x() >= 0 && px.y() >= 0 && px.x() < img.width && px.y() < img.height) << p.transpose() << " at " << px.transpose();
+    return img.at(std::clamp(static_cast<int>(px.x()), 0, img.width - 1), std::clamp(static_cast<int>(px.y()), 0, img.height - 1));
+  };
+  const auto grey = [](Rgb c) { return std::abs(c.r - c.b) < 16 && std::abs(c.r - c.g) < 16; };
+  // the floor beside the table: grey, not the background
+  const Rgb open_floor = at({1.4, 0.5, floor});
+  EXPECT_NE(open_floor, (Rgb{236, 240, 245}));
+  EXPECT_TRUE(grey(open_floor)) << int{open_floor.r} << " " << int{open_floor.g} << " " << int{open_floor.b};
+  // the shadow under the table's edge is darker floor
+  const Rgb shadow = at({0.97, 0.5, floor});
+  EXPECT_TRUE(grey(shadow));
+  EXPECT_LT(shadow.r + 20, open_floor.r);
+  // the near leg, half-way down: brown wood
+  const Rgb leg = at({1 - 0.06, 1 - 0.06, floor / 2});
+  EXPECT_GT(leg.r, leg.b + 20) << int{leg.r} << " " << int{leg.g} << " " << int{leg.b};
+}
+
 TEST(RenderTest, ObjectColoursAreDistinct) {
   std::set<std::uint32_t> seen;
   for (std::size_t i = 0; i < 64; ++i) {
@@ -175,6 +213,101 @@ TEST(ImageFilesTest, PngAndGifRoundTrip) {
   EXPECT_EQ(info.frames, 2);
   EXPECT_EQ(dir.count(), 2u);
   EXPECT_THROW(readPng(dir.file("a.gif")), rearrange::InputError);
+}
+
+// Noise (seeded, our own bytes from the generator) compresses badly: a few frames fill a budget.
+Image noiseFrame(int w, int h, std::mt19937_64& rng) {
+  Image img(w, h);
+  for (std::uint8_t& v : img.rgb) v = static_cast<std::uint8_t>(rng() >> 56);
+  return img;
+}
+
+TEST(TimelapseGifTest, KeepsEvenlySpacedFramesFitsItsLengthAndShrinksToItsSize) {
+  testing::ScratchDir dir;
+  TimelapseDef def;
+  def.fps = 10;
+  def.max_seconds = 2;
+  def.max_frames = 16;
+  def.max_bytes = 60'000;
+  TextPainter text;
+  const auto write = [&](const std::string& name) {
+    std::mt19937_64 rng(7);
+    TimelapseGif gif(dir.file(name), def);
+    for (int k = 0; k < 61; ++k) gif.add(noiseFrame(96, 64, rng), k / def.fps, "step " + std::to_string(k / 10 + 1));
+    EXPECT_TRUE(gif.finish(text));
+    return gif.result();
+  };
+  const TimelapseResult r = write("a.gif");
+  const testing::ReadGif back = testing::readGifBack(dir.file("a.gif"));
+  // 61 frames of 6 s: every fourth kept (0, 4, ..., 60), shown 2 s in all
+  EXPECT_EQ(back.frames, 16);
+  EXPECT_EQ(r.frames, back.frames);
+  EXPECT_LE(back.duration_cs, 200);
+  EXPECT_GE(back.duration_cs, 190);
+  EXPECT_EQ(back.duration_cs, r.duration_cs);
+  EXPECT_NEAR(r.speedup, 6.4 / 1.95, 1e-9);
+  // scaled down to fit the bytes, keeping the aspect
+  EXPECT_LE(back.bytes, def.max_bytes);
+  EXPECT_LT(back.width, 96);
+  EXPECT_NEAR(back.height, back.width * 64.0 / 96, 1.0);
+  EXPECT_EQ(back.width, r.width);
+  // the same frames give the same bytes
+  write("b.gif");
+  EXPECT_EQ(testing::readText(dir.file("a.gif")), testing::readText(dir.file("b.gif")));
+
+  // a speedup of its own: the length follows the simulated time, whatever max_seconds says
+  def.speedup = 0.5;
+  def.max_bytes = 3'000'000;
+  write("slow.gif");
+  const testing::ReadGif slow = testing::readGifBack(dir.file("slow.gif"));
+  EXPECT_EQ(slow.width, 96);
+  EXPECT_NEAR(slow.duration_cs, 6.4 / 0.5 * 100, 1);
+
+  TimelapseGif empty(dir.file("c.gif"), def);
+  EXPECT_FALSE(empty.finish(text));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.gif")));
+  def.speedup = -1;
+  EXPECT_THROW(TimelapseGif(dir.file("d.gif"), def), std::invalid_argument);
+}
+
+TEST(RobotPathTest, TheTopViewDrawsThePathSoFarAndIsFramedToHoldIt) {
+  const Camera cam = Camera::topDown(0, 0, 1, 1, 100, 100);
+  Image img(100, 100, Rgb{200, 200, 200});
+  drawPath(img, cam, {{0.1, 0.5}, {0.9, 0.5}, {0.9, 0.1}}, Rgb{0, 0, 0}, 3, 1.0);
+  for (const auto& [x, y] : std::vector<std::pair<int, int>>{{10, 50}, {50, 50}, {89, 50}, {90, 70}, {90, 89}})
+    EXPECT_EQ(img.at(x, y), Rgb{}) << x << ", " << y;
+  for (const auto& [x, y] : std::vector<std::pair<int, int>>{{50, 45}, {50, 20}, {5, 5}, {50, 95}, {95, 30}})
+    EXPECT_EQ(img.at(x, y), (Rgb{200, 200, 200})) << x << ", " << y;
+  // blended, each pixel once however many segments cover it
+  Image half(100, 100, Rgb{200, 200, 200});
+  drawPath(half, cam, {{0.5, 0.5}, {0.5, 0.5001}, {0.5, 0.5}}, Rgb{0, 0, 0}, 3, 0.5);
+  EXPECT_EQ(half.at(50, 50), (Rgb{100, 100, 100}));
+  // snapshots closer than 1 mm add no point
+  std::vector<Eigen::Vector2d> path;
+  EvidenceSnapshot s;
+  for (double x : {0.0, 0.0005, 0.002, 0.0025}) {
+    s.path_point = Eigen::Vector3d(x, 0, 0.3);
+    extendPath(path, s);
+  }
+  EXPECT_EQ(path.size(), 2u);
+  // a mobile base 0.3 m off a 1 x 0.5 m table: the view reaches 0.04 table sides beyond it
+  const tabletop::Table table{1.0, 0.5};
+  EXPECT_DOUBLE_EQ(pathMargin(table, {{0.5, 0.25}}), 0.04);
+  EXPECT_NEAR(pathMargin(table, {{0.5, 0.25}, {1.3, 0.25}, {0.5, -0.1}}), 0.34, 1e-12);
+}
+
+TEST(StepNamesTest, EveryNewActionIsTheNextStepNamedByItsLabel) {
+  StepNames names("action");
+  names.setLabels({"action 0: pick 3 -> goal (0.10, 0.20)", "action 1: pick 5 -> buffer (0.40, 0.60)"});
+  EXPECT_EQ(names.name(-1), "start");
+  EXPECT_EQ(names.name(0), "step 1 - action 0: pick 3 -> goal (0.10, 0.20)");
+  EXPECT_EQ(names.name(0), "step 1 - action 0: pick 3 -> goal (0.10, 0.20)");
+  EXPECT_EQ(names.name(-1), "after step 1");
+  EXPECT_EQ(names.name(1), "step 2 - action 1: pick 5 -> buffer (0.40, 0.60)");
+  // a re-grasp of action 0 after action 1 is a step of its own; indices beyond the labels too
+  EXPECT_EQ(names.name(0), "step 3 - action 0: pick 3 -> goal (0.10, 0.20)");
+  EXPECT_EQ(names.name(7), "step 4 - action 7");
+  EXPECT_EQ(names.steps(), 4);
 }
 
 TEST(ImageFilesTest, FitIntoCentresSmallerImagesAndShrinksLargerOnes) {

@@ -25,7 +25,7 @@ void checkSizes(const EvidenceDef& def, const tabletop::Table& table, double id_
     const Camera cam = TabletopRenderer::topDownCamera(table, def.width, 0.04);
     requireImageSize(cam.width, cam.height, "--width (with --view top; the height follows the table)");
   } else {
-    requireImageSize(def.width, def.height, "--width/--height");
+    requireImageSize(def.width + besideWidth(def, table) + 2, def.height, "--width/--height");
   }
   const Camera top = TabletopRenderer::topDownCamera(table, def.top_width, 0.04);
   requireImageSize(top.width, top.height, "table size (top-down images " + std::to_string(def.top_width) + " px wide)");
@@ -38,25 +38,61 @@ void checkSizes(const EvidenceDef& def, const tabletop::Table& table, double id_
 // drawn images (then the canvas shrinks, and the images with it).
 std::pair<int, int> canvasSize(const EvidenceDef& def, const tabletop::Table& table) {
   const int frame_h = def.top_frames ? TabletopRenderer::topDownCamera(table, def.width, 0.04).height : def.height;
+  const int frame_w = def.top_frames ? def.width : def.width + besideWidth(def, table) + 2;
   const Camera top = TabletopRenderer::topDownCamera(table, def.top_width, 0.04);
-  const double w = std::max(def.width, top.width), h = std::max(frame_h, top.height);
+  const double w = std::max(frame_w, top.width), h = std::max(frame_h, top.height);
   const double cw = w * 1.35, ch = h + 2 * std::clamp(static_cast<int>(h) / 40, 11, 22);
   const double s = std::min({1.0, kMaxImageSide / cw, kMaxImageSide / ch, std::sqrt(kMaxImagePixels / (cw * ch))});
   return {static_cast<int>(cw * s), static_cast<int>(ch * s)};
 }
 
+// The GIF's definition; a bad rate or speedup is refused by the constructor, naming the flag.
+TimelapseDef timelapseDef(const EvidenceDef& def) {
+  TimelapseDef t;
+  t.fps = def.fps > 0 && def.fps <= 60 ? def.fps : 1;
+  t.speedup = def.speedup >= 0 && std::isfinite(def.speedup) ? def.speedup : 0;
+  return t;
+}
+
 }  // namespace
+
+int besideWidth(const EvidenceDef& def, const tabletop::Table& t) {
+  if (def.top_frames) return 0;
+  const double aspect = t.height > 0 ? t.width / t.height : 1;
+  return std::clamp(static_cast<int>(std::lround(def.height * aspect)), std::max(16, def.height / 2),
+                    std::max(16, def.width));
+}
+
+Image besideTopView(const Image& frame, const Image& top) {
+  Image out(frame.width + 2 + top.width, std::max(frame.height, top.height), Rgb{210, 214, 220});
+  const auto paste = [&out](const Image& img, int left) {
+    for (int y = 0; y < img.height; ++y)
+      std::copy_n(&img.rgb[static_cast<std::size_t>(y) * img.width * 3], img.width * 3,
+                  &out.rgb[(static_cast<std::size_t>(y) * out.width + left) * 3]);
+  };
+  paste(frame, 0);
+  paste(top, frame.width + 2);
+  return out;
+}
+
+void checkSpeedup(double speedup) {
+  // 0 (the default) fits the episode into 20 s; a factor is at most 10^6
+  if (!(speedup == 0 || (speedup > 0 && speedup <= 1e6)))
+    throw InputError("--speedup: must be positive and at most 1e6 (simulated seconds per second of the GIF), got " +
+                     std::to_string(speedup));
+}
 
 EvidenceFiles::EvidenceFiles(const EvidenceDef& def, const tabletop::Table& world_table, double id_px_per_mm)
     : directory_(def.directory),
       fps_(def.fps),
       // a bad rate is refused below, naming --fps
-      gif_(inDirectory(def.directory, "animation.gif"), def.fps > 0 ? def.fps : 1),
+      gif_(inDirectory(def.directory, "animation.gif"), timelapseDef(def)),
       mp4_(inDirectory(def.directory, "animation.mp4"), def.fps > 0 ? def.fps : 1) {
   if (!(def.id_px_per_mm >= 1.0)) throw InputError("--id-resolution: must be at least 1 pixel per mm");
   if (def.width < 16 || def.height < 16 || def.top_width < 16)
     throw InputError("--width/--height: must be at least 16 pixels");
   if (!(def.fps > 0 && def.fps <= 60)) throw InputError("--fps: must be in (0, 60]");
+  checkSpeedup(def.speedup);
   checkSizes(def, world_table, id_px_per_mm);
   std::tie(canvas_width_, canvas_height_) = canvasSize(def, world_table);
   std::error_code ec;
@@ -77,10 +113,13 @@ bool EvidenceFiles::frameDue(double time) {
   return true;
 }
 
-void EvidenceFiles::addFrame(const Image& image) {
-  encoder_.add([this, image] {
-    gif_.add(image);
-    mp4_.add(image);
+void EvidenceFiles::addFrame(const Image& image, double time, const std::string& caption) {
+  encoder_.add([this, image, time, caption] {
+    gif_.add(image, time, caption);
+    if (!mp4_.enabled()) return;
+    Image captioned = image;
+    drawCaption(caption_text_, captioned, caption);
+    mp4_.add(captioned);
   });
 }
 
@@ -122,7 +161,7 @@ void EvidenceFiles::replay(const ReplayRecorder& recorder, const ReplayResult& r
 
 void EvidenceFiles::writeAnimation() {
   encoder_.drain();
-  if (gif_.finish()) written_.push_back(gif_.path());
+  if (gif_.finish(caption_text_)) written_.push_back(gif_.path());
   const std::string mp4 = inDirectory(directory_, "animation.mp4");
   if (mp4_.finish()) written_.push_back(mp4);
 }
