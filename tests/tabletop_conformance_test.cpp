@@ -238,7 +238,9 @@ TEST_P(PlannerConformance, ValidPlansWithReach) {
       ASSERT_TRUE(v.valid) << v.reason;
       EXPECT_NEAR(plan.cost.total, v.cost.total, 1e-9 * (1.0 + v.cost.total));
       EXPECT_NEAR(plan.cost.travel, v.cost.travel, 1e-9 * (1.0 + v.cost.total));
-      EXPECT_GE(plan.cost.total, inst.manipulationCost() * n * (1 - 1e-12));
+      // the reach-aware lower bound holds (and is at least one manipulation per object)
+      EXPECT_GE(lowerBound(inst), inst.manipulationCost() * n * (1 - 1e-12));
+      EXPECT_GE(plan.cost.total, lowerBound(inst) * (1 - 1e-12));
       EXPECT_EQ(plan.stats.counters.count("rejected_invalid_plans"), 0u);
       ASSERT_FALSE(plan.stats.trace.empty());
       EXPECT_DOUBLE_EQ(plan.stats.trace.back().cost, plan.cost.total);

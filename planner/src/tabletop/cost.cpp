@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "rearrange/tabletop/stands.h"
 
 namespace rearrange::tabletop {
 
@@ -59,13 +62,47 @@ PlanCost planCost(const Instance& instance, const std::vector<Action>& actions) 
   return c;
 }
 
+namespace {
+
+// Least perimeter distance between two sets of boundary arcs (0 when they meet).
+double arcSetDistance(const Table& t, const std::vector<BoundaryArc>& a, const std::vector<BoundaryArc>& b) {
+  const double P = t.perimeter();
+  auto inside = [P](double x, const BoundaryArc& arc) { return std::fmod(x - arc.from + 2 * P, P) <= arc.length; };
+  auto circ = [P](double x, double y) {
+    const double d = std::fmod(std::fabs(x - y), P);
+    return std::min(d, P - d);
+  };
+  double best = std::numeric_limits<double>::infinity();
+  for (const BoundaryArc& u : a)
+    for (const BoundaryArc& v : b) {
+      if (inside(u.from, v) || inside(v.from, u)) return 0;
+      for (double x : {u.from, u.from + u.length})
+        for (double y : {v.from, v.from + v.length}) best = std::min(best, circ(x, y));
+    }
+  return best;
+}
+
+}  // namespace
+
 double lowerBound(const Instance& instance, const Arrangement& current) {
   const TravelModel tc(instance);
+  // a mobile arm with a reach picks and places from any stand within it: an object's own move
+  // costs at least the way between the stands that reach its pose and those that reach its goal
+  const std::optional<double> reach =
+      instance.robot().type == RobotType::kMobile ? instance.robot().reach : std::nullopt;
   double h = 0;
   for (std::size_t i = 0; i < instance.size(); ++i) {
     const Vec2& goal = instance.disk(i).goal;
     if (samePose(current[i], goal)) continue;
-    h += instance.manipulationCost() + tc(current[i], goal);
+    double travel = 0;
+    if (reach) {
+      const double d = arcSetDistance(instance.table(), reachableArcs(instance.table(), current[i], *reach),
+                                      reachableArcs(instance.table(), goal, *reach));
+      travel = std::isfinite(d) ? d : 0.0;
+    } else {
+      travel = tc(current[i], goal);
+    }
+    h += instance.manipulationCost() + travel;
   }
   return h;
 }

@@ -45,7 +45,8 @@ class TravelModel {
 // they give them (pick_stand, place_stand), else between the locations' closest boundary points.
 PlanCost planCost(const Instance& instance, const std::vector<Action>& actions);
 
-// h(start) = MC * l + sum over the l objects not at their goal of TC(start_i, goal_i).
+// h(start) = MC * l + sum over the l objects not at their goal of TC(start_i, goal_i); with a
+// mobile robot's reach, TC is the least way between the stands that reach start_i and goal_i.
 double lowerBound(const Instance& instance);
 // The same for an intermediate arrangement (object index -> centre).
 double lowerBound(const Instance& instance, const Arrangement& current);
