@@ -439,6 +439,21 @@ AllocationResult CoupledSet::solve(std::vector<Vec2>& out) {
   }
   double best = kInf;
   std::vector<Vec2> best_pts, pts;
+  if (p_.incumbent.size() == p_.buffers.size()) {
+    pts.resize(m);
+    bool feasible = true;
+    for (std::size_t i = 0; i < m; ++i) {
+      pts[i] = p_.incumbent[members_[i]];
+      feasible = feasible && diskOnTable(p_.table, pts[i], buf(i).radius) &&
+                 !collidesWithAny(pts[i], buf(i).radius, buf(i).obstacles);
+    }
+    for (const auto& [i, j] : disjoint_)
+      feasible = feasible && !disksCollide(pts[i], buf(i).radius, pts[j], buf(j).radius);
+    if (feasible) {
+      best = cost(pts);
+      best_pts = pts;
+    }
+  }
   // least bound of what was set aside unproven (boxes too small to split) or cut by the budget
   double floor = kInf;
   bool unresolved = false;

@@ -36,6 +36,8 @@ struct AllocationProblem {
   std::vector<AllocationBuffer> buffers;
   std::vector<std::pair<int, int>> links;     // each adds TC(b_i, b_j)
   std::vector<std::pair<int, int>> disjoint;  // occupied at the same time: must not overlap
+  // Optional: an allocation to start from (one pose per buffer); used where feasible.
+  std::vector<Vec2> incumbent;
 };
 
 struct AllocationParams {

@@ -209,6 +209,14 @@ AllocationStatus OrlaPlanner::fixSegment(const SegMove& last, Node& child) {
     for (std::size_t c = b + 1; c < bufs.size(); ++c)
       if (bufs[c].t < buf.i && buf.t < bufs[c].i) prob.disjoint.emplace_back(static_cast<int>(b), static_cast<int>(c));
   }
+  // the sampled allocation starts the branch and bound with an incumbent
+  prob.incumbent.clear();
+  Node sampled;
+  if (fixSegmentSampled(last, sampled)) {
+    prob.incumbent.assign(bufs.size(), Vec2::Zero());
+    for (const auto& [object, pose] : sampled.segment) prob.incumbent[buf_of[object]] = pose;
+  }
+  loadSegment(last);
   const AllocationResult r = allocateBuffers(prob, alloc_params_);
   allocation_nodes_ += static_cast<double>(r.nodes);
   const double fixed = static_cast<double>(L) * in.manipulationCost() + fixed_travel;
