@@ -240,8 +240,8 @@ struct ExhaustiveOrla {
       std::vector<std::pair<int, Vec2>> wp = {{-1, robot}};
       for (std::size_t m = a; m <= e; ++m) {
         const int k = moves[m].object;
-        wp.push_back(moves[m].from == kB ? std::make_pair(buf_of[k], Vec2()) : std::make_pair(-1, inst.disk(k).start));
-        wp.push_back(moves[m].to == kB ? std::make_pair(buf_of[k], Vec2()) : std::make_pair(-1, inst.disk(k).goal));
+        wp.push_back(moves[m].from == kB ? std::make_pair(buf_of[k], Vec2(Vec2::Zero())) : std::make_pair(-1, inst.disk(k).start));
+        wp.push_back(moves[m].to == kB ? std::make_pair(buf_of[k], Vec2(Vec2::Zero())) : std::make_pair(-1, inst.disk(k).goal));
       }
       for (std::size_t w = 1; w < wp.size(); ++w) {
         const auto &u = wp[w - 1], &v = wp[w];
@@ -307,7 +307,8 @@ TEST(OrlaOptimal, AgreesWithExhaustiveSearchOfItsModel) {
         const Instance inst = randomInstance(n, 0.35, robot, 50 * n + seed);
         ExhaustiveOrla ex(inst);
         const double reference = ex.solve();
-        const Plan plan = run("orla", inst, Termination::timeLimit(30), seed, {"allocation=exact"});
+        // a budget of expansions, not of time: the result must not depend on the machine's load
+        const Plan plan = run("orla", inst, Termination::iterations(5000000), seed, {"allocation=exact"});
         const std::string what = "n=" + std::to_string(n) + " seed=" + std::to_string(seed) +
                                  (robot == RobotType::kMobile ? " mobile" : " stationary");
         if (!std::isfinite(reference)) {
@@ -325,7 +326,9 @@ TEST(OrlaOptimal, AgreesWithExhaustiveSearchOfItsModel) {
         // proved optimal within allocation_gap x (W + H) x n, or (two coupled mobile buffers
         // whose proof the node budget cut short) within the gap it certifies
         const double gap = plan.stats.counters.at("optimality_gap");
-        if (*plan.stats.optimal) EXPECT_LE(gap, 2e-5 * n) << what;
+        if (*plan.stats.optimal) {
+          EXPECT_LE(gap, 2e-5 * n) << what;
+        }
         EXPECT_LE(gap, 1e-4 * plan.cost.total) << what;
         EXPECT_LE(plan.cost.total, reference + gap + 1e-9) << what;
         EXPECT_LE(plan.stats.counters.at("certified_lower_bound"), reference + 1e-9) << what;
@@ -370,11 +373,11 @@ TEST(OrlaOptimal, NoPlanOfAnotherPlannerInTheModelIsCheaper) {
       // n <= 4: the exact allocation of coupled buffers can take seconds (issue #15)
       const int n = 3 + static_cast<int>(seed % 2);
       const Instance inst = randomInstance(n, 0.3, robot, 7000 + seed);
-      const Plan orla = run("orla", inst, Termination::timeLimit(20), seed, {"allocation=exact", "allocation_nodes=20000"});
+      const Plan orla = run("orla", inst, Termination::iterations(5000000), seed, {"allocation=exact", "allocation_nodes=20000"});
       if (orla.status != SolveStatus::kSolved || !orla.stats.optimal.value_or(false)) continue;
       ++instances;
       for (const char* name : {"strap", "trlb", "itrlb", "mcts"}) {
-        const Plan other = run(name, inst, Termination::iterations(200).withTimeLimit(0.1), seed);
+        const Plan other = run(name, inst, Termination::iterations(200), seed);
         if (other.status != SolveStatus::kSolved || !fitsModel(inst, other.actions)) continue;
         ++fitting;
         EXPECT_LE(orla.cost.total, other.cost.total * (1 + 1e-9))

@@ -623,7 +623,9 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
       result = SolveStatus::kInfeasible;
     } else {
       ctx.setMessage("search space exhausted without a plan (" + std::to_string(static_cast<long>(unresolved)) +
-                     " buffer allocations unresolved within allocation_nodes); not a proof of infeasibility");
+                     (opt_.exact ? " buffer allocations unresolved within allocation_nodes"
+                                 : " states whose buffer poses the samples could not fix") +
+                     "); not a proof of infeasibility");
     }
   }
   ctx.setCounter("pruned_by_cost", pruned_cost);
