@@ -1,5 +1,6 @@
 # Experiments: `rearrange bench` specs, logs, shards, resume; every smoke spec.
 rearrange_add_test(bench_test bench_test.cpp)
+target_link_libraries(bench_test PRIVATE rearrange::bench)
 # Two writers, runs killed from outside, a kill-and-resume soak, edited logs.
 rearrange_add_test(bench_reliability_test bench_reliability_test.cpp)
 # External planners in any language: the command protocol and every way a command can fail.

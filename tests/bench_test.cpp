@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <set>
 #include <nlohmann/json.hpp>
 
+#include "rearrange/bench/sweep.h"
 #include "support/cli_runner.h"
 
 namespace rearrange::testing {
@@ -37,6 +39,15 @@ Json untimed(Json row) {
        {"time_to_first_s", "time_to_best_s", "planning_time_s", "trace_s", "peak_rss_mib"})
     row.erase(f);
   return row;
+}
+
+// The rows of a log whose run did not end with a valid plan, for a failure message.
+std::string failedRows(const std::string& path) {
+  std::string out;
+  for (const Json& row : rowsOf(path))
+    if (row.value("status", "") != "solved" || row.value("valid", false) != true)
+      out += row.dump() + "\n";
+  return out;
 }
 
 std::map<std::string, Json> untimedByKey(const std::vector<Json>& rows) {
@@ -213,6 +224,34 @@ TEST(BenchShards, MergedShardsEqualTheUnshardedSweep) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("mixed.jsonl")));
 }
 
+// A parallel sweep forks every child from the one thread it runs on: fork() beside other
+// threads can leave a child waiting forever on a lock one of them held (under ASan a child of
+// a threaded sweep hung on the allocator's lock until it was killed).
+TEST(BenchJobs, EveryChildIsForkedFromTheSweepsOnlyThread) {
+  ScratchDir dir;
+  const bench::Spec spec = bench::readSpec(writeSpec(dir, "spec.json", latticeSpec()), "");
+  std::ostringstream stream, messages;
+  bench::SweepDef def;
+  def.jobs = 4;
+  def.stream = &stream;
+  def.messages = &messages;
+  std::size_t most_threads = 0;
+  def.on_run = [&](const bench::RunDef&, const Json&, const bench::SweepResult&) {
+    std::size_t threads = 0;
+    for (const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) {
+      (void)entry;
+      ++threads;
+    }
+    most_threads = std::max(most_threads, threads);
+  };
+  const bench::SweepResult result = bench::runSweep(spec, def);
+  EXPECT_EQ(result.ran, 36u);
+  EXPECT_EQ(result.failed, 0u);
+  EXPECT_EQ(most_threads, 1u);
+  const std::string log = stream.str();
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 37);  // header + rows
+}
+
 // --jobs N runs N runs at once: the log holds the same rows as one job's (in the order they
 // finished), its header records the jobs, the cores and the load, and more jobs than cores warn.
 TEST(BenchJobs, ParallelSweepLogsTheRowsOfOneJob) {
@@ -220,7 +259,7 @@ TEST(BenchJobs, ParallelSweepLogsTheRowsOfOneJob) {
   const std::string spec = writeSpec(dir, "spec.json", latticeSpec());
   ASSERT_EQ(runCli("bench " + spec + " -o " + dir.file("one.jsonl")).exit_code, 0);
   const CliResult four = runCli("bench " + spec + " --jobs 4 -o " + dir.file("four.jsonl"));
-  ASSERT_EQ(four.exit_code, 0) << four.err;
+  ASSERT_EQ(four.exit_code, 0) << four.err << failedRows(dir.file("four.jsonl"));
   const std::vector<Json> one = rowsOf(dir.file("one.jsonl")), par = rowsOf(dir.file("four.jsonl"));
   EXPECT_EQ(par.size(), 36u);
   EXPECT_EQ(untimedByKey(par), untimedByKey(one));

@@ -16,7 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <mutex>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 
@@ -296,12 +296,22 @@ Json runInProcess(const Spec& spec, const RunDef& r) {
   }
 }
 
-Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
-  // Parallel sweeps call this from several threads: pipe, fork and closing the parent's write
-  // end happen under one lock, so no other run's child inherits this pipe's write end (the
-  // parent would see the end of the row only when that child, too, exited).
-  static std::mutex fork_mutex;
-  std::unique_lock<std::mutex> forking(fork_mutex);
+namespace {
+
+// One run in its forked child, until its row is read whole (or it is killed).
+struct Child {
+  const RunDef* run = nullptr;
+  pid_t pid = -1;
+  int fd = -1;  // the read end of the child's row
+  std::chrono::steady_clock::time_point deadline;
+  std::string text;
+  bool killed = false, stopped = false, ended = false;
+};
+
+// Forks the child of one run. `siblings`' pipes are closed in it: it keeps no other run's
+// descriptors (the parent closed each child's write end right after forking it).
+Child startChild(const Spec& spec, const RunDef& r, int close_in_child,
+                 const std::vector<Child>& siblings) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   std::fflush(nullptr);
@@ -311,74 +321,142 @@ Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
   for (int sig : kStopSignals) sigaddset(&stop_set, sig);
   ::pthread_sigmask(SIG_BLOCK, &stop_set, &before);
   const pid_t pid = ::fork();
-  if (pid == 0) becomeRunChild(parent, close_in_child, before);
-  if (pid > 0) ::pthread_sigmask(SIG_SETMASK, &before, nullptr);
-  if (pid < 0) {
-    const int err = errno;
-    ::pthread_sigmask(SIG_SETMASK, &before, nullptr);
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw std::runtime_error(std::string("fork: ") + std::strerror(err));
-  }
   if (pid == 0) {
+    becomeRunChild(parent, close_in_child, before);
+    for (const Child& c : siblings) ::close(c.fd);
     ::close(fds[0]);
     const bool ok = writeAll(fds[1], runInProcess(spec, r).dump());
     ::_exit(ok ? 0 : 1);
   }
+  const int err = errno;
+  ::pthread_sigmask(SIG_SETMASK, &before, nullptr);
   ::close(fds[1]);
-  forking.unlock();
-  // read the child's row, killing it when it overruns
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration<double>(runDeadlineSeconds(spec, r));
-  std::string text;
-  bool killed = false, stopped = false;
-  char buf[65536];
-  for (;;) {
-    if (g_stop_signal != 0) {
-      ::kill(pid, SIGKILL);
-      stopped = true;
-      break;
-    }
-    const double left =
-        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0) {
-      ::kill(pid, SIGKILL);
-      killed = true;
-      break;
-    }
-    pollfd p{fds[0], POLLIN, 0};
-    // wakes at least every 0.2 s: a stop signal interrupts the poll of one thread only
-    const int ready = ::poll(&p, 1, static_cast<int>(std::min(left * 1000, 200.0)) + 1);
-    if (ready < 0 && errno == EINTR) continue;
-    if (ready <= 0) continue;
-    const ssize_t got = ::read(fds[0], buf, sizeof buf);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) break;
-    text.append(buf, static_cast<std::size_t>(got));
+  if (pid < 0) {
+    ::close(fds[0]);
+    throw std::runtime_error(std::string("fork: ") + std::strerror(err));
   }
-  ::close(fds[0]);
+  Child c;
+  c.run = &r;
+  c.pid = pid;
+  c.fd = fds[0];
+  c.deadline = std::chrono::steady_clock::now() +
+               std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                   std::chrono::duration<double>(runDeadlineSeconds(spec, r)));
+  return c;
+}
+
+// Reaps an ended child and describes its outcome as a row.
+Json reapChild(const Spec& spec, Child& c) {
+  ::close(c.fd);
+  c.fd = -1;
   int status = 0;
   rusage usage{};
-  while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
+  while (::wait4(c.pid, &status, 0, &usage) < 0 && errno == EINTR) {
   }
+  c.pid = -1;
+  const RunDef& r = *c.run;
   const double peak_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB on Linux
   Json row;
-  if (stopped || (WIFSIGNALED(status) && !killed && !selfInflicted(WTERMSIG(status)))) {
-    const int sig = stopped ? static_cast<int>(g_stop_signal) : WTERMSIG(status);
+  if (c.stopped || (WIFSIGNALED(status) && !c.killed && !selfInflicted(WTERMSIG(status)))) {
+    const int sig = c.stopped ? static_cast<int>(g_stop_signal) : WTERMSIG(status);
     row = failedRow(spec, r, "interrupted",
-                    std::string(stopped ? "the sweep got " : "the run got ") + strsignal(sig));
-  } else if (killed) {
+                    std::string(c.stopped ? "the sweep got " : "the run got ") + strsignal(sig));
+  } else if (c.killed) {
     row = failedRow(spec, r, "killed", "no result within twice the time limit plus " + Json(spec.kill_grace_s).dump() + " s");
   } else if (WIFSIGNALED(status) || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
-             text.empty()) {
+             c.text.empty()) {
     row = failedRow(spec, r, "crashed",
                     WIFSIGNALED(status) ? std::string("signal ") + strsignal(WTERMSIG(status))
                                         : "exit without a row");
   } else {
-    row = Json::parse(text, nullptr, false);
+    row = Json::parse(c.text, nullptr, false);
     if (row.is_discarded()) row = failedRow(spec, r, "crashed", "the run's row did not parse");
   }
   row["peak_rss_mib"] = peak_mib;
+  return row;
+}
+
+// Children still running when the pool unwinds (a callback threw) are killed and reaped.
+struct ChildGuard {
+  std::vector<Child>& children;
+  ~ChildGuard() {
+    for (Child& c : children) {
+      if (c.fd >= 0) ::close(c.fd);
+      if (c.pid <= 0) continue;
+      ::kill(c.pid, SIGKILL);
+      while (::waitpid(c.pid, nullptr, 0) < 0 && errno == EINTR) {
+      }
+    }
+  }
+};
+
+// Reads what the ready children wrote, waiting at most 0.2 s (a stop signal interrupts the
+// poll of one thread only) or until the nearest deadline; marks the ones whose row is whole.
+void pollChildren(std::vector<Child>& active) {
+  const auto now = std::chrono::steady_clock::now();
+  double wait_s = 0.2;
+  std::vector<pollfd> fds;
+  for (Child& c : active) {
+    if (g_stop_signal != 0) {
+      ::kill(c.pid, SIGKILL);
+      c.stopped = c.ended = true;
+    } else if (now >= c.deadline) {
+      ::kill(c.pid, SIGKILL);
+      c.killed = c.ended = true;
+    } else {
+      wait_s = std::min(wait_s, std::chrono::duration<double>(c.deadline - now).count());
+    }
+    fds.push_back(pollfd{c.fd, POLLIN, 0});
+  }
+  for (const Child& c : active)
+    if (c.ended) return;
+  const int ready = ::poll(fds.data(), fds.size(), static_cast<int>(wait_s * 1000) + 1);
+  if (ready <= 0) return;  // timeout, or EINTR: the next call looks at the signal
+  char buf[65536];
+  for (std::size_t i = 0; i < active.size(); ++i) {
+    if (fds[i].revents == 0) continue;
+    const ssize_t got = ::read(active[i].fd, buf, sizeof buf);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) {
+      active[i].ended = true;
+    } else {
+      active[i].text.append(buf, static_cast<std::size_t>(got));
+    }
+  }
+}
+
+}  // namespace
+
+void runIsolatedPool(const Spec& spec, const std::vector<const RunDef*>& runs, int jobs,
+                     int close_in_child, const std::function<bool()>& keep_starting,
+                     const std::function<void(const RunDef&, const Json&)>& on_row) {
+  std::vector<Child> active;
+  const ChildGuard guard{active};
+  std::size_t next = 0;
+  for (;;) {
+    while (active.size() < static_cast<std::size_t>(std::max(jobs, 1)) && next < runs.size() &&
+           keep_starting())
+      active.push_back(startChild(spec, *runs[next++], close_in_child, active));
+    if (active.empty()) return;
+    pollChildren(active);
+    for (std::size_t i = 0; i < active.size();) {
+      if (!active[i].ended) {
+        ++i;
+        continue;
+      }
+      Child ended = active[i];
+      active.erase(active.begin() + static_cast<std::ptrdiff_t>(i));
+      const Json row = reapChild(spec, ended);
+      on_row(*ended.run, row);
+    }
+  }
+}
+
+Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
+  Json row;
+  runIsolatedPool(
+      spec, {&r}, 1, close_in_child, [] { return true; },
+      [&](const RunDef&, const Json& got) { row = got; });
   return row;
 }
 

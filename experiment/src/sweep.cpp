@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <exception>
 #include <iostream>
-#include <mutex>
 #include <optional>
 #include <set>
 #include <thread>
@@ -91,25 +89,14 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   std::vector<const RunDef*> todo;
   for (const RunDef* r : runs)
     if (!done.count(r->key)) todo.push_back(r);
-  // workers take the next run; the log, the stream, the counts and the callback are one
-  // writer's, under `mutex`
-  std::mutex mutex;
-  std::size_t next = 0;
-  std::exception_ptr error;
-  const auto worker = [&] {
-    for (;;) {
-      const RunDef* r = nullptr;
-      {
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (next >= todo.size() || error || StopOnSignals::signal() != 0) return;
-        r = todo[next++];
-      }
-      try {
-        const Json row = runIsolated(spec, *r, log ? log->fd() : -1);
-        const std::lock_guard<std::mutex> lock(mutex);
+  // one thread forks and watches every child (run.h says why), and is the one writer of the
+  // log, the stream and the counts
+  runIsolatedPool(
+      spec, todo, def.jobs, log ? log->fd() : -1, [] { return StopOnSignals::signal() == 0; },
+      [&](const RunDef& r, const Json& row) {
         if (isInterrupted(row)) {
           ++result.interrupted;
-          messages << "bench: run " << r->key << " interrupted (" << row["message"].get<std::string>()
+          messages << "bench: run " << r.key << " interrupted (" << row["message"].get<std::string>()
                    << "); not logged, a resume runs it again\n";
         } else {
           if (log)
@@ -119,23 +106,8 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
           ++result.ran;
           if (isFailure(row)) ++result.failed;
         }
-        if (def.on_run) def.on_run(*r, row, result);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        return;
-      }
-    }
-  };
-  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(def.jobs), todo.size());
-  if (threads <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (std::thread& t : pool) t.join();
-  }
-  if (error) std::rethrow_exception(error);
+        if (def.on_run) def.on_run(r, row, result);
+      });
   result.stop_signal = StopOnSignals::signal();
   return result;
 }

@@ -6,6 +6,9 @@
 // runIsolated() does this in a forked child, so its peak memory is the child's own (wait4), and
 // a crash or a hang (killed past twice the time limit plus a grace period) becomes a row with
 // status "crashed" or "killed" instead of the end of the sweep.
+#include <functional>
+#include <vector>
+
 #include "rearrange/bench/spec.h"
 
 namespace rearrange::bench {
@@ -14,6 +17,15 @@ Json runInProcess(const Spec& spec, const RunDef& run);
 // `close_in_child`: a descriptor the child must not keep (the locked log). The child dies with
 // the sweep (PR_SET_PDEATHSIG), so a killed sweep leaves no run behind.
 Json runIsolated(const Spec& spec, const RunDef& run, int close_in_child = -1);
+
+// Runs `runs` isolated, up to `jobs` children at once, all forked and watched from the calling
+// thread: fork() in a process with other threads can leave the child waiting forever on a lock
+// one of them held (the sanitizers' allocator is one such lock). `keep_starting` is asked before
+// each start (false: start no more); `on_row` gets each run's row as the run ends, in the order
+// they end. Children still running when a callback throws are killed.
+void runIsolatedPool(const Spec& spec, const std::vector<const RunDef*>& runs, int jobs,
+                     int close_in_child, const std::function<bool()>& keep_starting,
+                     const std::function<void(const RunDef&, const Json&)>& on_row);
 
 // A run stopped from outside, by a signal the runner did not send (to the child, or to the sweep
 // itself: see StopOnSignals), gets status "interrupted". Such rows are never logged, so resuming
