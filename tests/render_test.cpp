@@ -381,6 +381,62 @@ std::size_t closestObjectColour(Rgb c, std::size_t objects) {
   return best;
 }
 
+// Forty objects from above, each labelled with its id as the evidence's goal view does: under
+// its label every disk is still told by its own colour (the closest of all forty palette
+// entries), and the label reads on it (dark glyphs on a light halo, at the disk's centre).
+TEST(RenderTest, FortyLabelledObjectsKeepTheirOwnColours) {
+  tt::GeneratorDef def;
+  def.objects = 40;
+  def.density = 0.3;
+  Rng rng(40);
+  const tt::Instance inst = tt::generateInstance(def, rng);
+  TabletopFrame f;
+  f.table = inst.table();
+  f.disks = restingDisks(inst, inst.startArrangement());
+  constexpr int kWidth = 800;  // EvidenceDef::top_width
+  Image top = sharedRenderer().topDown(f, kWidth);
+  const Camera cam = TabletopRenderer::topDownCamera(f.table, kWidth, 0.04);
+  const double px_per_m = cam.width / (cam.x1 - cam.x0);
+  TextPainter text;
+  const int size = std::max(9, static_cast<int>(px_per_m * f.disks.front().radius * 0.7));
+  for (std::size_t i = 0; i < inst.size(); ++i)
+    labelAt(text, top, cam, inst.disk(i).start, std::to_string(inst.disk(i).id), size);
+  // each disk's colour at a point between its label and its rim (the same point on every disk),
+  // undone by the shading of the flat tops (one factor for all: one light, one normal)
+  std::vector<Rgb> seen;
+  std::vector<double> shading;
+  for (std::size_t i = 0; i < inst.size(); ++i) {
+    const Eigen::Vector2d c = cam.tableToPixel(inst.disk(i).start.x(), inst.disk(i).start.y());
+    const int r = static_cast<int>(px_per_m * inst.radius(i));
+    seen.push_back(top.at(static_cast<int>(c.x()), static_cast<int>(c.y()) + r * 3 / 4));
+    const Rgb want = objectColour(i);
+    shading.push_back((seen.back().r + seen.back().g + seen.back().b + 1.0) / (want.r + want.g + want.b + 1.0));
+  }
+  std::nth_element(shading.begin(), shading.begin() + shading.size() / 2, shading.end());
+  const double k = shading[shading.size() / 2];
+  const auto unshade = [k](std::uint8_t v) { return static_cast<std::uint8_t>(std::min(255.0, std::round(v / k))); };
+  for (std::size_t i = 0; i < inst.size(); ++i) {
+    const Rgb lit{unshade(seen[i].r), unshade(seen[i].g), unshade(seen[i].b)};
+    std::size_t closest = 0;
+    for (std::size_t j = 1; j < inst.size(); ++j)
+      if (colourDifference(lit, objectColour(j)) < colourDifference(lit, objectColour(closest))) closest = j;
+    EXPECT_EQ(closest, i) << "object " << inst.disk(i).id;
+    const Eigen::Vector2d centre = cam.tableToPixel(inst.disk(i).start.x(), inst.disk(i).start.y());
+    const int r = static_cast<int>(px_per_m * inst.radius(i));
+    // the label: glyph pixels and halo pixels within half a radius of the centre
+    int dark = 0, light = 0;
+    for (int dy = -r / 2; dy <= r / 2; ++dy)
+      for (int dx = -r / 2; dx <= r / 2; ++dx) {
+        const Rgb c = top.at(static_cast<int>(centre.x()) + dx, static_cast<int>(centre.y()) + dy);
+        const int sum = c.r + c.g + c.b;
+        dark += sum < 3 * 60;
+        light += sum > 3 * 235;
+      }
+    EXPECT_GE(dark, 4) << "object " << inst.disk(i).id;
+    EXPECT_GE(light, 4) << "object " << inst.disk(i).id;
+  }
+}
+
 TEST(LatticeRenderTest, ObjectsStandInTheirStartCellsAndArrowsShowTheMoves) {
   const lattice::Instance inst = swapLattice();
   LatticePictureDef def;
