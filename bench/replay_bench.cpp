@@ -1,7 +1,7 @@
 // Wall time of `simulate --render` with and without the interactive replay (replay.html): the
 // same episode with the evidence defaults of the command (640 x 480 frames, 10 fps), alternately
 // with and without the replay, for both robots. Prints the median of each, the overhead of
-// recording and writing the replay, and the page's size; then the replay's own cost measured
+// recording and writing the replay (wall and process CPU time), and the page's size; then the replay's own cost measured
 // alone (recording every frame of the episode and building the page), which a loaded machine
 // does not drown in noise. A plain program; not a test.
 //   build/bin/replay_bench [REPETITIONS=3]
@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
 #include <unistd.h>
 
 #include "rearrange/render/evidence.h"
@@ -34,6 +35,14 @@ std::string readText(const std::string& path) {
   return s.str();
 }
 
+// CPU time of the whole process (every thread: the frame encoder runs beside the simulation),
+// which other processes on a shared machine disturb far less than the wall clock.
+double processCpuSeconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
@@ -47,7 +56,8 @@ int main(int argc, char** argv) {
   const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("replay_bench_" + std::to_string(::getpid()));
   std::filesystem::create_directories(tmp);
   std::printf("simulate --render (640 x 480, 10 fps), swap4 plan, median of %d runs each\n", reps);
-  std::printf("%-11s %12s %12s %9s %13s %8s\n", "robot", "no replay s", "replay s", "overhead", "replay.html", "frames");
+  std::printf("%-11s %12s %12s %9s %12s %12s %9s %13s %8s\n", "robot", "no replay s", "replay s", "overhead",
+              "no rep. CPU", "replay CPU", "overhead", "replay.html", "frames");
   for (const char* robot : {"stationary", "mobile"}) {
     std::string text = readText(scenes + "/swap4.json");
     if (std::string(robot) == "mobile") text.replace(text.find("\"stationary\""), 12, "\"mobile\"");
@@ -55,7 +65,7 @@ int main(int argc, char** argv) {
     std::ofstream(inst_path) << text;
     const tabletop::Instance inst = tabletop::readInstanceFile(inst_path);
     const tabletop::Plan plan = tabletop::readPlanFile(scenes + "/swap4.plan.json");
-    std::vector<double> with, without;
+    std::vector<double> with, without, with_cpu, without_cpu;
     std::uintmax_t bytes = 0;
     int frames = 0;
     for (int r = 0; r < reps; ++r)
@@ -65,16 +75,19 @@ int main(int argc, char** argv) {
         def.replay = replay;
         std::filesystem::remove_all(def.directory);
         const auto t0 = std::chrono::steady_clock::now();
+        const double cpu0 = processCpuSeconds();
         const render::TabletopSimulation s = render::simulateTabletop(inst, plan, sim::SimConfig{}, def);
         const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         (replay ? with : without).push_back(dt);
+        (replay ? with_cpu : without_cpu).push_back(processCpuSeconds() - cpu0);
         if (replay) {
           bytes = std::filesystem::file_size(def.directory + "/replay.html");
           frames = static_cast<int>(s.report.sim_time_s * def.fps);
         }
       }
-    const double a = median(without), b = median(with);
-    std::printf("%-11s %12.3f %12.3f %8.1f%% %10.0f KB %8d\n", robot, a, b, 100 * (b - a) / a, bytes / 1024.0, frames);
+    const double a = median(without), b = median(with), ca = median(without_cpu), cb = median(with_cpu);
+    std::printf("%-11s %12.3f %12.3f %8.1f%% %12.3f %12.3f %8.1f%% %10.0f KB %8d\n", robot, a, b, 100 * (b - a) / a, ca,
+                cb, 100 * (cb - ca) / ca, bytes / 1024.0, frames);
 
     // the replay alone: the episode's snapshots at 10 fps recorded, the page built
     sim::SimConfig cfg;

@@ -19,9 +19,12 @@
 #include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/validator.h"
+#include "support/tabletop_scenes.h"
 
 namespace rearrange::tabletop {
 namespace {
+
+using testing::randomInstance;
 
 struct ConformanceEntry {
   const char* planner;
@@ -71,15 +74,6 @@ std::string entryName(const ::testing::TestParamInfo<ConformanceEntry>& info) {
   std::string name = info.param.planner;
   std::replace(name.begin(), name.end(), '-', '_');  // test names take letters, digits and _
   return name + (profile == "default" ? "" : "_" + profile);
-}
-
-Instance randomInstance(int n, double density, RobotType robot, std::uint64_t seed) {
-  GeneratorDef def;
-  def.objects = n;
-  def.density = density;
-  def.robot = robot;
-  Rng rng(seed);
-  return generateInstance(def, rng);
 }
 
 // The same instance with every radius shrunk by its own random factor in [0.6, 1]: still

@@ -14,26 +14,15 @@
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/validator.h"
 #include "tabletop/buffer_allocation.h"
+#include "support/tabletop_scenes.h"
 
 namespace rearrange::tabletop {
 namespace {
 
+using testing::randomInstance;
+using testing::runPlanner;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-Instance randomInstance(int n, double density, RobotType robot, std::uint64_t seed) {
-  GeneratorDef def;
-  def.objects = n;
-  def.density = density;
-  def.robot = robot;
-  Rng rng(seed);
-  return generateInstance(def, rng);
-}
-
-Plan run(const std::string& planner, const Instance& inst, const Termination& t, std::uint64_t seed,
-         const std::vector<std::string>& options = {}) {
-  Rng rng(seed);
-  return tabletopPlanners().create(planner, options)->solve(inst, t, rng);
-}
 
 // ---- the allocation against brute force -----------------------------------------------------
 
@@ -308,7 +297,7 @@ TEST(OrlaOptimal, AgreesWithExhaustiveSearchOfItsModel) {
         ExhaustiveOrla ex(inst);
         const double reference = ex.solve();
         // a budget of expansions, not of time: the result must not depend on the machine's load
-        const Plan plan = run("orla", inst, Termination::iterations(5000000), seed, {"allocation=exact"});
+        const Plan plan = runPlanner("orla", inst, Termination::iterations(5000000), seed, {"allocation=exact"});
         const std::string what = "n=" + std::to_string(n) + " seed=" + std::to_string(seed) +
                                  (robot == RobotType::kMobile ? " mobile" : " stationary");
         if (!std::isfinite(reference)) {
@@ -373,11 +362,11 @@ TEST(OrlaOptimal, NoPlanOfAnotherPlannerInTheModelIsCheaper) {
       // n <= 4: the exact allocation of coupled buffers can take seconds (issue #15)
       const int n = 3 + static_cast<int>(seed % 2);
       const Instance inst = randomInstance(n, 0.3, robot, 7000 + seed);
-      const Plan orla = run("orla", inst, Termination::iterations(5000000), seed, {"allocation=exact", "allocation_nodes=20000"});
+      const Plan orla = runPlanner("orla", inst, Termination::iterations(5000000), seed, {"allocation=exact", "allocation_nodes=20000"});
       if (orla.status != SolveStatus::kSolved || !orla.stats.optimal.value_or(false)) continue;
       ++instances;
       for (const char* name : {"strap", "trlb", "itrlb", "mcts"}) {
-        const Plan other = run(name, inst, Termination::iterations(200), seed);
+        const Plan other = runPlanner(name, inst, Termination::iterations(200), seed);
         if (other.status != SolveStatus::kSolved || !fitsModel(inst, other.actions)) continue;
         ++fitting;
         EXPECT_LE(orla.cost.total, other.cost.total * (1 + 1e-9))

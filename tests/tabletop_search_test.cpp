@@ -24,20 +24,8 @@
 namespace rearrange::tabletop {
 namespace {
 
-Instance randomInstance(int n, double density, RobotType robot, std::uint64_t seed) {
-  GeneratorDef def;
-  def.objects = n;
-  def.density = density;
-  def.robot = robot;
-  Rng rng(seed);
-  return generateInstance(def, rng);
-}
-
-Plan run(const std::string& planner, const Instance& inst, const Termination& t, std::uint64_t seed,
-         const std::vector<std::string>& options = {}) {
-  Rng rng(seed);
-  return tabletopPlanners().create(planner, options)->solve(inst, t, rng);
-}
+using testing::randomInstance;
+using testing::runPlanner;
 
 // Every property a finished plan must have: valid, the validator's cost, at least the lower
 // bound, a trace that never increases and ends at the plan's cost.
@@ -198,11 +186,11 @@ TEST(SearchTest, BestGoalOrderBoundsEveryPlannerWithoutDependencies) {
     } while (std::next_permutation(order.begin(), order.end()));
 
     const Termination budget = Termination::iterations(3000);
-    const Plan strap = run("strap", inst, Termination::iterations(100000), seed, {"goal_attempt=false", "refine=false"});
+    const Plan strap = runPlanner("strap", inst, Termination::iterations(100000), seed, {"goal_attempt=false", "refine=false"});
     expectSound(inst, strap, "strap");
     EXPECT_NEAR(strap.cost.total, best, 1e-9 * best);
     for (const char* name : {"orla", "mcts", "strap", "trlb"}) {
-      const Plan p = run(name, inst, budget, seed);
+      const Plan p = runPlanner(name, inst, budget, seed);
       expectSound(inst, p, name);
       EXPECT_GE(p.cost.total, best * (1 - 1e-9)) << name;
     }
@@ -221,7 +209,7 @@ TEST(SearchTest, PlansAreSoundOnSeededInstancesForBothRobots) {
         // pure A* (no goal attempts) needs room to reach the goal by itself
         const bool pure = (name == "orla" && opts.empty()) || (name == "strap" && opts == std::vector<std::string>{"goal_attempt=false"});
         if (pure && n > 6) continue;  // kept fast; the benchmark covers larger n
-        const Plan p = run(name, inst, Termination::iterations(pure ? 200000 : 400).withTimeLimit(10), 7, opts);
+        const Plan p = runPlanner(name, inst, Termination::iterations(pure ? 200000 : 400).withTimeLimit(10), 7, opts);
         expectSound(inst, p, name + " n=" + std::to_string(n));
       }
 }
@@ -229,8 +217,8 @@ TEST(SearchTest, PlansAreSoundOnSeededInstancesForBothRobots) {
 TEST(SearchTest, SameSeedSamePlan) {
   const Instance inst = randomInstance(7, 0.3, RobotType::kMobile, 5);
   for (const char* name : {"orla", "mcts", "strap"}) {
-    const Plan a = run(name, inst, Termination::iterations(300), 11);
-    const Plan b = run(name, inst, Termination::iterations(300), 11);
+    const Plan a = runPlanner(name, inst, Termination::iterations(300), 11);
+    const Plan b = runPlanner(name, inst, Termination::iterations(300), 11);
     ASSERT_EQ(a.actions.size(), b.actions.size()) << name;
     for (std::size_t i = 0; i < a.actions.size(); ++i) {
       EXPECT_EQ(a.actions[i].object, b.actions[i].object) << name;
@@ -246,9 +234,9 @@ TEST(SearchTest, SameSeedSamePlan) {
 TEST(SearchTest, BufferSamplesFactorIsThatManyTimesN) {
   const Instance inst = randomInstance(7, 0.3, RobotType::kMobile, 3);
   const Termination budget = Termination::iterations(60);
-  const Plan factor = run("strap", inst, budget, 5, {"buffer_samples_factor=3"});
-  const Plan fixed = run("strap", inst, budget, 5, {"buffer_samples=21"});
-  const Plan plain = run("strap", inst, budget, 5);
+  const Plan factor = runPlanner("strap", inst, budget, 5, {"buffer_samples_factor=3"});
+  const Plan fixed = runPlanner("strap", inst, budget, 5, {"buffer_samples=21"});
+  const Plan plain = runPlanner("strap", inst, budget, 5);
   expectSound(inst, factor, "factor 3");
   EXPECT_EQ(factor.cost.total, fixed.cost.total);
   EXPECT_EQ(factor.stats.counters, fixed.stats.counters);
@@ -258,7 +246,7 @@ TEST(SearchTest, BufferSamplesFactorIsThatManyTimesN) {
 TEST(SearchTest, IterationBudgetIsHonoured) {
   const Instance inst = randomInstance(9, 0.3, RobotType::kStationary, 8);
   for (const char* name : {"orla", "mcts", "strap"}) {
-    const Plan p = run(name, inst, Termination::iterations(25), 3);
+    const Plan p = runPlanner(name, inst, Termination::iterations(25), 3);
     EXPECT_LE(p.stats.iterations, 25u) << name;
   }
 }
@@ -269,8 +257,8 @@ TEST(SearchTest, StrapIsNeverWorseThanTrlb) {
   for (RobotType robot : {RobotType::kStationary, RobotType::kMobile})
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
       const Instance inst = randomInstance(6 + static_cast<int>(seed), 0.3, robot, 400 + seed);
-      const Plan trlb = run("trlb", inst, Termination::timeLimit(5), seed);
-      const Plan strap = run("strap", inst, Termination::iterations(50).withTimeLimit(5), seed);
+      const Plan trlb = runPlanner("trlb", inst, Termination::timeLimit(5), seed);
+      const Plan strap = runPlanner("strap", inst, Termination::iterations(50).withTimeLimit(5), seed);
       ASSERT_EQ(trlb.status, SolveStatus::kSolved);
       expectSound(inst, strap, "strap");
       EXPECT_LE(strap.cost.total, trlb.cost.total * (1 + 1e-12)) << "seed " << seed;
@@ -281,11 +269,11 @@ TEST(SearchTest, StrapIsNeverWorseThanTrlb) {
 
 TEST(SearchTest, OpenListBudgetPrunesAndIsCounted) {
   const Instance inst = randomInstance(8, 0.3, RobotType::kStationary, 12);
-  const Plan s = run("strap", inst, Termination::iterations(300), 1, {"max_open=40", "goal_attempt=false"});
+  const Plan s = runPlanner("strap", inst, Termination::iterations(300), 1, {"max_open=40", "goal_attempt=false"});
   EXPECT_GT(s.stats.counters.at("pruned_by_budget"), 0);
-  const Plan o = run("orla", inst, Termination::iterations(300), 1, {"max_open=40"});
+  const Plan o = runPlanner("orla", inst, Termination::iterations(300), 1, {"max_open=40"});
   EXPECT_GT(o.stats.counters.at("pruned_by_budget"), 0);
-  const Plan m = run("mcts", inst, Termination::iterations(3000), 1, {"max_nodes=50"});
+  const Plan m = runPlanner("mcts", inst, Termination::iterations(3000), 1, {"max_nodes=50"});
   EXPECT_GT(m.stats.counters.at("tree_full"), 0);
   expectSound(inst, m, "mcts");
 }
@@ -294,7 +282,7 @@ TEST(SearchTest, TimeLimitHonouredWithin50msOnSixtyObjects) {
   for (RobotType robot : {RobotType::kStationary, RobotType::kMobile}) {
     const Instance inst = randomInstance(60, 0.3, robot, 60);
     for (const char* name : {"orla", "mcts", "strap"}) {
-      const Plan p = run(name, inst, Termination::timeLimit(0.1), 1);
+      const Plan p = runPlanner(name, inst, Termination::timeLimit(0.1), 1);
       EXPECT_LT(p.stats.planning_time_s, 0.15) << name;
     }
   }
@@ -304,7 +292,7 @@ TEST(SearchTest, StopFlagEndsTheSearch) {
   const Instance inst = randomInstance(40, 0.3, RobotType::kStationary, 41);
   std::atomic<bool> stop{true};
   for (const char* name : {"orla", "mcts", "strap"}) {
-    const Plan p = run(name, inst, Termination().withStopFlag(&stop), 1);
+    const Plan p = runPlanner(name, inst, Termination().withStopFlag(&stop), 1);
     EXPECT_LT(p.stats.planning_time_s, 0.05) << name;
   }
 }
@@ -314,7 +302,7 @@ TEST(SearchTest, ScriptedSwapSceneIsSolvedBetterThanTheScript) {
     const Instance inst = testing::swapScene(robot);
     const double scripted = planCost(inst, testing::swapScenePlan()).total;
     for (const char* name : {"orla", "mcts", "strap"}) {
-      const Plan p = run(name, inst, Termination::iterations(2000), 2);
+      const Plan p = runPlanner(name, inst, Termination::iterations(2000), 2);
       expectSound(inst, p, name);
       EXPECT_GE(p.actions.size(), 5u) << name;  // 4 objects, at least one buffer
       EXPECT_LT(p.cost.total, scripted) << name;
@@ -327,7 +315,7 @@ TEST(SearchTest, AlreadySolvedInstanceGivesTheEmptyPlan) {
   def.disks = {{0, 0.1, {0.3, 0.3}, {0.3, 0.3}}, {1, 0.1, {0.7, 0.7}, {0.7, 0.7}}};
   const Instance inst = Instance::create(def);
   for (const char* name : {"orla", "mcts", "strap"}) {
-    const Plan p = run(name, inst, Termination::iterations(10), 1);
+    const Plan p = runPlanner(name, inst, Termination::iterations(10), 1);
     EXPECT_EQ(p.status, SolveStatus::kSolved) << name;
     EXPECT_TRUE(p.actions.empty()) << name;
   }
@@ -348,11 +336,11 @@ TEST(SearchTest, MctsWideningSamplesMoreThanOneBufferPosePerObjectAtANode) {
   for (RobotType robot : {RobotType::kStationary, RobotType::kMobile}) {
     const Instance inst = randomInstance(7, 0.3, robot, 17);
     const Termination budget = Termination::iterations(3000);
-    const Plan wide = run("mcts", inst, budget, 4, {"widening_k=1", "widening_alpha=0.5"});
+    const Plan wide = runPlanner("mcts", inst, budget, 4, {"widening_k=1", "widening_alpha=0.5"});
     expectSound(inst, wide, "mcts widening");
     EXPECT_GT(wide.stats.counters.at("widened_children"), 0);
     EXPECT_GE(wide.stats.counters.at("max_buffer_samples"), 2);
-    const Plan paper = run("mcts", inst, budget, 4, {"profile=paper"});
+    const Plan paper = runPlanner("mcts", inst, budget, 4, {"profile=paper"});
     expectSound(inst, paper, "mcts paper");
     EXPECT_EQ(paper.stats.counters.at("widened_children"), 0);
     EXPECT_EQ(paper.stats.counters.at("max_buffer_samples"), 1);
@@ -365,7 +353,7 @@ TEST(SearchTest, MctsWideningGrowsWithKAndAlpha) {
   const Instance inst = randomInstance(7, 0.3, RobotType::kStationary, 23);
   const Termination budget = Termination::iterations(2000);
   auto widened = [&](const std::vector<std::string>& o) {
-    return run("mcts", inst, budget, 2, o).stats.counters.at("widened_children");
+    return runPlanner("mcts", inst, budget, 2, o).stats.counters.at("widened_children");
   };
   EXPECT_LT(widened({"widening_k=0.5", "widening_alpha=0.5"}),
             widened({"widening_k=2", "widening_alpha=0.5"}));
@@ -378,8 +366,8 @@ TEST(SearchTest, MctsWithWideningSameSeedSameBytes) {
     const Instance inst = randomInstance(8, 0.3, robot, 29);
     const Termination budget = Termination::iterations(1500);
     const std::vector<std::string> o = {"widening_k=2", "widening_alpha=0.5"};
-    const Plan a = run("mcts", inst, budget, 9, o);
-    const Plan b = run("mcts", inst, budget, 9, o);
+    const Plan a = runPlanner("mcts", inst, budget, 9, o);
+    const Plan b = runPlanner("mcts", inst, budget, 9, o);
     expectSound(inst, a, "mcts widening");
     EXPECT_GT(a.stats.counters.at("widened_children"), 0);
     EXPECT_EQ(bytesWithoutTimes(a), bytesWithoutTimes(b));
@@ -392,14 +380,14 @@ TEST(SearchTest, MctsWithWideningSameSeedSameBytes) {
 TEST(SearchTest, MctsPaperProfileHasNoWidening) {
   const Instance inst = randomInstance(7, 0.3, RobotType::kMobile, 31);
   const Termination budget = Termination::iterations(1500);
-  const Plan paper = run("mcts", inst, budget, 6, {"profile=paper"});
-  const Plan off = run("mcts", inst, budget, 6, {"widening_k=0"});
+  const Plan paper = runPlanner("mcts", inst, budget, 6, {"profile=paper"});
+  const Plan off = runPlanner("mcts", inst, budget, 6, {"widening_k=0"});
   const Json a = planToJson(paper), b = planToJson(off);
   EXPECT_EQ(a["actions"], b["actions"]);
   EXPECT_EQ(a["stats"]["counters"], b["stats"]["counters"]);
   EXPECT_EQ(a["stats"]["iterations"], b["stats"]["iterations"]);
   EXPECT_EQ(a["cost"], b["cost"]);
-  const Plan given = run("mcts", inst, budget, 6, {"profile=paper", "widening_k=1"});
+  const Plan given = runPlanner("mcts", inst, budget, 6, {"profile=paper", "widening_k=1"});
   EXPECT_GT(given.stats.counters.at("widened_children"), 0);
 }
 

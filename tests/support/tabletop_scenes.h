@@ -1,11 +1,34 @@
 #pragma once
 // Small tabletop scenes shared by tests, written inline so each test shows its numbers.
+#include <cstdint>
+#include <string>
 #include <vector>
 
+#include "rearrange/tabletop/generator.h"
 #include "rearrange/tabletop/instance.h"
 #include "rearrange/tabletop/plan.h"
+#include "rearrange/tabletop/planner.h"
 
 namespace rearrange::testing {
+
+// A generated instance of n disks at this density, seeded.
+inline tabletop::Instance randomInstance(int n, double density, tabletop::RobotType robot,
+                                         std::uint64_t seed) {
+  tabletop::GeneratorDef def;
+  def.objects = n;
+  def.density = density;
+  def.robot = robot;
+  Rng rng(seed);
+  return tabletop::generateInstance(def, rng);
+}
+
+// A registered planner's plan, from a fresh planner with its own seeded generator.
+inline tabletop::Plan runPlanner(const std::string& planner, const tabletop::Instance& inst,
+                                 const Termination& t, std::uint64_t seed,
+                                 const std::vector<std::string>& options = {}) {
+  Rng rng(seed);
+  return tabletop::tabletopPlanners().create(planner, options)->solve(inst, t, rng);
+}
 
 // Four disks on a 1 m table: 0 and 1 swap places (one must go to a buffer), 3 moves out of
 // 2's goal before 2 moves. The same scene as scenes/swap4.json.
