@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -268,6 +269,47 @@ TEST(TimelapseGifTest, KeepsEvenlySpacedFramesFitsItsLengthAndShrinksToItsSize) 
   EXPECT_FALSE(std::filesystem::exists(dir.file("c.gif")));
   def.speedup = -1;
   EXPECT_THROW(TimelapseGif(dir.file("d.gif"), def), std::invalid_argument);
+}
+
+// A producer that renders only the frames the schedule keeps (skip() for the others, the last
+// one's image given at the end) writes the GIF of one that renders every frame, byte for byte,
+// whatever the frame count; skipping a kept frame is a programming error.
+TEST(TimelapseGifTest, SkippingTheFramesTheScheduleDropsGivesTheSameGif) {
+  testing::ScratchDir dir;
+  TimelapseDef def;
+  def.max_frames = 8;
+  TextPainter text;
+  for (const int count : {1, 2, 9, 17, 40, 41}) {
+    std::vector<Image> frames;
+    std::mt19937_64 rng(static_cast<std::uint64_t>(count));
+    for (int k = 0; k < count; ++k) frames.push_back(noiseFrame(24, 16, rng));
+    TimelapseGif every(dir.file("every.gif"), def), kept(dir.file("kept.gif"), def);
+    TimelapseSchedule schedule(def.max_frames);
+    int rendered = 0;
+    std::optional<int> dropped;
+    for (int k = 0; k < count; ++k) {
+      const double t = k / def.fps;
+      every.add(frames[static_cast<std::size_t>(k)], t, "f" + std::to_string(k));
+      if (schedule.next()) {
+        kept.add(frames[static_cast<std::size_t>(k)], t, "f" + std::to_string(k));
+        ++rendered;
+        dropped.reset();
+      } else {
+        kept.skip(t, "f" + std::to_string(k));
+        dropped = k;
+      }
+    }
+    if (dropped) kept.addTail(frames[static_cast<std::size_t>(*dropped)]), ++rendered;
+    ASSERT_TRUE(every.finish(text));
+    ASSERT_TRUE(kept.finish(text));
+    EXPECT_EQ(testing::readText(dir.file("every.gif")), testing::readText(dir.file("kept.gif"))) << count;
+    if (count == 41) EXPECT_LT(rendered, count / 2);  // 41 frames due, 9 shown: 18 rendered
+  }
+  TimelapseGif gif(dir.file("x.gif"), def);
+  EXPECT_THROW(gif.skip(0, ""), std::logic_error);  // the first frame is always kept
+  std::mt19937_64 rng(1);
+  gif.add(noiseFrame(24, 16, rng), 0, "");
+  EXPECT_THROW(gif.skip(0.1, ""), std::logic_error);  // so is the second (stride 1)
 }
 
 TEST(RobotPathTest, TheTopViewDrawsThePathSoFarAndIsFramedToHoldIt) {

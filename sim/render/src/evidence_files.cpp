@@ -87,7 +87,8 @@ EvidenceFiles::EvidenceFiles(const EvidenceDef& def, const tabletop::Table& worl
       fps_(def.fps),
       // a bad rate is refused below, naming --fps
       gif_(inDirectory(def.directory, "animation.gif"), timelapseDef(def)),
-      mp4_(inDirectory(def.directory, "animation.mp4"), def.fps > 0 ? def.fps : 1) {
+      mp4_(inDirectory(def.directory, "animation.mp4"), def.fps > 0 ? def.fps : 1),
+      schedule_(timelapseDef(def).max_frames) {
   if (!(def.id_px_per_mm >= 1.0)) throw InputError("--id-resolution: must be at least 1 pixel per mm");
   if (def.width < 16 || def.height < 16 || def.top_width < 16)
     throw InputError("--width/--height: must be at least 16 pixels");
@@ -111,6 +112,16 @@ bool EvidenceFiles::frameDue(double time) {
   if (time + 1e-9 < next_frame_time_) return false;
   next_frame_time_ = time + 1.0 / fps_;
   return true;
+}
+
+void EvidenceFiles::offerFrame(double time, const std::string& caption, std::function<Image()> render) {
+  if (schedule_.next() || mp4_.enabled()) {
+    dropped_last_ = nullptr;
+    addFrame(render(), time, caption);
+    return;
+  }
+  encoder_.add([this, time, caption] { gif_.skip(time, caption); });
+  dropped_last_ = std::move(render);
 }
 
 void EvidenceFiles::addFrame(const Image& image, double time, const std::string& caption) {
@@ -160,6 +171,10 @@ void EvidenceFiles::replay(const ReplayRecorder& recorder, const ReplayResult& r
 }
 
 void EvidenceFiles::writeAnimation() {
+  if (dropped_last_) {
+    encoder_.add([this, image = dropped_last_()] { gif_.addTail(image); });
+    dropped_last_ = nullptr;
+  }
   encoder_.drain();
   if (gif_.finish(caption_text_)) written_.push_back(gif_.path());
   const std::string mp4 = inDirectory(directory_, "animation.mp4");

@@ -108,19 +108,20 @@ std::vector<LegendEntry> LatticeEvidenceRecorder::legend() const {
   return out;
 }
 
-Image LatticeEvidenceRecorder::view(const EvidenceSnapshot& s, const std::string& title) {
+Image LatticeEvidenceRecorder::view(const EvidenceSnapshot& s, const std::string& title,
+                                    const std::vector<Eigen::Vector2d>& path) {
   Image img;
   if (def_.top_frames) {
     const TabletopFrame f = frameOf(s, true);
     img = renderer_.topDown(f, def_.width, 0.04, 1);
-    drawPath(img, TabletopRenderer::topDownCamera(f.table, def_.width, 0.04), path_, kPathColour, pathThickness(img));
+    drawPath(img, TabletopRenderer::topDownCamera(f.table, def_.width, 0.04), path, kPathColour, pathThickness(img));
   } else {
     // the three-quarter view, and the tray from above beside it with nothing hiding it
     img = renderer_.perspective(frameOf(s, true), def_.width, def_.height, 1, def_.camera);
     const TabletopFrame f = frameOf(s, false);
     const int w = besideWidth(def_, f.table);
     Image top = renderer_.topDownFitted(f, w, def_.height, 0.04, 1);
-    drawPath(top, TabletopRenderer::topDownFittedCamera(f.table, w, def_.height, 0.04), path_, kPathColour,
+    drawPath(top, TabletopRenderer::topDownFittedCamera(f.table, w, def_.height, 0.04), path, kPathColour,
              pathThickness(top));
     img = besideTopView(img, top);
   }
@@ -154,7 +155,11 @@ void LatticeEvidenceRecorder::start(const EvidenceSnapshot& s) {
 void LatticeEvidenceRecorder::frame(const EvidenceSnapshot& s) {
   extendPath(path_, s);
   if (!files_.frameDue(s.time)) return;
-  files_.addFrame(view(s, ""), s.time, steps_.name(s.action) + "   t = " + fixed(s.time, 1) + " s");
+  // the path as it is now: a dropped frame may be drawn at the end, when the path is longer
+  const std::size_t points = path_.size();
+  files_.offerFrame(s.time, steps_.name(s.action) + "   t = " + fixed(s.time, 1) + " s", [this, s, points] {
+    return view(s, "", std::vector<Eigen::Vector2d>(path_.begin(), path_.begin() + static_cast<std::ptrdiff_t>(points)));
+  });
   if (replay_) replay_->frame(s);
 }
 

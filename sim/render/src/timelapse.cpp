@@ -99,7 +99,8 @@ void drawCaption(TextPainter& text, Image& img, const std::string& caption) {
   text.draw(img, 4, 2, caption, size, Rgb{20, 20, 20});
 }
 
-TimelapseGif::TimelapseGif(std::string path, TimelapseDef def) : path_(std::move(path)), def_(def) {
+TimelapseGif::TimelapseGif(std::string path, TimelapseDef def)
+    : path_(std::move(path)), def_(def), schedule_(def.max_frames) {
   if (!(def_.fps > 0) || !std::isfinite(def_.fps)) throw std::invalid_argument("TimelapseGif: fps must be positive");
   if (!(def_.speedup >= 0) || !std::isfinite(def_.speedup))
     throw std::invalid_argument("TimelapseGif: speedup must be positive (0: fit max_seconds)");
@@ -120,18 +121,31 @@ TimelapseGif::Kept TimelapseGif::keep(const Image& frame, double time, std::stri
   return k;
 }
 
+bool TimelapseSchedule::next() {
+  const std::size_t index = seen_++;
+  if (index % stride_ != 0) return false;
+  if (++kept_ > max_frames_) {
+    // one too many: keep every other one (indices 0, 2 stride, 4 stride, ...) from now on
+    kept_ = (kept_ + 1) / 2;
+    stride_ *= 2;
+  }
+  return true;
+}
+
 void TimelapseGif::add(const Image& frame, double time, std::string caption) {
   if (frame.empty()) throw std::invalid_argument("TimelapseGif: empty frame");
-  if (seen_ == 0) {
+  if (!started_) {
     width_ = frame.width;
     height_ = frame.height;
+    started_ = true;
   } else if (frame.width != width_ || frame.height != height_) {
     throw std::invalid_argument("TimelapseGif: every frame must have the first frame's size");
   }
-  const double last = tail_ ? tail_time_ : kept_.empty() ? time : kept_.back().time;
+  const double last = tail_ || tail_skipped_ ? tail_time_ : kept_.empty() ? time : kept_.back().time;
   if (time < last) throw std::invalid_argument("TimelapseGif: frame times must not decrease");
-  const std::size_t index = seen_++;
-  if (index % stride_ != 0) {
+  tail_skipped_ = false;
+  const std::size_t stride = schedule_.stride();
+  if (!schedule_.next()) {
     tail_ = frame;
     tail_time_ = time;
     tail_caption_ = std::move(caption);
@@ -139,18 +153,35 @@ void TimelapseGif::add(const Image& frame, double time, std::string caption) {
   }
   tail_.reset();
   kept_.push_back(keep(frame, time, std::move(caption)));
-  if (kept_.size() <= def_.max_frames) return;
-  // one too many: keep every other one (indices 0, 2 stride, 4 stride, ...) from now on
+  if (schedule_.stride() == stride) return;
   std::vector<Kept> half;
   for (std::size_t i = 0; i < kept_.size(); i += 2) half.push_back(std::move(kept_[i]));
   kept_ = std::move(half);
-  stride_ *= 2;
+}
+
+void TimelapseGif::skip(double time, std::string caption) {
+  if (!started_) throw std::logic_error("TimelapseGif: the first frame is always kept, so never skipped");
+  const double last = tail_ || tail_skipped_ ? tail_time_ : kept_.back().time;
+  if (time < last) throw std::invalid_argument("TimelapseGif: frame times must not decrease");
+  if (schedule_.next()) throw std::logic_error("TimelapseGif: skip() of a frame the time-lapse keeps");
+  tail_.reset();
+  tail_skipped_ = true;
+  tail_time_ = time;
+  tail_caption_ = std::move(caption);
+}
+
+void TimelapseGif::addTail(const Image& frame) {
+  if (!tail_skipped_) return;
+  if (frame.width != width_ || frame.height != height_)
+    throw std::invalid_argument("TimelapseGif: every frame must have the first frame's size");
+  tail_ = frame;
+  tail_skipped_ = false;
 }
 
 std::vector<std::uint8_t> TimelapseGif::encode(const std::vector<Kept>& frames, double speedup, int w, int h,
                                                TextPainter& text, TimelapseResult& result) const {
   // when each frame is shown [cs from the start]; the end is one frame interval after the last
-  const double t0 = frames.front().time, interval = static_cast<double>(stride_) / def_.fps;
+  const double t0 = frames.front().time, interval = static_cast<double>(schedule_.stride()) / def_.fps;
   const auto at = [&](double t) { return static_cast<int>(std::floor(100 * (t - t0) / speedup + 1e-6)); };
   std::vector<std::size_t> shown{0};
   std::vector<int> start{0};
@@ -237,10 +268,11 @@ std::vector<std::uint8_t> TimelapseGif::encode(const std::vector<Kept>& frames, 
 }
 
 bool TimelapseGif::finish(TextPainter& text) {
+  if (tail_skipped_) throw std::logic_error("TimelapseGif: the last frame was skipped and its image never added");
   if (kept_.empty() && !tail_) return false;
   if (tail_) kept_.push_back(keep(*tail_, tail_time_, std::move(tail_caption_)));
   tail_.reset();
-  const double span = kept_.back().time - kept_.front().time + static_cast<double>(stride_) / def_.fps;
+  const double span = kept_.back().time - kept_.front().time + static_cast<double>(schedule_.stride()) / def_.fps;
   // a little under the limit: the last frame is shown at least 2 cs
   const double speedup = def_.speedup > 0 ? def_.speedup : std::max(1.0, span / (def_.max_seconds - 0.05));
   double scale = 1;

@@ -104,7 +104,9 @@ class EvidenceRecorder {
 
  private:
   TabletopFrame frameOf(const EvidenceSnapshot& s, bool with_goals, bool with_robot) const;
-  Image frameView(const EvidenceSnapshot& s, const std::string& title);
+  Image frameView(const EvidenceSnapshot& s, const std::string& title) { return frameView(s, title, path_); }
+  // with the path drawn as given (a prefix of path_)
+  Image frameView(const EvidenceSnapshot& s, const std::string& title, const std::vector<Eigen::Vector2d>& path);
   std::vector<LegendEntry> legend(const std::vector<std::string>& extra = {}) const;
 
   const tabletop::Instance& instance_;

@@ -6,6 +6,7 @@
 // (when ffmpeg is installed, in real time), each with its caption, and lists every file written. Encoding (PNG, GIF, MP4) runs off the caller's thread, in order, on an
 // EncodeQueue (encode_queue.h): the same bytes as encoding in place; a failure is thrown by a
 // later png(), addFrame() or writeAnimation().
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -47,6 +48,11 @@ class EvidenceFiles {
   // An animation frame at this simulated time; the caption (the step counter and the action) is
   // drawn along its top.
   void addFrame(const Image& image, double time, const std::string& caption);
+  // The frame due at this time, rendered by `render` only when the animation shows it: the GIF
+  // keeps frames by their count alone (TimelapseSchedule), so without an MP4 a frame it drops is
+  // not rendered, save the last one due, which it always keeps: the `render` of a dropped
+  // frame is held and called by writeAnimation() when no frame came after it.
+  void offerFrame(double time, const std::string& caption, std::function<Image()> render);
   // Waits for every encode, then writes the time-lapse GIF and renames the MP4 into place;
   // nothing without frames.
   void writeAnimation();
@@ -68,6 +74,8 @@ class EvidenceFiles {
   Mp4StreamWriter mp4_;
   TextPainter caption_text_;  // the captions' painter: used by encode jobs, then by writeAnimation
   double next_frame_time_ = 0;
+  TimelapseSchedule schedule_;          // the GIF's, run ahead of the encoder on this thread
+  std::function<Image()> dropped_last_;  // the frame dropped last, while no frame followed it
   std::vector<std::string> written_;
   EncodeQueue encoder_;  // last: joined before the writers it uses are destroyed
 };

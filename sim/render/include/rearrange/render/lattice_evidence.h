@@ -67,7 +67,9 @@ class LatticeEvidenceRecorder {
 
  private:
   TabletopFrame frameOf(const EvidenceSnapshot& s, bool with_robot) const;
-  Image view(const EvidenceSnapshot& s, const std::string& title);
+  Image view(const EvidenceSnapshot& s, const std::string& title) { return view(s, title, path_); }
+  // with the path drawn as given (a prefix of path_)
+  Image view(const EvidenceSnapshot& s, const std::string& title, const std::vector<Eigen::Vector2d>& path);
   Image topView(const EvidenceSnapshot& s, bool goal_outlines, bool with_path);
   std::vector<LegendEntry> legend() const;
 

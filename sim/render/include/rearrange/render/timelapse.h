@@ -35,6 +35,19 @@ struct TimelapseDef {
   std::size_t max_frames = 240;        // frames kept (max_frames / 2 to max_frames, and the last)
 };
 
+// Which frames a time-lapse keeps, from their count alone (the halving described above), so a
+// producer can tell before it renders a frame whether the GIF will show it.
+class TimelapseSchedule {
+ public:
+  explicit TimelapseSchedule(std::size_t max_frames) : max_frames_(max_frames) {}
+  // Counts the next frame due; true when it is kept (it may still go in a later halving).
+  bool next();
+  std::size_t stride() const { return stride_; }
+
+ private:
+  std::size_t max_frames_, seen_ = 0, stride_ = 1, kept_ = 0;
+};
+
 // The caption on a light band along the top of the image, as large as fits (8 to 18 px).
 void drawCaption(TextPainter& text, Image& image, const std::string& caption);
 
@@ -54,6 +67,12 @@ class TimelapseGif {
 
   // Every frame must have the first one's size (std::invalid_argument); times must not decrease.
   void add(const Image& frame, double time, std::string caption);
+  // A frame due that the producer did not render because the schedule drops it (never the first,
+  // never one the GIF keeps: std::logic_error). Should it be the last frame due, its image must
+  // come through addTail() before finish().
+  void skip(double time, std::string caption);
+  // The image of the frame skipped last, when no frame was added after it.
+  void addTail(const Image& frame);
   // Encodes and writes the file; false, writing nothing, without frames. InputError when the
   // file cannot be written.
   bool finish(TextPainter& text);
@@ -74,10 +93,12 @@ class TimelapseGif {
   std::string path_;
   TimelapseDef def_;
   int width_ = 0, height_ = 0;
-  std::size_t seen_ = 0, stride_ = 1;
+  TimelapseSchedule schedule_;
+  bool started_ = false;
   std::vector<Kept> kept_;
   // the latest frame not kept, so that the last frame due is always in the GIF
   std::optional<Image> tail_;
+  bool tail_skipped_ = false;  // the tail was skipped: its image comes through addTail()
   double tail_time_ = 0;
   std::string tail_caption_;
   TimelapseResult result_;
