@@ -303,7 +303,9 @@ TEST(TimelapseGifTest, SkippingTheFramesTheScheduleDropsGivesTheSameGif) {
     ASSERT_TRUE(every.finish(text));
     ASSERT_TRUE(kept.finish(text));
     EXPECT_EQ(testing::readText(dir.file("every.gif")), testing::readText(dir.file("kept.gif"))) << count;
-    if (count == 41) EXPECT_LT(rendered, count / 2);  // 41 frames due, 9 shown: 18 rendered
+    if (count == 41) {
+      EXPECT_LT(rendered, count / 2);  // 41 frames due, 9 shown: 18 rendered
+    }
   }
   TimelapseGif gif(dir.file("x.gif"), def);
   EXPECT_THROW(gif.skip(0, ""), std::logic_error);  // the first frame is always kept

@@ -37,6 +37,25 @@ void extendPath(std::vector<Eigen::Vector2d>& path, const EvidenceSnapshot& s) {
   if (path.empty() || (p - path.back()).norm() >= 1e-3) path.push_back(p);
 }
 
+Image evidenceFrame(TabletopRenderer& renderer, TextPainter& text, const EvidenceDef& def,
+                    const TabletopFrame& scene, const TabletopFrame& unhidden,
+                    const std::vector<Eigen::Vector2d>& path, const std::string& title) {
+  Image img;
+  if (def.top_frames) {
+    img = renderer.topDown(scene, def.width, 0.04, 1);
+    drawPath(img, TabletopRenderer::topDownCamera(scene.table, def.width, 0.04), path, kPathColour, pathThickness(img));
+  } else {
+    img = renderer.perspective(scene, def.width, def.height, 1, def.camera);
+    const int w = besideWidth(def, unhidden.table);
+    Image top = renderer.topDownFitted(unhidden, w, def.height, 0.04, 1);
+    drawPath(top, TabletopRenderer::topDownFittedCamera(unhidden.table, w, def.height, 0.04), path, kPathColour,
+             pathThickness(top));
+    img = besideTopView(img, top);
+  }
+  drawCaption(text, img, title);  // on a light band, so it reads over the robot
+  return img;
+}
+
 std::string StepNames::name(int action) {
   if (action < 0) return steps_ == 0 ? "start" : "after step " + std::to_string(steps_);
   if (action != action_) {
@@ -114,23 +133,7 @@ std::vector<LegendEntry> EvidenceRecorder::legend(const std::vector<std::string>
 
 Image EvidenceRecorder::frameView(const EvidenceSnapshot& s, const std::string& title,
                                   const std::vector<Eigen::Vector2d>& path) {
-  Image img;
-  if (def_.top_frames) {
-    const TabletopFrame f = frameOf(s, true, true);
-    img = renderer_.topDown(f, def_.width, 0.04, 1);
-    drawPath(img, TabletopRenderer::topDownCamera(f.table, def_.width, 0.04), path, kPathColour, pathThickness(img));
-  } else {
-    // the three-quarter view, and the table from above beside it with nothing hiding it
-    img = renderer_.perspective(frameOf(s, true, true), def_.width, def_.height, 1, def_.camera);
-    const TabletopFrame f = frameOf(s, true, false);
-    const int w = besideWidth(def_, f.table);
-    Image top = renderer_.topDownFitted(f, w, def_.height, 0.04, 1);
-    drawPath(top, TabletopRenderer::topDownFittedCamera(f.table, w, def_.height, 0.04), path, kPathColour,
-             pathThickness(top));
-    img = besideTopView(img, top);
-  }
-  drawCaption(text_, img, title);  // on a light band, so it reads over the robot
-  return img;
+  return evidenceFrame(renderer_, text_, def_, frameOf(s, true, true), frameOf(s, true, false), path, title);
 }
 
 void EvidenceRecorder::start(const EvidenceSnapshot& s) {

@@ -110,23 +110,7 @@ std::vector<LegendEntry> LatticeEvidenceRecorder::legend() const {
 
 Image LatticeEvidenceRecorder::view(const EvidenceSnapshot& s, const std::string& title,
                                     const std::vector<Eigen::Vector2d>& path) {
-  Image img;
-  if (def_.top_frames) {
-    const TabletopFrame f = frameOf(s, true);
-    img = renderer_.topDown(f, def_.width, 0.04, 1);
-    drawPath(img, TabletopRenderer::topDownCamera(f.table, def_.width, 0.04), path, kPathColour, pathThickness(img));
-  } else {
-    // the three-quarter view, and the tray from above beside it with nothing hiding it
-    img = renderer_.perspective(frameOf(s, true), def_.width, def_.height, 1, def_.camera);
-    const TabletopFrame f = frameOf(s, false);
-    const int w = besideWidth(def_, f.table);
-    Image top = renderer_.topDownFitted(f, w, def_.height, 0.04, 1);
-    drawPath(top, TabletopRenderer::topDownFittedCamera(f.table, w, def_.height, 0.04), path, kPathColour,
-             pathThickness(top));
-    img = besideTopView(img, top);
-  }
-  drawCaption(text_, img, title);  // on a light band, so it reads over the robot
-  return img;
+  return evidenceFrame(renderer_, text_, def_, frameOf(s, true), frameOf(s, false), path, title);
 }
 
 Image LatticeEvidenceRecorder::topView(const EvidenceSnapshot& s, bool goal_outlines, bool with_path) {

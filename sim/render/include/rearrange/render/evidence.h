@@ -131,6 +131,12 @@ inline double pathThickness(const Image& img) { return std::max(2.5, img.width /
 // The margin of a top-down view (topDownCamera's: a fraction of the table's larger side) that
 // shows the whole path as well as the table: 0.04 beyond the farthest point off the table.
 double pathMargin(const tabletop::Table& table, const std::vector<Eigen::Vector2d>& path);
+// An evidence frame, `title` along its top: with def.top_frames the scene from above with the
+// path; otherwise its three-quarter view with the table from above beside it, drawn from
+// `unhidden` (the scene without the robot, so nothing hides the table) with the path.
+Image evidenceFrame(TabletopRenderer& renderer, TextPainter& text, const EvidenceDef& def,
+                    const TabletopFrame& scene, const TabletopFrame& unhidden,
+                    const std::vector<Eigen::Vector2d>& path, const std::string& title);
 // Appends the snapshot's path point unless it is within 1 mm of the last one.
 void extendPath(std::vector<Eigen::Vector2d>& path, const EvidenceSnapshot& s);
 
