@@ -5,12 +5,7 @@
 namespace rearrange::lattice {
 
 double cellDistance(int cols, int a, int b) {
-  const int dr = (a - 1) / cols - (b - 1) / cols;
-  const int dc = (a - 1) % cols - (b - 1) % cols;
-  // exact for axis-aligned moves, so 1D distances are integers
-  if (dr == 0) return std::abs(dc);
-  if (dc == 0) return std::abs(dr);
-  return std::sqrt(static_cast<double>(dr) * dr + static_cast<double>(dc) * dc);
+  return offsetDistance((a - 1) / cols - (b - 1) / cols, (a - 1) % cols - (b - 1) % cols);
 }
 
 double planDistance(const Instance& inst, const std::vector<Operation>& ops) {

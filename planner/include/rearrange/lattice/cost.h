@@ -1,6 +1,8 @@
 #pragma once
 // Lattice geometry and the plan cost J = c_p * N + c_t * distance, where the arm starts and ends
 // at the rest cell (cell 1) and distances are Euclidean between cell centres in cell units.
+#include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include "rearrange/lattice/instance.h"
@@ -9,6 +11,14 @@
 namespace rearrange::lattice {
 
 constexpr int kRestCell = 1;
+
+// Euclidean length of an offset of dr rows and dc columns; exact for axis-aligned moves, so 1D
+// distances are integers.
+inline double offsetDistance(int dr, int dc) {
+  if (dr == 0) return std::abs(dc);
+  if (dc == 0) return std::abs(dr);
+  return std::sqrt(static_cast<double>(dr) * dr + static_cast<double>(dc) * dc);
+}
 
 // Euclidean distance between cells a and b (1-based, row-major) of a lattice `cols` wide.
 double cellDistance(int cols, int a, int b);
