@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
+#include <limits>
 #include <numeric>
 
 #include "lattice/assignment.h"
@@ -203,6 +205,75 @@ TEST(LatticeDpMerge, MergeIsOptimalInterleavingOfTwoSequences) {
   EXPECT_NEAR(planDistance(inst, *merged), best, 1e-9);
   EXPECT_EQ(merged->size(), 7u);
   EXPECT_FALSE(mergeTaskSequences(inst, {a, b}, 10));  // over the budget
+}
+
+// least distance over every interleaving of the sequences, by enumeration
+double bruteForceMergeDistance(const Instance& inst, const std::vector<std::vector<Operation>>& seqs) {
+  std::vector<std::size_t> at(seqs.size(), 0);
+  std::vector<Operation> ops;
+  double best = std::numeric_limits<double>::infinity();
+  const std::function<void()> extend = [&] {
+    bool done = true;
+    for (std::size_t j = 0; j < seqs.size(); ++j) {
+      if (at[j] == seqs[j].size()) continue;
+      done = false;
+      ops.push_back(seqs[j][at[j]++]);
+      extend();
+      --at[j];
+      ops.pop_back();
+    }
+    if (done) best = std::min(best, planDistance(inst, ops));
+  };
+  extend();
+  return best;
+}
+
+// the merge with its cost window and packed back pointers is the exact DP: on seeded 1D and 2D
+// instances with 2-5 buffers (1, 2 and 4 bits per back pointer) its interleaving is as short as
+// the best of all interleavings, and it is a permutation of the tasks keeping each sequence's order
+TEST(LatticeDpMerge, MatchesBruteForceOnSeededInstances) {
+  Rng gen(2026);
+  int compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int k = 2 + trial % 4;
+    const GeneratorDef def = trial % 3 == 0 ? GeneratorDef{3, 4, k, 1, 1} : GeneratorDef{1, 11, k, 1, 1};
+    const Instance inst = generateInstance(def, gen);
+    const auto seqs = dpBufferSequences(inst, k, 1.0);
+    std::size_t ops = 0, nonempty = 0;
+    for (const auto& q : seqs) ops += q.size(), nonempty += !q.empty();
+    if (nonempty < 2 || ops > 13) continue;  // nothing to interleave, or too many to enumerate
+    const auto merged = mergeTaskSequences(inst, seqs, std::size_t{1} << 20);
+    ASSERT_TRUE(merged);
+    ASSERT_EQ(merged->size(), ops);
+    for (const auto& q : seqs) {  // each sequence's tasks appear in its order
+      std::size_t next = 0;
+      for (const Operation& op : *merged)
+        if (next < q.size() && op == q[next]) ++next;
+      EXPECT_EQ(next, q.size());
+    }
+    EXPECT_DOUBLE_EQ(planDistance(inst, *merged), bruteForceMergeDistance(inst, seqs)) << "trial " << trial;
+    ++compared;
+  }
+  EXPECT_GE(compared, 30);
+}
+
+// 1D m = 300 with three buffers: a full table of a cost and a buffer index per entry (the merge
+// before the ring of cost rows and packed back pointers) takes over 20 MiB, more than a 2 MiB
+// budget, where dp used to fall back to two buffers; the merge now fits and makes the plan of
+// the default budget
+TEST(LatticeDp, ThreeBuffersFitWhereTheFullTableDidNot) {
+  Rng gen(8);
+  const Instance inst = generateInstance(GeneratorDef{1, 300, 3, 1, 1}, gen);
+  const auto seqs = dpBufferSequences(inst, 3, 1.0);
+  const std::size_t full_table = mergeTableRows(seqs) * 3 * (sizeof(double) + sizeof(std::uint16_t));
+  ASSERT_GT(full_table, std::size_t{20} << 20);
+  EXPECT_LE(mergeTableBytes(seqs), std::size_t{2} << 20);
+  const Plan p = run("dp", inst, {"memory_budget_mb=2"});
+  expectGoodPlan(p, inst);
+  EXPECT_EQ(p.stats.counters.at("buffers_merged"), 3);
+  EXPECT_EQ(p.stats.counters.at("memory_fallback"), 0);
+  EXPECT_EQ(p.stats.counters.at("merge_table_bytes"), static_cast<double>(mergeTableBytes(seqs)));
+  EXPECT_EQ(p.operations, run("dp", inst).operations);
 }
 
 }  // namespace
