@@ -5,7 +5,7 @@
 // merge's memory (the `merge_table_bytes` counter: the table of the merge that ran), the peak
 // resident memory of the whole planning process, planning time per instance (median, max) and
 // the mean distance; then whether the after plan costs the same as the before plan on every
-// instance where the before build merged all k buffers (it must: the merge is exact).
+// instance where the before build did not fall back (it must: the merge is exact).
 // Instances are those of lattice_bench's 1D rows (seed derived from (S, 1000000 + 1000 m + i)).
 // Usage: dp_merge_bench [--before BIN] [--after BIN] [--instances N] [--m M] [--buffers K]
 //                       [--budget-mb MB] [--seed S] [--per-instance]
@@ -175,8 +175,8 @@ int main(int argc, char** argv) {
               instances, static_cast<unsigned long long>(seed), budget_mb);
   std::printf("before: %s\nafter:  %s\n\n", before.empty() ? "(not run)" : before.c_str(), after.c_str());
   if (per_instance)
-    std::printf("%4s %7s %7s %9s %9s %9s %12s\n", "i", "build", "merged", "merge_MB", "rss_MB", "time_s",
-                "distance");
+    std::printf("%4s %7s %7s %9s %9s %9s %9s %12s\n", "i", "build", "merged", "fallback", "merge_MiB", "rss_MiB",
+                "time_s", "distance");
   std::vector<Run> runs_before, runs_after;
   int failed = 0, same = 0, comparable = 0;
   for (int i = 0; i < instances; ++i) {
@@ -191,8 +191,8 @@ int main(int argc, char** argv) {
       if (!r) continue;
       failed += !r->ok;
       if (per_instance)
-        std::printf("%4d %7s %7d %9.1f %9.1f %9.3f %12.1f\n", i, name, r->buffers_merged, r->merge_bytes / (1 << 20),
-                    r->peak_rss_bytes / (1 << 20), r->planning_s, r->distance);
+        std::printf("%4d %7s %7d %9d %9.1f %9.1f %9.3f %12.1f\n", i, name, r->buffers_merged, r->fallback ? 1 : 0,
+                    r->merge_bytes / (1 << 20), r->peak_rss_bytes / (1 << 20), r->planning_s, r->distance);
     }
     if (b) {
       runs_before.push_back(*b);
@@ -210,13 +210,14 @@ int main(int argc, char** argv) {
               "peak_RSS_MiB", "median_s", "max_s", "mean_dist");
   if (!runs_before.empty()) summary("before", runs_before);
   summary("after", runs_after);
-  std::printf("(fallbacks: instances that merged fewer than %d buffers for the memory budget; merge_MiB_max:\n"
-              " largest merge_table_bytes, the merge that ran; peak_RSS_MiB: largest resident memory of the\n"
-              " planning process; times: the planner's planning_time_s)\n",
+  std::printf("(fallbacks: instances where dp merged fewer buffers for the memory budget; min_merged: the\n"
+              " fewest buffers merged, min(%d, cycles) without a fallback; merge_MiB_max: largest\n"
+              " merge_table_bytes, the merge that ran; peak_RSS_MiB: largest resident memory of the planning\n"
+              " process; times: the planner's planning_time_s)\n",
               buffers);
   if (!runs_before.empty())
-    std::printf("same distance as before on %d of %d instances where before merged all %d buffers\n", same,
-                comparable, buffers);
+    std::printf("same distance as before on %d of %d instances where before did not fall back\n", same,
+                comparable);
   if (failed) std::printf("%d runs FAILED\n", failed);
   return failed || same != comparable ? 1 : 0;
 }

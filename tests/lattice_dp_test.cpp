@@ -207,6 +207,24 @@ TEST(LatticeDpMerge, MergeIsOptimalInterleavingOfTwoSequences) {
   EXPECT_FALSE(mergeTaskSequences(inst, {a, b}, 10));  // over the budget
 }
 
+// a merge of more rows than stepping_stone_rows is preceded by the plan of one buffer fewer; the
+// run keeps the better of the two, and without the stepping stone it is the three-buffer merge
+TEST(LatticeDp, LongMergeIsPrecededByThePlanOfOneBufferFewer) {
+  Rng gen(8);
+  const Instance inst = generateInstance(GeneratorDef{1, 120, 3, 1, 1}, gen);
+  const Plan stepped = run("dp", inst, {"stepping_stone_rows=1000"});
+  const Plan plain = run("dp", inst);
+  Json two_buffers = instanceToJson(inst);
+  two_buffers["buffers"] = 2;
+  const Plan two = run("dp", instanceFromJson(two_buffers));
+  expectGoodPlan(stepped, inst);
+  EXPECT_EQ(stepped.stats.counters.at("stepping_stone_buffers"), 2);
+  EXPECT_EQ(plain.stats.counters.count("stepping_stone_buffers"), 0u);
+  EXPECT_EQ(stepped.stats.counters.at("buffers_merged"), 3);
+  EXPECT_DOUBLE_EQ(stepped.cost.distance, std::min(plain.cost.distance, two.cost.distance));
+  EXPECT_EQ(run("dp", inst, {"stepping_stone_rows=-1"}).status, SolveStatus::kInvalidInput);
+}
+
 // least distance over every interleaving of the sequences, by enumeration
 double bruteForceMergeDistance(const Instance& inst, const std::vector<std::vector<Operation>>& seqs) {
   std::vector<std::size_t> at(seqs.size(), 0);

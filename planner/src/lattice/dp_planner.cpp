@@ -1,5 +1,6 @@
 // DP-MBLR: assignment per cycle group, per-buffer cycle following, DP merge (see dp.h).
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "lattice/assignment.h"
@@ -213,6 +214,7 @@ class DpPlanner final : public Planner {
     options_.ilp_time_limit_s = o.getDouble("ilp_time_limit");
     refine_rows_ = o.getInt("refine_rows");
     options_.refine_rows = static_cast<std::uint64_t>(std::max<std::int64_t>(0, refine_rows_));
+    stepping_stone_rows_ = static_cast<double>(o.getInt("stepping_stone_rows"));
   }
   std::string name() const override { return "dp"; }
 
@@ -221,7 +223,33 @@ class DpPlanner final : public Planner {
     if (!(options_.ilp_time_limit_s > 0)) return "option ilp_time_limit: must be positive";
     if (budget_mb_ < 0) return "option memory_budget_mb: must be >= 0";
     if (refine_rows_ < 0) return "option refine_rows: must be >= 0";
+    if (stepping_stone_rows_ < 0) return "option stepping_stone_rows: must be >= 0";
     return {};
+  }
+
+  // A merge of more than stepping_stone_rows rows takes seconds (k = 4 at 1D m = 1000: 10-20 s
+  // here), so the merge of one buffer fewer is offered first: a run stopped during the long merge
+  // keeps a merged plan, not the single-buffer one. False when stopped.
+  bool offerSteppingStone(const Instance& inst, SolveContext& ctx, const std::function<bool()>& stop) {
+    const int k = options_.buffers == 0 ? inst.buffers() : options_.buffers;
+    if (k < 3) return true;
+    // prod_j (|s_j| + 1) <= ((N + k) / k)^k for k sequences of N tasks in all: most instances
+    // need no assignment to tell
+    const double n = static_cast<double>(minOperations(inst));
+    if (std::pow((n + k) / k, k) <= stepping_stone_rows_) return true;
+    const auto seqs = dpBufferSequences(inst, k, options_.ilp_time_limit_s, nullptr, stop);
+    if (stop()) return false;
+    if (static_cast<double>(mergeTableRows(seqs)) <= stepping_stone_rows_ ||
+        mergeTableBytes(seqs) > options_.memory_budget_bytes)
+      return true;  // a short merge, or none: planDp falls back to fewer buffers itself
+    DpOptions fewer = options_;
+    fewer.buffers = k - 1;
+    const DpResult r = planDp(inst, fewer, stop);
+    if (r.stopped) return false;
+    ctx.offer(r.operations);
+    ctx.setCounter("stepping_stone_buffers", r.buffers_merged);
+    ctx.countIteration();
+    return true;
   }
 
   SolveStatus doSolve(SolveContext& ctx) override {
@@ -244,6 +272,7 @@ class DpPlanner final : public Planner {
         return SolveStatus::kSolved;
       }
       ctx.countIteration();
+      if (!offerSteppingStone(inst, ctx, stop)) return SolveStatus::kTimedOut;
     }
     // without fallbacks (the paper) the plan is the merge's, even where it loses to `single`;
     // with one buffer the merge of one sequence is the single-buffer plan
@@ -264,6 +293,7 @@ class DpPlanner final : public Planner {
 
  private:
   std::int64_t budget_mb_, refine_rows_ = 0;
+  double stepping_stone_rows_ = 0;
   bool fallback_plans_;
   DpOptions options_;
 };
@@ -277,6 +307,9 @@ std::vector<OptionSpec> dpOptionSpecs() {
       {"ilp_time_limit", OptionType::kDouble, "1", "seconds per cycle-assignment ILP (GLPK)"},
       {"refine_rows", OptionType::kInt, "2000000",
        "ours: merge-table rows the root-entry refinement may spend (0: no refinement)", "0"},
+      {"stepping_stone_rows", OptionType::kInt, "50000000",
+       "ours, with fallback_plans: a merge of k >= 3 buffers over more table rows (seconds) is "
+       "preceded by the plan of k - 1 buffers"},
       {"fallback_plans", OptionType::kBool, "true",
        "ours: offer the sweep and single-buffer plans before the merge (a plan in hand early; "
        "never worse than single)",

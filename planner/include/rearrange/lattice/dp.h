@@ -14,7 +14,8 @@
 // Cycle-group switching happens inside each buffer's sequence (step 3) and the merge
 // interleaves the buffers' switches, so the groups are chained without a separate pass.
 //
-// Memory budget: when the merge table for k buffers exceeds memory_budget_bytes, the planner
+// Memory budget: the merge keeps a ring of cost rows and packed back pointers (dp_merge.h; about
+// 32 MB for three buffers at 1D m = 1000). When that for k buffers exceeds memory_budget_bytes, the planner
 // falls back to k - 1 buffers (a new assignment and merge), and so on down to one buffer, whose
 // plan is the single-buffer cycle-following plan. DpResult says how many buffers were merged.
 #include <cstddef>
@@ -68,7 +69,9 @@ std::vector<std::vector<Operation>> dpBufferSequences(const Instance& inst, int 
 // refine_rows (int, 2e6; profile=paper: 0), fallback_plans (bool, true; profile=paper: false).
 // With fallback_plans it offers the sweep plan first (so a plan exists when stopped early), then
 // the single-buffer plan (dp never does worse than `single`), then the merged plan; without,
-// the merged plan only, as the paper. Counters: buffers_merged, memory_fallback,
+// the merged plan only, as the paper. With fallback_plans and a k-buffer merge (k >= 3) of
+// more than stepping_stone_rows (int, 5e7) table rows, seconds of work, the (k-1)-buffer plan
+// is offered before it (counter stepping_stone_buffers). Counters: buffers_merged, memory_fallback,
 // merge_table_bytes, merge_distance, refined_distance, refine_rows_used, single_distance,
 // assignment_optimal, groups, cycles.
 std::vector<OptionSpec> dpOptionSpecs();
