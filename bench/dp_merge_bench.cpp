@@ -8,7 +8,7 @@
 // instance where the before build did not fall back (it must: the merge is exact).
 // Instances are those of lattice_bench's 1D rows (seed derived from (S, 1000000 + 1000 m + i)).
 // Usage: dp_merge_bench [--before BIN] [--after BIN] [--instances N] [--m M] [--buffers K]
-//                       [--budget-mb MB] [--seed S] [--per-instance]
+//                       [--budget-mb MB] [--seed S] [--time-limit SEC (600)] [--per-instance]
 // Exit 0, 1 when a run failed or the costs differ, 2 on a bad flag.
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -42,6 +42,7 @@ struct Run {
   double planning_s = 0, wall_s = 0, distance = 0, merge_bytes = 0, peak_rss_bytes = 0;
   int buffers_merged = 0;
   bool fallback = false;
+  bool merge_stopped = false;  // the time limit stopped the last merge (no buffers_merged)
 };
 
 double counter(const Plan& p, const char* key) {
@@ -51,11 +52,11 @@ double counter(const Plan& p, const char* key) {
 
 // `bin lattice plan instance --planner dp ...` in a child; its peak memory from wait4
 Run planWith(const std::string& bin, const std::string& instance, const std::string& plan_path,
-             int budget_mb) {
+             int budget_mb, int time_limit_s) {
   Run r;
   const std::string budget = "memory_budget_mb=" + std::to_string(budget_mb);
   std::vector<std::string> args = {bin,          "lattice", "plan", instance, "--planner", "dp",
-                                   "--time-limit", "600",   "--option", budget, "-o", plan_path};
+                                   "--time-limit", std::to_string(time_limit_s),   "--option", budget, "-o", plan_path};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -86,6 +87,7 @@ Run planWith(const std::string& bin, const std::string& instance, const std::str
     return r;
   }
   r.ok = p.status == SolveStatus::kSolved;
+  r.merge_stopped = p.stats.counters.count("buffers_merged") == 0;
   r.planning_s = p.stats.planning_time_s;
   r.distance = p.cost.distance;
   r.merge_bytes = counter(p, "merge_table_bytes");
@@ -102,12 +104,13 @@ double median(std::vector<double> v) {
 }
 
 void summary(const char* name, const std::vector<Run>& runs) {
-  int fallbacks = 0, min_merged = 1 << 30;
+  int fallbacks = 0, min_merged = 1 << 30, merge_stopped = 0;
   double max_merge = 0, max_rss = 0, max_t = 0, sum_d = 0;
   std::vector<double> times;
   for (const Run& r : runs) {
     fallbacks += r.fallback;
-    min_merged = std::min(min_merged, r.buffers_merged);
+    merge_stopped += r.merge_stopped;
+    if (!r.merge_stopped) min_merged = std::min(min_merged, r.buffers_merged);
     max_merge = std::max(max_merge, r.merge_bytes);
     max_rss = std::max(max_rss, r.peak_rss_bytes);
     max_t = std::max(max_t, r.planning_s);
@@ -117,12 +120,15 @@ void summary(const char* name, const std::vector<Run>& runs) {
   std::printf("%-7s %6d/%-3zu %11d %15.1f %13.1f %10.3f %8.3f %12.1f\n", name, fallbacks, runs.size(),
               min_merged, max_merge / (1 << 20), max_rss / (1 << 20), median(times), max_t,
               sum_d / runs.size());
+  if (merge_stopped)
+    std::printf("%-7s %d runs: the time limit stopped the last merge; the plan is the best offered before\n", name,
+                merge_stopped);
 }
 
 [[noreturn]] void usage(const std::string& problem) {
   std::fprintf(stderr,
                "dp_merge_bench: %s\nusage: dp_merge_bench [--before BIN] [--after BIN] [--instances N] "
-               "[--m M] [--buffers K] [--budget-mb MB] [--seed S] [--per-instance]\n",
+               "[--m M] [--buffers K] [--budget-mb MB] [--seed S] [--time-limit SEC] [--per-instance]\n",
                problem.c_str());
   std::exit(2);
 }
@@ -141,7 +147,7 @@ long long intFlag(const char* flag, const char* value, long long lo, long long h
 
 int main(int argc, char** argv) {
   std::string before, after = (std::filesystem::path(argv[0]).parent_path() / "rearrange").string();
-  int instances = 30, m = 1000, buffers = 3, budget_mb = 512;
+  int instances = 30, m = 1000, buffers = 3, budget_mb = 512, time_limit_s = 600;
   std::uint64_t seed = 1;
   bool per_instance = false;
   for (int i = 1; i < argc; ++i) {
@@ -150,7 +156,7 @@ int main(int argc, char** argv) {
     if (a == "--per-instance") {
       per_instance = true;
     } else if (a == "--before" || a == "--after" || a == "--instances" || a == "--m" || a == "--buffers" ||
-               a == "--budget-mb" || a == "--seed") {
+               a == "--budget-mb" || a == "--seed" || a == "--time-limit") {
       if (!has_value) usage(a + ": needs a value");
       const char* v = argv[++i];
       if (a == "--before") before = v;
@@ -158,6 +164,7 @@ int main(int argc, char** argv) {
       else if (a == "--instances") instances = static_cast<int>(intFlag("--instances", v, 1, 10000));
       else if (a == "--m") m = static_cast<int>(intFlag("--m", v, 2, 1000000));
       else if (a == "--buffers") buffers = static_cast<int>(intFlag("--buffers", v, 2, 1024));
+      else if (a == "--time-limit") time_limit_s = static_cast<int>(intFlag("--time-limit", v, 1, 86400));
       else if (a == "--budget-mb") budget_mb = static_cast<int>(intFlag("--budget-mb", v, 0, 1 << 20));
       else seed = static_cast<std::uint64_t>(intFlag("--seed", v, 0, (1LL << 62)));
     } else {
@@ -171,8 +178,8 @@ int main(int argc, char** argv) {
   const std::filesystem::path tmp =
       std::filesystem::temp_directory_path() / ("dp_merge_bench_" + std::to_string(::getpid()));
   std::filesystem::create_directories(tmp);
-  std::printf("## dp, %d buffers, 1D m = %d, %d instances (seed %llu), memory_budget_mb=%d\n", buffers, m,
-              instances, static_cast<unsigned long long>(seed), budget_mb);
+  std::printf("## dp, %d buffers, 1D m = %d, %d instances (seed %llu), memory_budget_mb=%d, time limit %d s\n",
+              buffers, m, instances, static_cast<unsigned long long>(seed), budget_mb, time_limit_s);
   std::printf("before: %s\nafter:  %s\n\n", before.empty() ? "(not run)" : before.c_str(), after.c_str());
   if (per_instance)
     std::printf("%4s %7s %7s %9s %9s %9s %9s %12s\n", "i", "build", "merged", "fallback", "merge_MiB", "rss_MiB",
@@ -185,8 +192,8 @@ int main(int argc, char** argv) {
     const std::string path = (tmp / ("instance_" + std::to_string(i) + ".json")).string();
     std::ofstream(path) << toText(instanceToJson(inst)) << "\n";
     std::optional<Run> b;
-    if (!before.empty()) b = planWith(before, path, (tmp / "before.plan.json").string(), budget_mb);
-    const Run a = planWith(after, path, (tmp / "after.plan.json").string(), budget_mb);
+    if (!before.empty()) b = planWith(before, path, (tmp / "before.plan.json").string(), budget_mb, time_limit_s);
+    const Run a = planWith(after, path, (tmp / "after.plan.json").string(), budget_mb, time_limit_s);
     for (const auto& [name, r] : {std::pair<const char*, const Run*>{"before", b ? &*b : nullptr}, {"after", &a}}) {
       if (!r) continue;
       failed += !r->ok;
@@ -196,7 +203,7 @@ int main(int argc, char** argv) {
     }
     if (b) {
       runs_before.push_back(*b);
-      if (b->ok && a.ok && !b->fallback) {
+      if (b->ok && a.ok && !b->fallback && !b->merge_stopped && !a.merge_stopped) {
         ++comparable;
         if (a.distance == b->distance) ++same;
         else std::fprintf(stderr, "instance %d: before %.17g, after %.17g\n", i, b->distance, a.distance);
