@@ -45,7 +45,8 @@ Layout layoutOf(const std::vector<const std::vector<Operation>*>& seqs) {
   l.stride.assign(k, 0);
   l.digit.resize(k);
   for (int j = 0; j < k; ++j) l.len[j] = seqs[j]->size(), l.digit[j] = j;
-  std::stable_sort(l.digit.begin(), l.digit.end(), [&](int a, int b) { return l.len[a] < l.len[b]; });
+  std::stable_sort(l.digit.begin(), l.digit.end(),
+                   [&](int a, int b) { return l.len[a] < l.len[b]; });
   constexpr std::size_t kMax = std::numeric_limits<std::size_t>::max();
   std::size_t rows = 1;
   for (int d : l.digit) {
