@@ -92,7 +92,6 @@ class CoupledSet {
   }
   static constexpr double kAlongSide = 4.0;
   int arcsOf(const Box& b, Arc* arcs) const;
-  double arcDistance(double s, const Arc* arcs, int n) const;
   double leastOnArc(const std::vector<double>& anchors, const Arc& arc) const;
   double circ(double a, double b) const {
     const double d = std::fabs(a - b);
@@ -147,15 +146,6 @@ int CoupledSet::arcsOf(const Box& b, Arc* arcs) const {
     }
   }
   return n;
-}
-
-double CoupledSet::arcDistance(double s, const Arc* arcs, int n) const {
-  double best = kInf;
-  for (int i = 0; i < n; ++i) {
-    if (s >= arcs[i].lo && s <= arcs[i].hi) return 0;
-    best = std::min({best, circ(s, arcs[i].lo), circ(s, arcs[i].hi)});
-  }
-  return best;
 }
 
 // sum_j circ(s, anchors_j) is piecewise linear in s with breakpoints at the anchors and their

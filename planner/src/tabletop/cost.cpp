@@ -88,16 +88,17 @@ double lowerBound(const Instance& instance, const Arrangement& current) {
   const TravelModel tc(instance);
   // a mobile arm with a reach picks and places from any stand within it: an object's own move
   // costs at least the way between the stands that reach its pose and those that reach its goal
-  const std::optional<double> reach =
-      instance.robot().type == RobotType::kMobile ? instance.robot().reach : std::nullopt;
+  // (a plain value: GCC 12 takes the optional's payload for uninitialised where it is set)
+  const bool with_reach = instance.robot().type == RobotType::kMobile && instance.robot().reach.has_value();
+  const double reach = with_reach ? *instance.robot().reach : 0.0;
   double h = 0;
   for (std::size_t i = 0; i < instance.size(); ++i) {
     const Vec2& goal = instance.disk(i).goal;
     if (samePose(current[i], goal)) continue;
     double travel = 0;
-    if (reach) {
-      const double d = arcSetDistance(instance.table(), reachableArcs(instance.table(), current[i], *reach),
-                                      reachableArcs(instance.table(), goal, *reach));
+    if (with_reach) {
+      const double d = arcSetDistance(instance.table(), reachableArcs(instance.table(), current[i], reach),
+                                      reachableArcs(instance.table(), goal, reach));
       travel = std::isfinite(d) ? d : 0.0;
     } else {
       travel = tc(current[i], goal);
