@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "raw_bullet_reference.h"
 #include "rearrange/common/rng.h"
 #include "rearrange/common/termination.h"
 #include "rearrange/lattice/generator.h"
@@ -30,6 +31,13 @@ tt::Instance withRobot(const tt::Instance& inst, tt::RobotType type) {
   return tt::Instance::create(def);
 }
 
+struct Split {
+  std::string name;
+  sim::SimReport report;
+  double raw_s;
+};
+std::vector<Split> splits;
+
 void row(const char* scene, const tt::Instance& inst, const tt::Plan& plan) {
   const sim::SimReport r = sim::simulatePlan(inst, plan);
   double longest = 0;
@@ -41,6 +49,25 @@ void row(const char* scene, const tt::Instance& inst, const tt::Plan& plan) {
               r.actions.empty() ? 0.0 : r.sim_time_s / r.actions.size(), longest,
               r.model_travel > 0 ? travel / r.model_travel : 0.0, r.max_goal_error_mm, r.median_goal_error_mm,
               r.failures.size());
+  splits.push_back({std::string(scene) + " " + r.robot, r,
+                    rearrange::bench_support::rawBulletSeconds(inst, r.world_scale, r.steps)});
+}
+
+// Where each episode's wall time went, beside Bullet alone on the same scene (no robot, as many
+// steps), measured right after the episode.
+void printSplits() {
+  std::printf("\n# wall time split (s): physics = World::step, motion = IK and trajectories, monitoring = per-step\n"
+              "# checks, other = the rest; raw = Bullet alone on the same table and disks, same steps; episode / raw\n");
+  std::printf("%-18s %8s %8s %8s %10s %8s %8s %9s %8s %8s\n", "episode", "wall_s", "physics", "motion", "monitoring",
+              "other", "rtf", "raw_s", "raw_rtf", "ratio");
+  for (const Split& s : splits) {
+    const sim::SimTiming& t = s.report.timing;
+    const double other = s.report.wall_time_s - t.physics_s - t.motion_s - t.monitoring_s - t.observers_s;
+    std::printf("%-18s %8.3f %8.3f %8.3f %10.3f %8.3f %8.1f %9.3f %8.1f %8.2f\n", s.name.c_str(),
+                s.report.wall_time_s, t.physics_s, t.motion_s, t.monitoring_s, other,
+                s.report.sim_time_s / s.report.wall_time_s, s.raw_s, s.report.sim_time_s / s.raw_s,
+                s.report.wall_time_s / s.raw_s);
+  }
 }
 
 // Lattice rollout: the KR5 with k + 1 cups over the tray; per-operation simulated time.
@@ -86,6 +113,7 @@ int main() {
     else
       std::printf("gen20: no TRLB plan (%s)\n", tt::solveStatusName(gen_plan.status));
   }
+  printSplits();
 
   namespace lat = rearrange::lattice;
   std::printf("\n# lattice rollouts: KR5 + k + 1 suction cups, cells of min(5 cm, 0.4 m / max(R, C))\n");

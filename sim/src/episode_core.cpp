@@ -7,6 +7,20 @@
 #include "rearrange/sim/motion.h"
 
 namespace rearrange::sim::detail {
+namespace {
+
+// Runs f, adding its wall time to `total` (also when it throws: an abort ends an episode).
+template <typename F>
+auto timed(double& total, F&& f) {
+  struct Add {
+    double& total;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    ~Add() { total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+  } add{total};
+  return f();
+}
+
+}  // namespace
 
 using Eigen::Vector3d;
 using Eigen::VectorXd;
@@ -54,7 +68,7 @@ void EpisodeCore::fail(FailureKind kind, const std::string& message, bool is_fat
 
 bool EpisodeCore::solve(const IkChain& chain, const Vector3d& p, const VectorXd& seed, VectorXd& q, FailureKind& kind,
                         std::string& message) const {
-  const robots::IkResult r = robots::solveToolDown(rig_, *chain.model, p, seed);
+  const robots::IkResult r = timed(timing.motion_s, [&] { return robots::solveToolDown(rig_, *chain.model, p, seed); });
   q = r.q;
   if (r.ok) return true;
   // far from every start: outside the workspace
@@ -86,7 +100,7 @@ JointTrajectory EpisodeCore::straightLine(const IkChain& chain, const Vector3d& 
   }
   TrajectoryLimits lim = limits;
   lim.max_tool_speed = speed;
-  return JointTrajectory(qs, lim, xs);
+  return timed(timing.motion_s, [&] { return JointTrajectory(qs, lim, xs); });
 }
 
 bool EpisodeCore::follow(const JointTrajectory& traj, const std::function<bool()>& stop) {
@@ -129,13 +143,13 @@ void EpisodeCore::stepOnce() {
       fail(FailureKind::kTimeLimit, ss.str(), true);
     }
   }
-  world_->step();
-  monitor();
+  timed(timing.physics_s, [&] { world_->step(); });
+  timed(timing.monitoring_s, [&] { monitor(); });
   if (def_.observer && observe_every_ > 0 && world_->steps() % observe_every_ == 0) observe(SimEvent::kStep);
 }
 
 void EpisodeCore::observe(SimEvent event) {
-  if (def_.observer) def_.observer(event, action, *world_);
+  if (def_.observer) timed(timing.observers_s, [&] { def_.observer(event, action, *world_); });
 }
 
 void EpisodeCore::grasped(int disk, int link) {

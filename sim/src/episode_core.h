@@ -92,6 +92,7 @@ class EpisodeCore {
   void limitWallTime(double seconds, std::chrono::steady_clock::time_point start);
   bool overTime() const;
   bool timed_out = false;
+  mutable SimTiming timing;  // solve() is const; its time counts all the same
 
   Eigen::VectorXd q_cmd;  // last commanded joint positions
   TrajectoryLimits limits;

@@ -123,6 +123,7 @@ class Episode {
     observe(SimEvent::kEnd);
     report_.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    report_.timing = core_.timing;
     return report_;
   }
 

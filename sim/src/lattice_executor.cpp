@@ -97,6 +97,7 @@ class LatticeEpisode {
     // out of time: no final evidence either (the caller writes nothing)
     if (!report_.timed_out) observe(SimEvent::kEnd);
     report_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    report_.timing = core_.timing;
     return report_;
   }
 

@@ -17,6 +17,16 @@ enum class SimEvent { kStart, kStep, kPlaced, kEnd };
 // `action` is the plan index being executed (-1 outside actions). The world must not be changed.
 using SimObserver = std::function<void(SimEvent event, int action, const World& world)>;
 
+// Where an episode's wall time went, for benchmarks (sim_bench): kept out of the JSON reports,
+// whose reruns are byte-identical apart from wall_time_s. The rest of wall_time_s is the
+// executor's own bookkeeping (and, before the first step, building the world).
+struct SimTiming {
+  double physics_s = 0;     // World::step: Bullet's collision detection and constraint solver
+  double motion_s = 0;      // IK and trajectories: every tool pose solved, every path built
+  double monitoring_s = 0;  // the per-step checks: divergence, contacts, held and disturbed objects
+  double observers_s = 0;   // the observer (evidence frames, replays, logs)
+};
+
 struct EpisodeDef {
   double tolerance_mm = 5.0;          // success: every object within this of its goal
   double joint_speed_fraction = 0.5;  // of the URDF velocity limits

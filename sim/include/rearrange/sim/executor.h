@@ -113,6 +113,7 @@ struct SimReport {
   double model_travel = 0;  // the planner's cost model travel of the plan
   double sim_time_s = 0;
   double wall_time_s = 0;
+  SimTiming timing;  // where wall_time_s went (not in the JSON)
   long steps = 0;
   double world_scale = 0.4;
   double time_step_s = 0;

@@ -89,6 +89,7 @@ struct LatticeSimReport {
   std::vector<OperationResult> operations;
   double sim_time_s = 0;
   double wall_time_s = 0;
+  SimTiming timing;  // where wall_time_s went (not in the JSON)
   long steps = 0;
   double time_step_s = 0;
   std::vector<LatticeFailure> failures;
