@@ -57,6 +57,29 @@ struct SegMove {
   Status from, to;
 };
 
+// A buffered object of a segment: the action that puts it in its buffer (t) and the one that
+// takes it out (i).
+struct SegmentBuffer {
+  int object;
+  std::size_t t, i;
+};
+
+// The segment's buffers in the order they are entered; buf_of[object] indexes them (-1: none).
+std::vector<SegmentBuffer> segmentBuffers(const std::vector<SegMove>& seg, std::size_t n, std::vector<int>& buf_of) {
+  std::vector<SegmentBuffer> bufs;
+  buf_of.assign(n, -1);
+  for (std::size_t a = 0; a < seg.size(); ++a) {
+    const SegMove& s = seg[a];
+    if (s.to == kBuffer) {
+      buf_of[s.object] = static_cast<int>(bufs.size());
+      bufs.push_back({s.object, a, seg.size()});
+    } else if (s.from == kBuffer) {
+      bufs[buf_of[s.object]].i = a;
+    }
+  }
+  return bufs;
+}
+
 class OrlaPlanner : public Planner {
  public:
   explicit OrlaPlanner(OrlaOptions o) : opt_(o) {}
@@ -147,22 +170,9 @@ AllocationStatus OrlaPlanner::fixSegment(const SegMove& last, Node& child) {
   const std::uint32_t ds = loadSegment(last);
   const std::size_t L = seg_.size();
 
-  // buffers: to-buffer action t, from-buffer action i (every one ends in the segment)
-  struct Buf {
-    int object;
-    std::size_t t, i;
-  };
-  std::vector<Buf> bufs;
-  std::vector<int> buf_of(n, -1);
-  for (std::size_t a = 0; a < L; ++a) {
-    const SegMove& s = seg_[a];
-    if (s.to == kBuffer) {
-      buf_of[s.object] = static_cast<int>(bufs.size());
-      bufs.push_back({s.object, a, L});
-    } else if (s.from == kBuffer) {
-      bufs[buf_of[s.object]].i = a;
-    }
-  }
+  // buffers: every one is entered and left within the segment
+  std::vector<int> buf_of;
+  const std::vector<SegmentBuffer> bufs = segmentBuffers(seg_, n, buf_of);
   AllocationProblem& prob = alloc_;
   prob.table = in.table();
   prob.robot = in.robot().type;
@@ -193,7 +203,7 @@ AllocationStatus OrlaPlanner::fixSegment(const SegMove& last, Node& child) {
   for (const SegMove& s : seg_) at0[s.object] = kStart;
   std::vector<Status>& st = scratch_status_;
   for (std::size_t b = 0; b < bufs.size(); ++b) {
-    const Buf& buf = bufs[b];
+    const SegmentBuffer& buf = bufs[b];
     const int k = buf.object;
     AllocationBuffer& ab = prob.buffers[b];
     ab.radius = in.radius(k);
@@ -240,31 +250,17 @@ bool OrlaPlanner::fixSegmentSampled(const SegMove& last, Node& child) {
   // statuses at the segment's start: everything moved in it was at its start
   std::vector<Status> at0(status_);
   for (const SegMove& s : seg_) at0[s.object] = kStart;
-  // buffered objects: to-buffer index t, from-buffer index i, pose once fixed
-  struct Buf {
-    int object;
-    std::size_t t, i;
-    bool fixed = false;
-    Vec2 pose{0, 0};
-  };
-  std::vector<Buf> bufs;
-  std::vector<int> buf_of(n, -1);
-  for (std::size_t a = 0; a < L; ++a) {
-    const SegMove& s = seg_[a];
-    if (s.to == kBuffer) {
-      buf_of[s.object] = static_cast<int>(bufs.size());
-      bufs.push_back({s.object, a, L, false, Vec2(0, 0)});
-    } else if (s.from == kBuffer) {
-      bufs[buf_of[s.object]].i = a;
-    }
-  }
+  // buffered objects, and each one's pose once fixed
+  std::vector<int> buf_of;
+  const std::vector<SegmentBuffer> bufs = segmentBuffers(seg_, n, buf_of);
+  std::vector<std::optional<Vec2>> pose(bufs.size());
   auto knownPose = [&](int k, Status s, Vec2& out) {
     if (s == kStart) out = in.disk(k).start;
     else if (s == kGoal) out = in.disk(k).goal;
     else {
-      const Buf& b = bufs[buf_of[k]];
-      if (!b.fixed) return false;
-      out = b.pose;
+      const std::optional<Vec2>& b = pose[static_cast<std::size_t>(buf_of[k])];
+      if (!b) return false;
+      out = *b;
     }
     return true;
   };
@@ -276,7 +272,8 @@ bool OrlaPlanner::fixSegmentSampled(const SegMove& last, Node& child) {
   bp.samples = opt_.buffer_samples;
   std::vector<Status> st(n);
   for (int pass = 0; pass < 2; ++pass) {
-    for (Buf& b : bufs) {
+    for (std::size_t bi = 0; bi < bufs.size(); ++bi) {
+      const SegmentBuffer& b = bufs[bi];
       const int k = b.object;
       // everything at a known pose when k enters the buffer, then every place until it leaves
       st = at0;
@@ -295,13 +292,10 @@ bool OrlaPlanner::fixSegmentSampled(const SegMove& last, Node& child) {
         if (placeOf(b.i - 1, p)) anchors_.push_back(p);
       }
       anchors_.push_back(in.disk(k).goal);
-      std::optional<Vec2> incumbent;
-      if (b.fixed) incumbent = b.pose;
       const std::optional<Vec2> best =
-          minimiseBufferPose(in.table(), tc, in.radius(k), obstacles_, anchors_, incumbent, bp, *rng_);
+          minimiseBufferPose(in.table(), tc, in.radius(k), obstacles_, anchors_, pose[bi], bp, *rng_);
       if (!best) return false;
-      b.pose = *best;
-      b.fixed = true;
+      pose[bi] = *best;
     }
   }
   // exact cost of the segment from the robot's pose at its DS
@@ -317,7 +311,7 @@ bool OrlaPlanner::fixSegmentSampled(const SegMove& last, Node& child) {
   }
   child.g = child.g_lo = g;
   child.segment.clear();
-  for (const Buf& b : bufs) child.segment.emplace_back(b.object, b.pose);
+  for (std::size_t b = 0; b < bufs.size(); ++b) child.segment.emplace_back(bufs[b].object, *pose[b]);
   return true;
 }
 
