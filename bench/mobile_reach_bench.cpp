@@ -7,9 +7,14 @@
 // on the instance it was planned for (mobile-reach's and the fitted one on the instance with
 // reach). Prints one row per instance and a summary per (n, D): mean costs and the ratio
 // mobile-reach / STRAP (issue 16's target: at most 0.7).
+// --simulate 1 also executes mobile-reach's plan and the STRAP plan with stands in the simulator
+// (headless, at world_scale = stand_reach / reach, sim/executor.h) and prints per plan: success,
+// max goal error, executed base path, planned travel (model_travel), corners passed and the
+// ratios base_path / model_travel and (base_path - corner arcs) / model_travel (issue 16's
+// target: within 10%); a summary line per (n, D) counts the successes and the worst ratios.
 //
 //   mobile_reach_bench [--time-limit S] [--instances K] [--n 9,11,13] [--density 0.2,0.3]
-//                      [--reach R] [--seed S]
+//                      [--reach R] [--seed S] [--simulate 0|1]
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -19,6 +24,7 @@
 #include <vector>
 
 #include "rearrange/common/rng.h"
+#include "rearrange/sim/executor.h"
 #include "rearrange/tabletop/generator.h"
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/stands.h"
@@ -57,6 +63,38 @@ struct Run {
   bool valid = false;
   double cost = 0;
   std::size_t actions = 0;
+  std::vector<Action> plan;
+};
+
+// An executed plan's figures, and the worst of them over a (n, D) group.
+struct Executed {
+  int runs = 0, successes = 0;
+  double worst_ratio = 0, worst_perimeter_ratio = 0, worst_error_mm = 0;
+
+  void add(const char* label, const Instance& inst, const std::vector<Action>& actions) {
+    Plan plan;
+    plan.actions = actions;
+    const sim::SimReport r = sim::simulatePlan(inst, plan);
+    const double ratio = r.base_path / r.model_travel;
+    const double perimeter = (r.base_path - r.base_corner_path) / r.model_travel;
+    std::printf("       simulated %-14s %-7s max error %7.3f mm, base path %7.3f, planned travel %7.3f, "
+                "%d corners (%.3f), ratio %.3f, less corners %.3f, world_scale %.4f%s%s\n",
+                label, r.success ? "success" : "FAILED", r.max_goal_error_mm, r.base_path, r.model_travel,
+                r.base_corners, r.base_corner_path, ratio, perimeter, r.world_scale,
+                r.failures.empty() ? "" : ": ", r.failures.empty() ? "" : r.failures[0].message.c_str());
+    std::fflush(stdout);
+    ++runs;
+    if (r.success) ++successes;
+    worst_ratio = std::max(worst_ratio, std::abs(ratio - 1));
+    worst_perimeter_ratio = std::max(worst_perimeter_ratio, std::abs(perimeter - 1));
+    worst_error_mm = std::max(worst_error_mm, r.max_goal_error_mm);
+  }
+  void print(const char* label) const {
+    if (runs == 0) return;
+    std::printf("  executed %s: %d of %d succeeded, worst max goal error %.3f mm, worst |ratio - 1| %.3f, "
+                "less corners %.3f\n",
+                label, successes, runs, worst_error_mm, worst_ratio, worst_perimeter_ratio);
+  }
 };
 
 Run planOnce(const std::string& planner, const Instance& inst, double limit, std::uint64_t seed) {
@@ -67,6 +105,7 @@ Run planOnce(const std::string& planner, const Instance& inst, double limit, std
   r.valid = p.status == SolveStatus::kSolved && validatePlan(inst, p.actions).valid;
   r.cost = p.cost.total;
   r.actions = p.actions.size();
+  r.plan = p.actions;
   return r;
 }
 
@@ -76,6 +115,7 @@ int main(int argc, char** argv) {
   double limit = 10, reach = 0.6;
   int instances = 3;
   std::uint64_t seed = 1;
+  bool simulate = false;
   std::vector<double> sizes = {9, 11, 13}, densities = {0.2, 0.3};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -93,8 +133,10 @@ int main(int argc, char** argv) {
       sizes = numbers(a, v, 1, 1000);
     else if (a == "--density")
       densities = numbers(a, v, 0.01, 0.6);
+    else if (a == "--simulate")
+      simulate = number(a, v, 0, 1) > 0;
     else
-      usage(a, "unknown flag (--time-limit, --instances, --n, --density, --reach, --seed)");
+      usage(a, "unknown flag (--time-limit, --instances, --n, --density, --reach, --seed, --simulate)");
   }
   std::printf(
       "# 2 x 1 table, robot.reach %g, MC 0.001, time limit %g s per planner, base seed %llu\n",
@@ -105,6 +147,7 @@ int main(int argc, char** argv) {
     for (double density : densities) {
       double sum_strap = 0, sum_fitted = 0, sum_mine = 0, worst = 0;
       int counted = 0;
+      Executed executed_mine, executed_fitted;
       for (int k = 0; k < instances; ++k) {
         const std::uint64_t inst_seed =
             deriveSeed(seed, static_cast<std::uint64_t>(n) * 1000 +
@@ -134,6 +177,7 @@ int main(int argc, char** argv) {
           fitted.valid = s.feasible && validatePlan(reachable, s.actions).valid;
           fitted.cost = s.cost.total;
           fitted.actions = s.actions.size();
+          fitted.plan = s.actions;
         }
         const Run mine = planOnce("mobile-reach", reachable, limit, deriveSeed(inst_seed, 2));
         const bool ok = strap_ok && fitted.valid && mine.valid;
@@ -142,6 +186,8 @@ int main(int argc, char** argv) {
                     k, strap.cost.total, strap.actions.size(), fitted.cost, fitted.actions,
                     mine.cost, mine.actions, ratio, ok ? "" : "  (a plan missing or invalid)");
         std::fflush(stdout);
+        if (simulate && mine.valid) executed_mine.add("mobile-reach", reachable, mine.plan);
+        if (simulate && fitted.valid) executed_fitted.add("strap + stands", reachable, fitted.plan);
         if (!ok) continue;
         ++counted;
         sum_strap += strap.cost.total;
@@ -155,6 +201,8 @@ int main(int argc, char** argv) {
             "ratio of means %.3f, worst ratio %.3f\n",
             n, density, counted, sum_strap / counted, sum_fitted / counted, sum_mine / counted,
             sum_mine / sum_strap, worst);
+      executed_mine.print("mobile-reach");
+      executed_fitted.print("strap + stands");
     }
   return 0;
 }

@@ -11,6 +11,7 @@ add_library(rearrange_robots
   src/ik.cpp
   src/presets.cpp
   src/rig.cpp
+  src/stand_reach.cpp
   src/data_directory.cpp
 )
 add_library(rearrange::robots ALIAS rearrange_robots)

@@ -9,6 +9,7 @@
 #include "rearrange/robots/ik.h"
 #include "rearrange/robots/mesh.h"
 #include "rearrange/robots/presets.h"
+#include "rearrange/robots/stand_reach.h"
 #include "rearrange/robots/urdf.h"
 #include "rearrange/sim/base_path.h"
 #include "rearrange/sim/executor.h"
@@ -170,6 +171,28 @@ TEST(Reachability, MobileArmReachesEveryPointFromItsPerimeterStop) {
         }
       }
   EXPECT_EQ(failures, 0);
+}
+
+// The reach the simulator scales instances with robot.reach to (issue 16): IK solves every probe
+// point within it of a stand, with the margin the header states, at the executor's clearance;
+// the executor's tool heights at that scale for reach 0.6 lie within the probed band.
+TEST(StandReach, MobileKr5ReachesTheStatedRadiusFromAStand) {
+  const sim::SimConfig cfg;
+  const StandReachProbe probe;
+  EXPECT_EQ(probe.clearance, cfg.mobile.clearance);
+  EXPECT_EQ(cfg.stand_reach, kMobileKr5StandReach);
+  const double measured = measureStandReach(mobileKr5Rig(cfg.mobile, cfg.cup), probe);
+  RecordProperty("measured_reach_m", std::to_string(measured));
+  EXPECT_GE(measured, kMobileKr5StandReach + 0.08);
+  EXPECT_LT(measured, probe.max_radius);  // the probe found the edge of the workspace
+  const double s = kMobileKr5StandReach / 0.6;
+  EXPECT_GE(cfg.disk_height * s - 0.003, probe.z_low);
+  EXPECT_LE((2 * cfg.disk_height + cfg.clearance) * s, probe.z_high);
+  // a stand the arm cannot reach from: the base too far from the table
+  StandReachProbe far = probe;
+  far.clearance = 0.8;
+  EXPECT_EQ(measureStandReach(mobileKr5Rig(cfg.mobile, cfg.cup), far), 0);
+  EXPECT_THROW(measureStandReach(stationaryKr5Rig(0.4)), std::invalid_argument);
 }
 
 TEST(MobileModel, BaseJointsThenTheArm) {

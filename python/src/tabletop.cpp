@@ -68,6 +68,8 @@ py::object generate(std::int64_t objects, double density, const std::string& rob
 sim::SimConfig episodeConfig(Keywords& kw, double tolerance_mm, bool closed_loop) {
   sim::SimConfig cfg;
   cfg.tolerance_mm = tolerance_mm;
+  // given, world_scale wins over the scale an instance's reach implies (stand_reach / reach)
+  if (kw.has("world_scale")) cfg.scale_to_reach = false;
   cfg.world_scale = kw.number("world_scale").value_or(cfg.world_scale);
   cfg.disk_height = kw.number("disk_height").value_or(cfg.disk_height);
   if (const auto p = kw.json("perturb"))

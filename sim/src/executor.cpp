@@ -54,6 +54,9 @@ class Episode {
     report_.world_scale = s_;
     report_.time_step_s = cfg.world.time_step;
     report_.model_travel = tt::planCost(inst, plan.actions).travel;
+    report_.stands = mobile_ && (inst.robot().reach || std::any_of(plan.actions.begin(), plan.actions.end(), [](const tt::Action& a) {
+                                   return a.pick_stand || a.place_stand;
+                                 }));
     table_ = tt::Table{inst.table().width * s_, inst.table().height * s_};
     h_ = cfg.disk_height * s_;
     safe_z_ = (2 * cfg.disk_height + cfg.clearance) * s_;
@@ -321,9 +324,15 @@ class Episode {
 
   // --- the action sequence ----------------------------------------------------------------
 
-  void driveTo(const tt::Vec2& location) {
+  // Where the base stands for a location: at the action's stand (a boundary point) when it
+  // gives one, else at the boundary point closest to the location.
+  BasePose stopFor(const tt::Vec2& location, const std::optional<tt::Vec2>& stand) const {
+    return baseStop(table_, (stand ? *stand : location) * s_, clearance_);
+  }
+
+  void driveTo(const tt::Vec2& location, const std::optional<tt::Vec2>& stand) {
     if (!mobile_) return;
-    const BasePose stop = baseStop(table_, location * s_, clearance_);
+    const BasePose stop = stopFor(location, stand);
     // where the base believes it is (perturbed: the real base is base_error_ off)
     const Vector2d here = Vector2d(q_cmd_[0], q_cmd_[1]) - (perturb_ ? Vector2d(base_error_.head<2>()) : Vector2d::Zero());
     if ((Vector2d(stop.x, stop.y) - here).norm() < 1e-9 &&
@@ -353,6 +362,10 @@ class Episode {
     }
     follow(JointTrajectory(qs, base_limits_));
     base_error_.head<2>() = error_to;
+    // the path turns a quarter round each corner it passes, on a quarter circle of radius clearance
+    const long corners = std::lround(std::abs(path.back().yaw - path.front().yaw) / (M_PI / 2));
+    report_.base_corners += static_cast<int>(corners);
+    report_.base_corner_path += static_cast<double>(corners) * clearance_ * M_PI / 2 / s_;
   }
 
   void execute(const tt::Action& a) {
@@ -363,12 +376,13 @@ class Episode {
       if (!std::isfinite(p->x()) || !std::isfinite(p->y()))
         fail(FailureKind::kInvalidAction, obj + ": pick or place is not a finite point", true);
 
-    // the pick and place poses first, from where the base will stand: out of reach is
+    // the pick and place poses first, from where the base will stand (the action's stand or the
+    // closest boundary point): out of reach is
     // "unreachable" and nothing moves; a failure on the way there is "ik_failed"
     for (const tt::Vec2* p : {&a.pick, &a.place}) {
       VectorXd seed = q_cmd_;
       if (mobile_) {
-        const BasePose stop = baseStop(table_, *p * s_, clearance_);
+        const BasePose stop = stopFor(*p, p == &a.pick ? a.pick_stand : a.place_stand);
         seed.head(3) << stop.x, stop.y, stop.yaw;
       }
       for (double z : {safe_z_, h_}) {
@@ -381,7 +395,7 @@ class Episode {
     }
 
     // pick (perturbed: the cup misses where it aims by a drawn offset)
-    driveTo(a.pick);
+    driveTo(a.pick, a.pick_stand);
     Vector3d miss = Vector3d::Zero();
     if (perturb_ && perturb_->grasp_offset_mm > 0) {
       const Vector2d m = normal2(grasp_rng_, perturb_->grasp_offset_mm) / 1000;
@@ -424,7 +438,7 @@ class Episode {
     // place: the tool goes where the disk centre must be, less the in-hand offset. The offset
     // turns with the tool about its axis, which IK leaves free (a different shoulder yaw at the
     // place turns it by as much), so it is taken at the place posture, found by two rounds
-    driveTo(a.place);
+    driveTo(a.place, a.place_stand);
     Vector3d offset = heldOffset(q_cmd_);
     for (int round = 0; round < 2; ++round) {
       VectorXd q;
@@ -740,7 +754,21 @@ class Episode {
 
 }  // namespace
 
-SimReport simulatePlan(const tt::Instance& instance, const tt::Plan& plan, const SimConfig& config) {
+double worldScaleFor(const tt::Instance& instance, const SimConfig& config) {
+  const std::optional<double>& reach = instance.robot().reach;
+  if (!config.scale_to_reach || !isMobile(instance) || !reach) return config.world_scale;
+  if (!(config.stand_reach > 0)) throw std::invalid_argument("worldScaleFor: stand_reach must be positive");
+  return config.stand_reach / *reach;
+}
+
+SimConfig scaledFor(const tt::Instance& instance, SimConfig config) {
+  config.world_scale = worldScaleFor(instance, config);
+  config.scale_to_reach = false;
+  return config;
+}
+
+SimReport simulatePlan(const tt::Instance& instance, const tt::Plan& plan, const SimConfig& given) {
+  const SimConfig config = scaledFor(instance, given);
   if (!(config.world_scale > 0)) throw std::invalid_argument("simulatePlan: world_scale must be positive");
   // a zero or NaN step would never advance the clock (absurd but positive steps diverge instead)
   if (!(config.world.time_step > 0 && std::isfinite(config.world.time_step)))
@@ -834,6 +862,13 @@ Json reportToJson(const SimReport& r) {
               {"world_scale", r.world_scale},
               {"actions", actions},
               {"failures", failures}};
+  if (r.stands) {
+    out["base_travel_ratio"] = r.model_travel > 0 ? Json(r.base_path / r.model_travel) : Json(nullptr);
+    out["base_perimeter_ratio"] =
+        r.model_travel > 0 ? Json((r.base_path - r.base_corner_path) / r.model_travel) : Json(nullptr);
+    out["base_corners"] = r.base_corners;
+    out["base_corner_path_m"] = r.base_corner_path;
+  }
   if (r.perturbation) out["perturbation"] = perturbationRecordToJson(*r.perturbation);
   if (!r.faults.empty()) out["faults"] = faultsToJson(r.faults);
   if (r.observed_by) {

@@ -75,7 +75,10 @@ std::optional<render::EvidenceDef> evidenceDef(const EvidenceArgs& a) {
 void addSimulateOptions(CLI::App& c, sim::SimConfig& cfg) {
   option(c, "--tolerance", cfg.tolerance_mm, "MM", "goal error that still counts as placed")->check(positive());
   option(c, "--world-scale", cfg.world_scale, "S", "the scale of the simulated world")
-      ->check(closedRange(0.001, 100, "world metres per instance unit"));
+      ->check(closedRange(0.001, 100, "world metres per instance unit"))
+      ->default_str("0.4; with robot.reach: " + Json(cfg.stand_reach).dump() + " / reach")
+      // given, it wins over the scale an instance's reach implies
+      ->each([&cfg](const std::string&) { cfg.scale_to_reach = false; });
   option(c, "--disk-height", cfg.disk_height, "H", "the disks' height")->check(halfOpenRange(0, 10, "instance units"));
 }
 

@@ -57,8 +57,8 @@ sim::TableObserver pixelObserver(const tabletop::Instance& instance, double worl
 
 void usePixelEyes(sim::SimConfig& config, const tabletop::Instance& instance, double px_per_mm, GlBackend gl) {
   if (!config.closed_loop || config.closed_loop->observe != sim::ObserveMode::kPixels || config.table_observer) return;
-  config.table_observer =
-      pixelObserver(instance, config.world_scale, config.disk_height * config.world_scale, px_per_mm, gl);
+  const double scale = sim::worldScaleFor(instance, config);
+  config.table_observer = pixelObserver(instance, scale, config.disk_height * scale, px_per_mm, gl);
 }
 
 }  // namespace rearrange::render

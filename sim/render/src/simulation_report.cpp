@@ -199,6 +199,7 @@ TabletopSimulation simulateTabletop(const tabletop::Instance& inst, const tablet
                                     const std::optional<EvidenceDef>& evidence, GlBackend gl) {
   checkSimConfig(cfg);
   if (evidence) checkEvidenceDef(*evidence);
+  cfg = sim::scaledFor(inst, std::move(cfg));  // an instance with reach: its world scale
   usePixelEyes(cfg, inst, evidence ? evidence->id_px_per_mm : 1.0, evidence ? evidence->gl : gl);
   TabletopSimulation out;
   std::unique_ptr<EvidenceRecorder> recorder;

@@ -2,9 +2,10 @@
 // Executes a tabletop plan with a simulated robot in a fresh Bullet world and judges where the
 // objects really end up.
 //
-// Per action: (mobile: drive to the perimeter stop closest to the pick) -> approach above the
+// Per action: (mobile: drive to the action's pick_stand, else the perimeter stop closest to the
+// pick) -> approach above the
 // pick at the safe height -> descend until the cup touches the disk -> attach -> lift above
-// every object -> (mobile: drive to the stop closest to the place) -> transport -> descend ->
+// every object -> (mobile: drive to its place_stand, else the stop closest to the place) -> transport -> descend ->
 // release -> retreat. Approach, descent, lift, transport and retreat are straight Cartesian
 // paths of the tool (cup pointing down) turned into joint waypoints by IK, then timed with
 // velocity and acceleration limits (trajectory.h). At the end the world runs until every disk
@@ -13,6 +14,8 @@
 // Scale: the world is the instance scaled by world_scale (positions, radii, disk height and
 // clearances alike; gravity is not scaled). All lengths in the report are instance units
 // (millimetres of the instance for goal errors), so reports compare with the planner's costs.
+// An instance with robot.reach is scaled so that its reach is what the mobile arm verifiably
+// reaches from a stand (SimConfig::stand_reach), unless world_scale is given explicitly.
 #include <functional>
 #include <optional>
 #include <string>
@@ -22,6 +25,7 @@
 
 #include "rearrange/common/json_reader.h"
 #include "rearrange/robots/presets.h"
+#include "rearrange/robots/stand_reach.h"
 #include "rearrange/tabletop/instance.h"
 #include "rearrange/tabletop/plan.h"
 #include "rearrange/sim/closed_loop.h"
@@ -36,6 +40,11 @@ namespace rearrange::sim {
 struct SimConfig : EpisodeDef {
   // world metres per instance unit: 0.4 puts the default 1 m table within the KR5's reach
   double world_scale = 0.4;
+  // An instance with robot.reach (mobile) is executed at world_scale = stand_reach / reach, so
+  // that its reach is what the arm verifiably reaches from a stand; false: world_scale as given
+  // (the CLI's --world-scale and Python's world_scale clear it). Instances without reach: no effect.
+  bool scale_to_reach = true;
+  double stand_reach = robots::kMobileKr5StandReach;  // [m] from a stand (robots/stand_reach.h)
   double disk_height = 0.04;          // instance units (world: 0.016 m at the default scale)
   double disturb_mm = 2.0;            // an object not handled that moves more is "disturbed"
   double clearance = 0.05;            // instance units carried disk bottom above other disk tops
@@ -110,7 +119,15 @@ struct SimReport {
   std::vector<ActionResult> actions;  // as executed: closed loop, re-planned ones included, corrections not
   double ee_path = 0;       // executed planar tool path, instance units
   double base_path = 0;     // executed planar base path, instance units
-  double model_travel = 0;  // the planner's cost model travel of the plan
+  double model_travel = 0;  // the planner's cost model travel of the plan (with its stands)
+  // Mobile, and the instance has robot.reach or the plan stands: the JSON then has
+  // base_travel_ratio (base_path / model_travel), base_corners and base_corner_path_m (the
+  // executed path's quarter circles of radius clearance round the corners it passed: what a base
+  // that keeps its clearance drives beyond the perimeter travel the cost model measures) and
+  // base_perimeter_ratio ((base_path - base_corner_path) / model_travel).
+  bool stands = false;
+  int base_corners = 0;
+  double base_corner_path = 0;  // instance units
   double sim_time_s = 0;
   double wall_time_s = 0;
   long steps = 0;
@@ -124,6 +141,11 @@ struct SimReport {
   std::vector<CorrectionRecord> corrections;
   std::vector<ReplanRecord> replans;
 };
+
+// The world scale an episode of `instance` runs at under `config` (scale_to_reach above).
+double worldScaleFor(const tabletop::Instance& instance, const SimConfig& config);
+// config with that world scale and scale_to_reach false.
+SimConfig scaledFor(const tabletop::Instance& instance, SimConfig config);
 
 SimReport simulatePlan(const tabletop::Instance& instance, const tabletop::Plan& plan,
                        const SimConfig& config = {});
