@@ -9,9 +9,10 @@
 // mobile-reach / STRAP (issue 16's target: at most 0.7).
 // --simulate 1 also executes mobile-reach's plan and the STRAP plan with stands in the simulator
 // (headless, at world_scale = stand_reach / reach, sim/executor.h) and prints per plan: success,
-// max goal error, executed base path, planned travel (model_travel), corners passed and the
-// ratios base_path / model_travel and (base_path - corner arcs) / model_travel (issue 16's
-// target: within 10%); a summary line per (n, D) counts the successes and the worst ratios.
+// max goal error, executed base path, planned travel (model_travel) and their ratio (issue 16's
+// target: within 10%), the corners the plan's way passes and the base passed, and the planned
+// path with their quarter circles (model_base_path) and its ratio; a summary line per (n, D)
+// counts the successes and the worst ratios.
 //
 //   mobile_reach_bench [--time-limit S] [--instances K] [--n 9,11,13] [--density 0.2,0.3]
 //                      [--reach R] [--seed S] [--simulate 0|1]
@@ -69,31 +70,31 @@ struct Run {
 // An executed plan's figures, and the worst of them over a (n, D) group.
 struct Executed {
   int runs = 0, successes = 0;
-  double worst_ratio = 0, worst_perimeter_ratio = 0, worst_error_mm = 0;
+  double worst_ratio = 0, worst_path_ratio = 0, worst_error_mm = 0;
 
   void add(const char* label, const Instance& inst, const std::vector<Action>& actions) {
     Plan plan;
     plan.actions = actions;
     const sim::SimReport r = sim::simulatePlan(inst, plan);
     const double ratio = r.base_path / r.model_travel;
-    const double perimeter = (r.base_path - r.base_corner_path) / r.model_travel;
-    std::printf("       simulated %-14s %-7s max error %7.3f mm, base path %7.3f, planned travel %7.3f, "
-                "%d corners (%.3f), ratio %.3f, less corners %.3f, world_scale %.4f%s%s\n",
-                label, r.success ? "success" : "FAILED", r.max_goal_error_mm, r.base_path, r.model_travel,
-                r.base_corners, r.base_corner_path, ratio, perimeter, r.world_scale,
+    const double with_corners = r.base_path / r.model_base_path;
+    std::printf("       simulated %-14s %-7s max error %6.3f mm, base path %7.3f, planned travel %7.3f "
+                "(ratio %.3f), %d corners planned, %d passed, planned path %7.3f (ratio %.3f), world_scale %.4f%s%s\n",
+                label, r.success ? "success" : "FAILED", r.max_goal_error_mm, r.base_path, r.model_travel, ratio,
+                r.model_corners, r.base_corners, r.model_base_path, with_corners, r.world_scale,
                 r.failures.empty() ? "" : ": ", r.failures.empty() ? "" : r.failures[0].message.c_str());
     std::fflush(stdout);
     ++runs;
     if (r.success) ++successes;
     worst_ratio = std::max(worst_ratio, std::abs(ratio - 1));
-    worst_perimeter_ratio = std::max(worst_perimeter_ratio, std::abs(perimeter - 1));
+    worst_path_ratio = std::max(worst_path_ratio, std::abs(with_corners - 1));
     worst_error_mm = std::max(worst_error_mm, r.max_goal_error_mm);
   }
   void print(const char* label) const {
     if (runs == 0) return;
-    std::printf("  executed %s: %d of %d succeeded, worst max goal error %.3f mm, worst |ratio - 1| %.3f, "
-                "less corners %.3f\n",
-                label, successes, runs, worst_error_mm, worst_ratio, worst_perimeter_ratio);
+    std::printf("  executed %s: %d of %d succeeded, worst max goal error %.3f mm, worst |base path / planned "
+                "travel - 1| %.3f, worst |base path / planned path - 1| %.3f\n",
+                label, successes, runs, worst_error_mm, worst_ratio, worst_path_ratio);
   }
 };
 

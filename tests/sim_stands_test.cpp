@@ -1,8 +1,9 @@
 // Execution with standing positions at real scale (issue 16 item 5): on a seeded instance with
 // robot.reach on a 2 m x 1 m table, a mobile-reach plan and a STRAP plan with optimised stands
 // execute with success and every object within the regression suite's bound (tests/
-// sim_regression_test), from the plans' stands, at world_scale = stand_reach / reach, and the
-// executed base travel less its corner arcs is within 10% of the planned travel. A stand out of
+// sim_regression_test), from the plans' stands, at world_scale = stand_reach / reach; the base
+// passes the corners the plan's way passes and drives within 10% of the plan's travel plus
+// those corners' quarter circles (and, less its own corner arcs, within 10% of the travel). A stand out of
 // reach is "unreachable" before anything moves; a plan without stands on an instance without
 // reach runs as before (stop at the closest boundary point, world_scale 0.4, no stand fields).
 // About 10 s in Release.
@@ -68,12 +69,16 @@ void expectExecutedFromStands(const tt::Instance& inst, const tt::Plan& plan) {
   // corner arcs: a quarter circle of the base's clearance per corner passed
   const SimConfig cfg;
   EXPECT_NEAR(r.base_corner_path, r.base_corners * cfg.mobile.clearance * M_PI / 2 / r.world_scale, 1e-12);
-  const double along_perimeter = r.base_path - r.base_corner_path;
-  EXPECT_NEAR(along_perimeter, r.model_travel, 0.1 * r.model_travel)
+  // the base passes the corners the plan's way passes, and drives what the plan asks of it
+  EXPECT_EQ(r.base_corners, r.model_corners);
+  EXPECT_NEAR(r.model_base_path, r.model_travel + r.model_corners * cfg.mobile.clearance * M_PI / 2 / r.world_scale,
+              1e-12);
+  EXPECT_NEAR(r.base_path, r.model_base_path, 0.1 * r.model_base_path);
+  EXPECT_NEAR(r.base_path - r.base_corner_path, r.model_travel, 0.1 * r.model_travel)
       << "base path " << r.base_path << " with " << r.base_corners << " corners";
   const Json j = reportToJson(r);
   EXPECT_DOUBLE_EQ(j.at("base_travel_ratio").get<double>(), r.base_path / r.model_travel);
-  EXPECT_DOUBLE_EQ(j.at("base_perimeter_ratio").get<double>(), along_perimeter / r.model_travel);
+  EXPECT_DOUBLE_EQ(j.at("base_path_ratio").get<double>(), r.base_path / r.model_base_path);
   ::testing::Test::RecordProperty("base_path", std::to_string(r.base_path));
   ::testing::Test::RecordProperty("model_travel", std::to_string(r.model_travel));
 }
@@ -132,7 +137,7 @@ TEST(StandsExecution, WithoutReachOrStandsTheReportIsAsBefore) {
   ASSERT_FALSE(hasStands(plan));
   Json plain = reportToJson(simulatePlan(inst, plan));
   EXPECT_EQ(plain.at("world_scale").get<double>(), 0.4);
-  for (const char* key : {"base_travel_ratio", "base_perimeter_ratio", "base_corners", "base_corner_path_m"})
+  for (const char* key : {"base_travel_ratio", "base_path_ratio", "base_corners", "base_corner_path_m", "model_corners", "model_base_path_m"})
     EXPECT_FALSE(plain.contains(key)) << key;
   tt::Plan closest = plan;
   for (tt::Action& a : closest.actions) {
@@ -142,7 +147,7 @@ TEST(StandsExecution, WithoutReachOrStandsTheReportIsAsBefore) {
   Json with = reportToJson(simulatePlan(inst, closest));
   EXPECT_TRUE(with.contains("base_travel_ratio"));
   for (Json* j : {&plain, &with})
-    for (const char* key : {"wall_time_s", "base_travel_ratio", "base_perimeter_ratio", "base_corners", "base_corner_path_m"})
+    for (const char* key : {"wall_time_s", "base_travel_ratio", "base_path_ratio", "base_corners", "base_corner_path_m", "model_corners", "model_base_path_m"})
       j->erase(key);
   EXPECT_EQ(plain.dump(), with.dump());
 }

@@ -207,7 +207,8 @@ void defineTabletop(py::module_& m) {
       "simulate", &simulate, py::arg("instance"), py::arg("plan"), py::arg("tolerance_mm") = 5.0,
       py::arg("render_dir") = py::none(), py::arg("closed_loop") = false,
       "Executes the plan in Bullet and returns the report of `rearrange simulate`. Options:\n"
-      "world_scale, disk_height; perturb (a perturbation file's dict) and seed; faults (a faults file's\n"
+      "world_scale (default 0.4; an instance with robot.reach: 0.30 / reach, docs/formats.md), disk_height;\n"
+      "perturb (a perturbation file's dict) and seed; faults (a faults file's\n"
       "list: pushes and drops, docs/formats.md); closed_loop=True with\n"
       "observe ('pixels' or 'physics'), correct_mm, max_corrections, max_replans, place_adjustments,\n"
       "replan_planner, replan_time_limit; with render_dir the evidence (and report.image_check, evidence):\n"

@@ -45,7 +45,40 @@ double inwardYaw(int side) {
 // Shortest signed angle from a to b.
 double angleDiff(double a, double b) { return std::remainder(b - a, 2 * M_PI); }
 
+// The way from the stop of `from` to the stop of `to`, the shorter way round: its perimeter
+// coordinates (end unwrapped), direction and the corners passed, in travel order. A stop exactly
+// at a corner belongs to the side that starts there (baseStop), so going forward a corner at the
+// end is turned, going backwards a corner at the start is.
+struct Way {
+  double ua = 0, end = 0;
+  bool forward = true;
+  std::vector<double> corners;
+};
+
+Way way(const Table& table, const Vec2& from, const Vec2& to) {
+  const Perimeter per{table.width, table.height, table.perimeter()};
+  Way w;
+  w.ua = tabletop::perimeterCoordinate(table, tabletop::closestBoundaryPoint(table, from));
+  const double ub = tabletop::perimeterCoordinate(table, tabletop::closestBoundaryPoint(table, to));
+  double ccw = ub - w.ua;
+  if (ccw < 0) ccw += per.p;
+  w.forward = ccw <= per.p - ccw;
+  w.end = w.ua + (w.forward ? ccw : -(per.p - ccw));  // unwrapped
+  for (int m = -1; m <= 1; ++m)
+    for (int k = 0; k < 4; ++k) {
+      const double c = per.start(k) + m * per.p;
+      if (w.forward ? (c > w.ua && c <= w.end) : (c > w.end && c <= w.ua)) w.corners.push_back(c);
+    }
+  std::sort(w.corners.begin(), w.corners.end());
+  if (!w.forward) std::reverse(w.corners.begin(), w.corners.end());
+  return w;
+}
+
 }  // namespace
+
+int cornersPassed(const Table& table, const Vec2& from, const Vec2& to) {
+  return static_cast<int>(way(table, from, to).corners.size());
+}
 
 BasePose baseStop(const Table& table, const Vec2& p, double clearance) {
   const Vec2 b = tabletop::closestBoundaryPoint(table, p);
@@ -58,25 +91,11 @@ BasePose baseStop(const Table& table, const Vec2& p, double clearance) {
 std::vector<BasePose> basePath(const Table& table, const Vec2& from, const Vec2& to, double clearance,
                                double spacing, double start_yaw) {
   const Perimeter per{table.width, table.height, table.perimeter()};
-  const double ua = tabletop::perimeterCoordinate(table, tabletop::closestBoundaryPoint(table, from));
-  const double ub = tabletop::perimeterCoordinate(table, tabletop::closestBoundaryPoint(table, to));
-  double ccw = ub - ua;
-  if (ccw < 0) ccw += per.p;
-  const bool forward = ccw <= per.p - ccw;
+  const Way w = way(table, from, to);
+  const double ua = w.ua, end = w.end;
+  const bool forward = w.forward;
   const double dir = forward ? 1.0 : -1.0;
-  const double end = ua + dir * (forward ? ccw : per.p - ccw);  // unwrapped
-
-  // corners passed on the way, in travel order. A stop exactly at a corner belongs to the side
-  // that starts there (baseStop), so going forward a corner at the end is turned, going
-  // backwards a corner at the start is.
-  std::vector<double> corners;
-  for (int m = -1; m <= 1; ++m)
-    for (int k = 0; k < 4; ++k) {
-      const double c = per.start(k) + m * per.p;
-      if (forward ? (c > ua && c <= end) : (c > end && c <= ua)) corners.push_back(c);
-    }
-  std::sort(corners.begin(), corners.end());
-  if (!forward) std::reverse(corners.begin(), corners.end());
+  const std::vector<double>& corners = w.corners;
 
   std::vector<BasePose> out;
   int side = per.sideOf(ua);

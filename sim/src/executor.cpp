@@ -57,6 +57,17 @@ class Episode {
     report_.stands = mobile_ && (inst.robot().reach || std::any_of(plan.actions.begin(), plan.actions.end(), [](const tt::Action& a) {
                                    return a.pick_stand || a.place_stand;
                                  }));
+    if (report_.stands) {
+      // the plan's way round the table, as planCost takes it, turns round corners too
+      tt::Vec2 at = inst.robot().start;
+      for (const tt::Action& a : plan.actions)
+        for (const tt::Vec2& to : {a.pick_stand ? *a.pick_stand : a.pick, a.place_stand ? *a.place_stand : a.place}) {
+          report_.model_corners += cornersPassed(inst.table(), at, to);
+          at = to;
+        }
+      report_.model_base_path =
+          report_.model_travel + report_.model_corners * cfg.mobile.clearance * M_PI / 2 / s_;
+    }
     table_ = tt::Table{inst.table().width * s_, inst.table().height * s_};
     h_ = cfg.disk_height * s_;
     safe_z_ = (2 * cfg.disk_height + cfg.clearance) * s_;
@@ -864,10 +875,11 @@ Json reportToJson(const SimReport& r) {
               {"failures", failures}};
   if (r.stands) {
     out["base_travel_ratio"] = r.model_travel > 0 ? Json(r.base_path / r.model_travel) : Json(nullptr);
-    out["base_perimeter_ratio"] =
-        r.model_travel > 0 ? Json((r.base_path - r.base_corner_path) / r.model_travel) : Json(nullptr);
     out["base_corners"] = r.base_corners;
     out["base_corner_path_m"] = r.base_corner_path;
+    out["model_corners"] = r.model_corners;
+    out["model_base_path_m"] = r.model_base_path;
+    out["base_path_ratio"] = r.model_base_path > 0 ? Json(r.base_path / r.model_base_path) : Json(nullptr);
   }
   if (r.perturbation) out["perturbation"] = perturbationRecordToJson(*r.perturbation);
   if (!r.faults.empty()) out["faults"] = faultsToJson(r.faults);

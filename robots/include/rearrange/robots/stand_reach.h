@@ -26,8 +26,9 @@ double measureStandReach(const Rig& mobile_rig, const StandReachProbe& probe = {
 // The mobile KR5 rig's (mobileKr5Rig with its defaults) verified reach from a stand [m]:
 // measureStandReach finds 0.39 m with the default probe (tool heights 0 to 0.12 m; bench/
 // stand_reach prints it, tests/robots_kinematics_test checks it). The margin of 0.09 m is what
-// execution needed: plans with stands at the full reach of instances scaled to 0.35 m dropped
-// held objects in 3 of 18 executed plans with n = 9 and 11 (none at 0.32 or 0.30; docs/results.md).
+// execution needed: on 2 x 1 tables with reach 0.6 (D = 0.25, seeds 1-3, STRAP + stands and
+// mobile-reach), scaled to 0.35 m 2 of 18 executed plans with n = 9 and 11 dropped a held
+// object, none at 0.32 or 0.30 m (docs/results.md).
 // Valid while the carry height stays within the probe: world_scale <= 0.92 with the executor's
 // default disk height and clearance, i.e. robot.reach >= 0.33.
 inline constexpr double kMobileKr5StandReach = 0.30;

@@ -18,6 +18,10 @@ struct BasePose {
 // normal of b's side, facing inwards.
 BasePose baseStop(const tabletop::Table& table, const tabletop::Vec2& p, double clearance);
 
+// Corners the base turns round on the way from the stop of `from` to the stop of `to` (the
+// shorter way round, as basePath): each adds a quarter circle of radius clearance to the path.
+int cornersPassed(const tabletop::Table& table, const tabletop::Vec2& from, const tabletop::Vec2& to);
+
 // Poses from the stop of `from` to the stop of `to`, the shorter way round, spaced about
 // `spacing` apart (both ends included). Yaw is continuous: it starts at `start_yaw` (the
 // current joint value, equal to from's yaw modulo 2 pi) and turns by a quarter at each corner.

@@ -121,13 +121,17 @@ struct SimReport {
   double base_path = 0;     // executed planar base path, instance units
   double model_travel = 0;  // the planner's cost model travel of the plan (with its stands)
   // Mobile, and the instance has robot.reach or the plan stands: the JSON then has
-  // base_travel_ratio (base_path / model_travel), base_corners and base_corner_path_m (the
-  // executed path's quarter circles of radius clearance round the corners it passed: what a base
-  // that keeps its clearance drives beyond the perimeter travel the cost model measures) and
-  // base_perimeter_ratio ((base_path - base_corner_path) / model_travel).
+  // base_travel_ratio (base_path / model_travel); base_corners and base_corner_path_m, the
+  // executed path's quarter circles of radius clearance round the corners it passed (what a base
+  // that keeps its clearance drives beyond the perimeter travel the cost model measures);
+  // model_corners, the corners the plan's way round the table passes, and model_base_path_m =
+  // model_travel + their quarter circles, the path the plan asks of such a base; and
+  // base_path_ratio = base_path / model_base_path.
   bool stands = false;
   int base_corners = 0;
   double base_corner_path = 0;  // instance units
+  int model_corners = 0;
+  double model_base_path = 0;   // instance units
   double sim_time_s = 0;
   double wall_time_s = 0;
   long steps = 0;
