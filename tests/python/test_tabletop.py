@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import rearrange
-from conftest import cli_json, same_report, without_times
+from conftest import cli_json, load, same_report, without_times
 
 
 def test_version_is_the_projects():
@@ -238,6 +238,19 @@ def test_simulate_swap4_succeeds_like_the_command(tmp_path, swap4, swap4_plan):
     assert report["tolerance_mm"] == 5.0
     assert "image_check" not in report
     same_report(report, cli_json(tmp_path, "simulate", "{i}", "{p}", i=swap4, p=swap4_plan))
+
+
+def test_simulate_scales_an_instance_with_reach_unless_world_scale_is_given(tmp_path):
+    # scenes/mobile-reach.json has robot.reach 0.6: the world scale is 0.30 m / 0.6; no actions, so fast
+    inst = load("mobile-reach.json")
+    plan = {"type": "tabletop-plan", "actions": []}
+    report = rearrange.simulate(inst, plan)
+    assert report["world_scale"] == pytest.approx(0.30 / 0.6)
+    assert report["base_travel_ratio"] is None and report["model_corners"] == 0
+    same_report(report, cli_json(tmp_path, "simulate", "{i}", "{p}", i=inst, p=plan))
+    assert rearrange.simulate(inst, plan, world_scale=0.4)["world_scale"] == 0.4
+    given = cli_json(tmp_path, "simulate", "{i}", "{p}", "--world-scale", "0.4", i=inst, p=plan)
+    assert given is None or given["world_scale"] == 0.4
 
 
 def test_simulate_with_evidence(tmp_path, swap4, swap4_plan):
