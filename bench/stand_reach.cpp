@@ -13,9 +13,11 @@ using namespace rearrange::robots;
 
 int main() {
   const Rig rig = mobileKr5Rig();
-  std::printf("# mobile KR5 rig, base clearance %.3f m; stand reach used by the simulator: %.3f m\n",
-              MobileBaseDef{}.clearance, kMobileKr5StandReach);
-  std::printf("%8s %8s %8s %8s %8s %12s %8s\n", "z_low", "z_high", "heights", "angles", "step", "reach [m]", "time [s]");
+  std::printf(
+      "# mobile KR5 rig, base clearance %.3f m; stand reach used by the simulator: %.3f m\n",
+      MobileBaseDef{}.clearance, kMobileKr5StandReach);
+  std::printf("%8s %8s %8s %8s %8s %12s %8s\n", "z_low", "z_high", "heights", "angles", "step",
+              "reach [m]", "time [s]");
   // the simulator's probe, a finer one, and lower and higher bands of tool heights
   const auto band = [](double z_high, int heights, int angles, double step) {
     StandReachProbe p;
@@ -25,12 +27,14 @@ int main() {
     p.step = step;
     return p;
   };
-  for (const StandReachProbe& p : {band(0.12, 7, 25, 0.01), band(0.12, 13, 73, 0.005), band(0.08, 7, 25, 0.01),
-                                   band(0.14, 8, 25, 0.01), band(0.20, 11, 25, 0.01)}) {
+  for (const StandReachProbe& p :
+       {band(0.12, 7, 25, 0.01), band(0.12, 13, 73, 0.005), band(0.08, 7, 25, 0.01),
+        band(0.14, 8, 25, 0.01), band(0.20, 11, 25, 0.01)}) {
     const auto t0 = std::chrono::steady_clock::now();
     const double r = measureStandReach(rig, p);
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("%8.3f %8.3f %8d %8d %8.3f %12.3f %8.2f\n", p.z_low, p.z_high, p.heights, p.angles, p.step, r, t);
+    std::printf("%8.3f %8.3f %8d %8d %8.3f %12.3f %8.2f\n", p.z_low, p.z_high, p.heights, p.angles,
+                p.step, r, t);
   }
   return 0;
 }

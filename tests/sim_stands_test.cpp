@@ -3,8 +3,8 @@
 // execute with success and every object within the regression suite's bound (tests/
 // sim_regression_test), from the plans' stands, at world_scale = stand_reach / reach; the base
 // passes the corners the plan's way passes and drives within 10% of the plan's travel plus
-// those corners' quarter circles (and, less its own corner arcs, within 10% of the travel). A stand out of
-// reach is "unreachable" before anything moves; a plan without stands on an instance without
+// those corners' quarter circles (and, less its own corner arcs, within 10% of the travel). A stand
+// out of reach is "unreachable" before anything moves; a plan without stands on an instance without
 // reach runs as before (stop at the closest boundary point, world_scale 0.4, no stand fields).
 // About 10 s in Release.
 #include <cmath>
@@ -40,7 +40,9 @@ tt::Instance reachInstance(std::optional<double> reach, std::uint64_t seed = 1, 
 
 tt::Plan planWith(const std::string& planner, const tt::Instance& inst, std::uint64_t iterations) {
   Rng rng(1);
-  return tt::tabletopPlanners().create(planner, {})->solve(inst, Termination::iterations(iterations).withTimeLimit(30), rng);
+  return tt::tabletopPlanners()
+      .create(planner, {})
+      ->solve(inst, Termination::iterations(iterations).withTimeLimit(30), rng);
 }
 
 bool hasStands(const tt::Plan& plan) {
@@ -55,7 +57,8 @@ void expectExecutedFromStands(const tt::Instance& inst, const tt::Plan& plan) {
   ASSERT_TRUE(hasStands(plan));
   ASSERT_TRUE(tt::validatePlan(inst, plan.actions).valid);
   const SimReport r = simulatePlan(inst, plan);
-  for (const Failure& f : r.failures) ADD_FAILURE() << "action " << f.action << " " << f.kind << ": " << f.message;
+  for (const Failure& f : r.failures)
+    ADD_FAILURE() << "action " << f.action << " " << f.kind << ": " << f.message;
   EXPECT_TRUE(r.success);
   EXPECT_LT(r.max_goal_error_mm, 5.0);
   EXPECT_LT(r.median_goal_error_mm, 2.0);
@@ -68,10 +71,12 @@ void expectExecutedFromStands(const tt::Instance& inst, const tt::Plan& plan) {
   ASSERT_GT(r.model_travel, 0);
   // corner arcs: a quarter circle of the base's clearance per corner passed
   const SimConfig cfg;
-  EXPECT_NEAR(r.base_corner_path, r.base_corners * cfg.mobile.clearance * M_PI / 2 / r.world_scale, 1e-12);
+  EXPECT_NEAR(r.base_corner_path, r.base_corners * cfg.mobile.clearance * M_PI / 2 / r.world_scale,
+              1e-12);
   // the base passes the corners the plan's way passes, and drives what the plan asks of it
   EXPECT_EQ(r.base_corners, r.model_corners);
-  EXPECT_NEAR(r.model_base_path, r.model_travel + r.model_corners * cfg.mobile.clearance * M_PI / 2 / r.world_scale,
+  EXPECT_NEAR(r.model_base_path,
+              r.model_travel + r.model_corners * cfg.mobile.clearance * M_PI / 2 / r.world_scale,
               1e-12);
   EXPECT_NEAR(r.base_path, r.model_base_path, 0.1 * r.model_base_path);
   EXPECT_NEAR(r.base_path - r.base_corner_path, r.model_travel, 0.1 * r.model_travel)
@@ -103,7 +108,8 @@ TEST(StandsExecution, AStandOutOfReachIsUnreachableBeforeAnythingMoves) {
   const tt::Disk& d = inst.disk(0);
   // the stand on the boundary farthest round from the pick: more than the table's width away
   const tt::Table& t = inst.table();
-  const double s = tt::perimeterCoordinate(t, tt::closestBoundaryPoint(t, d.start)) + t.perimeter() / 2;
+  const double s =
+      tt::perimeterCoordinate(t, tt::closestBoundaryPoint(t, d.start)) + t.perimeter() / 2;
   tt::Plan plan;
   plan.actions.push_back(tt::Action{d.id, d.start, d.goal, tt::boundaryPoint(t, s), std::nullopt});
   ASSERT_GT((*plan.actions[0].pick_stand - d.start).norm(), *inst.robot().reach);
@@ -137,7 +143,8 @@ TEST(StandsExecution, WithoutReachOrStandsTheReportIsAsBefore) {
   ASSERT_FALSE(hasStands(plan));
   Json plain = reportToJson(simulatePlan(inst, plan));
   EXPECT_EQ(plain.at("world_scale").get<double>(), 0.4);
-  for (const char* key : {"base_travel_ratio", "base_path_ratio", "base_corners", "base_corner_path_m", "model_corners", "model_base_path_m"})
+  for (const char* key : {"base_travel_ratio", "base_path_ratio", "base_corners",
+                          "base_corner_path_m", "model_corners", "model_base_path_m"})
     EXPECT_FALSE(plain.contains(key)) << key;
   tt::Plan closest = plan;
   for (tt::Action& a : closest.actions) {
@@ -147,7 +154,8 @@ TEST(StandsExecution, WithoutReachOrStandsTheReportIsAsBefore) {
   Json with = reportToJson(simulatePlan(inst, closest));
   EXPECT_TRUE(with.contains("base_travel_ratio"));
   for (Json* j : {&plain, &with})
-    for (const char* key : {"wall_time_s", "base_travel_ratio", "base_path_ratio", "base_corners", "base_corner_path_m", "model_corners", "model_base_path_m"})
+    for (const char* key : {"wall_time_s", "base_travel_ratio", "base_path_ratio", "base_corners",
+                            "base_corner_path_m", "model_corners", "model_base_path_m"})
       j->erase(key);
   EXPECT_EQ(plain.dump(), with.dump());
 }

@@ -12,10 +12,10 @@ namespace rearrange::robots {
 struct StandReachProbe {
   double clearance = 0.09;  // [m] base centre to the table edge (MobileBaseDef::clearance)
   double z_low = 0.0;       // [m] lowest tool height probed, above the table top
-  double z_high = 0.12;     // [m] highest: the carry height at world_scale 0.92 (0.13 instance units)
-  int heights = 7;          // probe heights from z_low to z_high, both included
-  int angles = 25;          // probe directions over the half disc, both edge directions included
-  double step = 0.01;       // [m] between probe radii, from 0 (the stand itself)
+  double z_high = 0.12;  // [m] highest: the carry height at world_scale 0.92 (0.13 instance units)
+  int heights = 7;       // probe heights from z_low to z_high, both included
+  int angles = 25;       // probe directions over the half disc, both edge directions included
+  double step = 0.01;    // [m] between probe radii, from 0 (the stand itself)
   double max_radius = 1.5;  // [m] the probe stops here
 };
 
