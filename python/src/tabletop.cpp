@@ -68,6 +68,8 @@ py::object generate(std::int64_t objects, double density, const std::string& rob
 sim::SimConfig episodeConfig(Keywords& kw, double tolerance_mm, bool closed_loop) {
   sim::SimConfig cfg;
   cfg.tolerance_mm = tolerance_mm;
+  // given, world_scale wins over the scale an instance's reach implies (stand_reach / reach)
+  if (kw.has("world_scale")) cfg.scale_to_reach = false;
   cfg.world_scale = kw.number("world_scale").value_or(cfg.world_scale);
   cfg.disk_height = kw.number("disk_height").value_or(cfg.disk_height);
   if (const auto p = kw.json("perturb"))
@@ -205,7 +207,8 @@ void defineTabletop(py::module_& m) {
       "simulate", &simulate, py::arg("instance"), py::arg("plan"), py::arg("tolerance_mm") = 5.0,
       py::arg("render_dir") = py::none(), py::arg("closed_loop") = false,
       "Executes the plan in Bullet and returns the report of `rearrange simulate`. Options:\n"
-      "world_scale, disk_height; perturb (a perturbation file's dict) and seed; faults (a faults file's\n"
+      "world_scale (default 0.4; an instance with robot.reach: 0.30 / reach, docs/formats.md), disk_height;\n"
+      "perturb (a perturbation file's dict) and seed; faults (a faults file's\n"
       "list: pushes and drops, docs/formats.md); closed_loop=True with\n"
       "observe ('pixels' or 'physics'), correct_mm, max_corrections, max_replans, place_adjustments,\n"
       "replan_planner, replan_time_limit; with render_dir the evidence (and report.image_check, evidence):\n"
