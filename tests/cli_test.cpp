@@ -164,6 +164,10 @@ TEST(CliTest, PlanOptimizeStands) {
   const CliResult va = runCli("validate " + inst + " " + a), vb = runCli("validate " + inst + " " + b);
   ASSERT_EQ(vb.exit_code, 0) << vb.out;
   EXPECT_LE(totalOf(vb.out), totalOf(va.out));
+  // its lower bound is the reach model's, so below its cost (the planner's was of the model
+  // without reach, which it planned in)
+  const nlohmann::json planned = nlohmann::json::parse(with.out);
+  EXPECT_LE(planned["stats"]["lower_bound"].get<double>(), planned["cost"]["total"].get<double>() + 1e-9) << with.out;
   // the same through an external planner: the command's plan gets its stands
   const CliResult ext = runCli("plan " + inst + " --command \"cat " + a + "\" --optimize-stands");
   EXPECT_EQ(ext.exit_code, 0) << ext.err;

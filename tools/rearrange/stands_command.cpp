@@ -27,6 +27,12 @@ tt::Plan withOptimalStands(const tt::Instance& inst, tt::Plan plan) {
             << Json(r.cost.travel).dump() << "\n";
   plan.actions = r.actions;
   plan.cost = r.cost;
+  // the planner's bound and certificate were of the model without the reach (it planned there):
+  // the plan is now one of the reach model, whose bound is the reach-aware one
+  plan.stats.lower_bound = tt::lowerBound(inst);
+  plan.stats.optimal.reset();
+  plan.stats.counters.erase("certified_lower_bound");
+  plan.stats.counters.erase("optimality_gap");
   return plan;
 }
 
