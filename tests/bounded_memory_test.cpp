@@ -41,9 +41,14 @@ struct Measured {
 };
 
 // Runs the CLI with these arguments (no shell) and reads its peak resident memory. llvmpipe is
-// kept to one thread, so the figure does not follow the machine's load.
+// kept to one thread, so the figure does not follow the machine's load. wait4's ru_maxrss is the
+// largest of the process and its children: where ffmpeg is installed, the MP4 encoder's
+// (180-310 MB, growing with the cores x264 threads over) would stand in for ours, so the PATH
+// holds no programs and the figure is the CLI's own.
 Measured runMeasured(const std::vector<std::string>& args, const ScratchDir& io) {
   const std::string err_path = io.file("stderr");
+  const std::string no_programs = io.file("no-programs");
+  std::filesystem::create_directories(no_programs);
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int out = ::open("/dev/null", O_WRONLY);
@@ -51,6 +56,7 @@ Measured runMeasured(const std::vector<std::string>& args, const ScratchDir& io)
     ::dup2(out, 1);
     ::dup2(err, 2);
     ::setenv("LP_NUM_THREADS", "0", 1);
+    ::setenv("PATH", no_programs.c_str(), 1);
     std::vector<char*> argv{const_cast<char*>(REARRANGE_CLI)};
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -119,9 +125,11 @@ TEST(BoundedMemory, SimulateRenderPeakMemoryDoesNotGrowWithThePlan) {
   }
   std::cout << "simulate --render: " << short_run.max_rss_kb << " kB for " << short_gif.frames << " frames, "
             << long_run.max_rss_kb << " kB for " << long_gif.frames << " frames\n";
-  // no temporary file is left beside the animation
-  for (const auto& e : std::filesystem::directory_iterator(dir.file("long")))
+  // no temporary file is left beside the animation, and no MP4 was made (no ffmpeg on the PATH)
+  for (const auto& e : std::filesystem::directory_iterator(dir.file("long"))) {
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+    EXPECT_NE(e.path().extension(), ".mp4") << e.path();
+  }
 }
 
 TEST(BoundedMemory, PlanDiagramOfManyDistinctMovesStaysSmall) {
