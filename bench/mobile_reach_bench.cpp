@@ -2,13 +2,15 @@
 // R (default 0.6: every location within reach of its closest boundary point, so every point of
 // the table is reachable from some stand), the base starting at the middle of the side y = 0.
 // For each (n, D, instance): STRAP under the closest-point model (the instance without reach:
-// today's cost), the same STRAP plan with optimal stands (optimizeStands), and mobile-reach on the
-// instance with reach, each with the same time limit. Every plan is re-checked by the validator
-// on the instance it was planned for (mobile-reach's and the fitted one on the instance with
-// reach). Prints one row per instance and a summary per (n, D): mean costs and the ratio
-// mobile-reach / STRAP (issue 16's target: at most 0.7).
-// --simulate 1 also executes mobile-reach's plan and the STRAP plan with stands in the simulator
-// (headless, at world_scale = stand_reach / reach, sim/executor.h) and prints per plan: success,
+// today's cost), the same STRAP plan with optimal stands (optimizeStands), ORLA* planned without
+// the reach and given optimal stands the same way, and mobile-reach on the instance with reach,
+// each with the same time limit. Every plan is re-checked by the validator on the instance it
+// was planned for (mobile-reach's and the fitted ones on the instance with reach). Prints one row
+// per instance and a summary per (n, D): mean costs and the ratio mobile-reach / STRAP (issue
+// 16's target: at most 0.7).
+// --simulate 1 also executes every plan in the simulator (STRAP's from the closest points, the
+// others from their stands; headless, at world_scale = stand_reach / reach, sim/executor.h) and
+// prints per plan: success,
 // max goal error, executed base path, planned travel (model_travel) and their ratio (issue 16's
 // target: within 10%), the corners the plan's way passes and the base passed, and the planned
 // path with their quarter circles (model_base_path) and its ratio; a summary line per (n, D)
@@ -110,6 +112,19 @@ Run planOnce(const std::string& planner, const Instance& inst, double limit, std
   return r;
 }
 
+// The plan with the stands that minimise the base's travel within reach (optimizeStands), checked
+// on the instance with reach; invalid when some location is out of every stand's reach.
+Run withStands(const Instance& reachable, const Run& planned) {
+  Run fitted;
+  if (!planned.valid) return fitted;
+  const StandsResult s = optimizeStands(reachable, planned.plan);
+  fitted.valid = s.feasible && validatePlan(reachable, s.actions).valid;
+  fitted.cost = s.cost.total;
+  fitted.actions = s.actions.size();
+  fitted.plan = s.actions;
+  return fitted;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -142,13 +157,13 @@ int main(int argc, char** argv) {
   std::printf(
       "# 2 x 1 table, robot.reach %g, MC 0.001, time limit %g s per planner, base seed %llu\n",
       reach, limit, static_cast<unsigned long long>(seed));
-  std::printf("%4s %5s %4s %14s %18s %20s %8s\n", "n", "D", "inst", "strap (closest)",
-              "strap + stands", "mobile-reach", "ratio");
+  std::printf("%4s %5s %4s %14s %18s %18s %20s %8s\n", "n", "D", "inst", "strap (closest)",
+              "strap + stands", "orla + stands", "mobile-reach", "ratio");
   for (double n : sizes)
     for (double density : densities) {
-      double sum_strap = 0, sum_fitted = 0, sum_mine = 0, worst = 0;
+      double sum_strap = 0, sum_fitted = 0, sum_orla = 0, sum_mine = 0, worst = 0;
       int counted = 0;
-      Executed executed_mine, executed_fitted;
+      Executed executed_strap, executed_fitted, executed_orla, executed_mine;
       for (int k = 0; k < instances; ++k) {
         const std::uint64_t inst_seed =
             deriveSeed(seed, static_cast<std::uint64_t>(n) * 1000 +
@@ -165,45 +180,43 @@ int main(int argc, char** argv) {
         with.robot.reach = reach;
         const Instance reachable = Instance::create(with);
 
-        // STRAP under the closest-point model; its plan again with optimal stands
-        Rng rng(deriveSeed(inst_seed, 1));
-        const Plan strap = tabletopPlanners()
-                               .create("strap", {})
-                               ->solve(closest, Termination::timeLimit(limit), rng);
-        const bool strap_ok =
-            strap.status == SolveStatus::kSolved && validatePlan(closest, strap.actions).valid;
-        Run fitted;
-        if (strap_ok) {
-          const StandsResult s = optimizeStands(reachable, strap.actions);
-          fitted.valid = s.feasible && validatePlan(reachable, s.actions).valid;
-          fitted.cost = s.cost.total;
-          fitted.actions = s.actions.size();
-          fitted.plan = s.actions;
-        }
+        // STRAP and ORLA* under the closest-point model; their plans again with optimal stands
+        const Run strap = planOnce("strap", closest, limit, deriveSeed(inst_seed, 1));
+        const Run fitted = withStands(reachable, strap);
+        const Run orla = withStands(reachable, planOnce("orla", closest, limit, deriveSeed(inst_seed, 3)));
         const Run mine = planOnce("mobile-reach", reachable, limit, deriveSeed(inst_seed, 2));
-        const bool ok = strap_ok && fitted.valid && mine.valid;
-        const double ratio = ok ? mine.cost / strap.cost.total : 0;
-        std::printf("%4g %5.2f %4d %9.3f (%2zu) %13.3f (%2zu) %15.3f (%2zu) %8.3f%s\n", n, density,
-                    k, strap.cost.total, strap.actions.size(), fitted.cost, fitted.actions,
+        const bool ok = strap.valid && fitted.valid && orla.valid && mine.valid;
+        const double ratio = ok ? mine.cost / strap.cost : 0;
+        std::printf("%4g %5.2f %4d %9.3f (%2zu) %13.3f (%2zu) %13.3f (%2zu) %15.3f (%2zu) %8.3f%s\n", n, density,
+                    k, strap.cost, strap.actions, fitted.cost, fitted.actions, orla.cost, orla.actions,
                     mine.cost, mine.actions, ratio, ok ? "" : "  (a plan missing or invalid)");
         std::fflush(stdout);
-        if (simulate && mine.valid) executed_mine.add("mobile-reach", reachable, mine.plan);
-        if (simulate && fitted.valid) executed_fitted.add("strap + stands", reachable, fitted.plan);
+        if (simulate) {
+          // STRAP's plan from the closest points: within reach (reach >= 0.5 on a 2 x 1 table)
+          if (strap.valid && validatePlan(reachable, strap.plan).valid)
+            executed_strap.add("strap", reachable, strap.plan);
+          if (fitted.valid) executed_fitted.add("strap + stands", reachable, fitted.plan);
+          if (orla.valid) executed_orla.add("orla + stands", reachable, orla.plan);
+          if (mine.valid) executed_mine.add("mobile-reach", reachable, mine.plan);
+        }
         if (!ok) continue;
         ++counted;
-        sum_strap += strap.cost.total;
+        sum_strap += strap.cost;
         sum_fitted += fitted.cost;
+        sum_orla += orla.cost;
         sum_mine += mine.cost;
         worst = std::max(worst, ratio);
       }
       if (counted > 0)
         std::printf(
-            "mean n=%g D=%.2f (%d instances): strap %.3f, strap + stands %.3f, mobile-reach %.3f, "
-            "ratio of means %.3f, worst ratio %.3f\n",
-            n, density, counted, sum_strap / counted, sum_fitted / counted, sum_mine / counted,
-            sum_mine / sum_strap, worst);
-      executed_mine.print("mobile-reach");
+            "mean n=%g D=%.2f (%d instances): strap %.3f, strap + stands %.3f, orla + stands %.3f, "
+            "mobile-reach %.3f, ratio of means %.3f, worst ratio %.3f\n",
+            n, density, counted, sum_strap / counted, sum_fitted / counted, sum_orla / counted,
+            sum_mine / counted, sum_mine / sum_strap, worst);
+      executed_strap.print("strap");
       executed_fitted.print("strap + stands");
+      executed_orla.print("orla + stands");
+      executed_mine.print("mobile-reach");
     }
   return 0;
 }

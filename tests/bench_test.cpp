@@ -344,6 +344,79 @@ TEST(BenchSpec, PublicSuitePairsAreTheImportedInstances) {
   EXPECT_EQ(second["actions"], plan["actions"].size());
 }
 
+// A reach axis (mobile robots, instance units) on a table of the spec's size: the same
+// arrangement for every reach, the reach in the key and the row; a planner with "stands":
+// "optimal" plans without the reach and gets the optimal stands, costing what `plan
+// --optimize-stands` does with the same seed. Without reach the rows have no reach at all.
+TEST(BenchSpec, ReachAxisAndOptimalStands) {
+  ScratchDir dir;
+  const Json spec = Json::parse(R"({"name": "reach", "family": "tabletop", "base_seed": 3,
+    "planners": [{"planner": "trlb"}, {"label": "TRLB + stands", "planner": "trlb", "stands": "optimal"}],
+    "robots": ["mobile"], "table": [2, 1], "reach": [0.6, 0.8], "n": [6], "density": [0.2],
+    "instances": 2, "time_limit_s": [10]})");
+  const std::string log = dir.file("log.jsonl");
+  const CliResult run = runCli("bench " + writeSpec(dir, "spec.json", spec) + " -o " + log);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<Json> rows = rowsOf(log);
+  ASSERT_EQ(rows.size(), 8u);
+  std::map<std::string, std::set<std::uint64_t>> seeds_by_instance;
+  for (const Json& row : rows) {
+    EXPECT_TRUE(row["valid"].get<bool>()) << row.dump();
+    const double reach = row["reach"].get<double>();
+    EXPECT_NE(row["key"].get<std::string>().find("/R=" + Json(reach).dump() + "/"), std::string::npos) << row["key"];
+    seeds_by_instance[row["instance"].dump()].insert(row["instance_seed"].get<std::uint64_t>());
+  }
+  for (const auto& [instance, seeds] : seeds_by_instance) EXPECT_EQ(seeds.size(), 1u) << instance;
+  // the fitted row of instance 1 at reach 0.6, replayed through the CLI
+  const Json* fitted = nullptr;
+  for (const Json& row : rows)
+    if (row["planner"] == "TRLB + stands" && row["instance"] == 1 && row["reach"] == 0.6) fitted = &row;
+  ASSERT_NE(fitted, nullptr);
+  ASSERT_EQ(runCli("generate --objects 6 --density 0.2 --robot mobile --table 2,1 --reach 0.6 --seed " +
+                   (*fitted)["instance_seed"].dump() + " -o " + dir.file("inst.json"))
+                .exit_code,
+            0);
+  ASSERT_EQ(runCli("plan " + dir.file("inst.json") + " --planner trlb --time-limit 10 --optimize-stands --seed " +
+                   (*fitted)["seed"].dump() + " -o " + dir.file("plan.json"))
+                .exit_code,
+            0);
+  const Json plan = Json::parse(readText(dir.file("plan.json")));
+  EXPECT_NEAR((*fitted)["cost"].get<double>(), plan["cost"]["total"].get<double>(), 1e-9);
+  EXPECT_EQ((*fitted)["actions"], plan["actions"].size());
+
+  // bad fields name themselves; no log
+  struct Case {
+    const char* field;
+    Json value;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {"robots", Json::array({"mobile", "stationary"}), "reach: is the mobile robot's; robots has stationary"},
+      {"table", Json::array({2, 0}), "table: must be [width, height], both in (0, 1000]"},
+      {"reach", Json::array({0}), "reach[0]: must be positive"},
+      {"planners", Json::parse(R"([{"planner": "trlb", "stands": "best"}])"), "planners[0].stands: must be \"optimal\""},
+  };
+  for (const Case& c : cases) {
+    Json bad = spec;
+    bad[c.field] = c.value;
+    const CliResult r = runCli("bench " + writeSpec(dir, "bad.json", bad) + " -o " + dir.file("bad.jsonl"));
+    EXPECT_EQ(r.exit_code, 2) << c.field;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.field << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("bad.jsonl"))) << c.field;
+  }
+  Json no_reach = spec;
+  no_reach.erase("reach");
+  const CliResult r = runCli("bench " + writeSpec(dir, "bad.json", no_reach) + " -o " + dir.file("bad.jsonl"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("planners[1].stands: needs the spec's reach"), std::string::npos) << r.err;
+  no_reach["planners"] = Json::parse(R"([{"planner": "trlb"}])");
+  ASSERT_EQ(runCli("bench " + writeSpec(dir, "plain.json", no_reach) + " -o " + dir.file("plain.jsonl")).exit_code, 0);
+  for (const Json& row : rowsOf(dir.file("plain.jsonl"))) {
+    EXPECT_FALSE(row.contains("reach")) << row.dump();
+    EXPECT_EQ(row["key"].get<std::string>().find("/R="), std::string::npos) << row["key"];
+  }
+}
+
 // Every experiment spec at its smoke size: runs in seconds, and every plan passes the validator.
 TEST(BenchSmoke, EverySpecInScenesExperimentsRunsAtItsSmokeSize) {
   ScratchDir dir;

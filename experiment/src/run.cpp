@@ -29,6 +29,7 @@
 #include "rearrange/tabletop/generator.h"
 #include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/planner.h"
+#include "rearrange/tabletop/stands.h"
 #include "rearrange/tabletop/trlb_import.h"
 #include "rearrange/tabletop/validator.h"
 
@@ -49,6 +50,7 @@ Json rowHead(const Spec& spec, const RunDef& r) {
   if (spec.family == Family::kTabletop) {
     row["robot"] = r.robot;
     row["density"] = r.density;
+    if (r.reach > 0) row["reach"] = r.reach;
   } else {
     row["dimension"] = r.dimension;
     row["buffers"] = r.buffers;
@@ -130,13 +132,19 @@ tt::Instance tabletopInstance(const Spec& spec, const RunDef& r) {
     auto file = [&](int id) { return dir + std::to_string(id) + "_" + n + "_" + d + ".json"; };
     tt::TrlbImportDef def;
     def.robot = robot;
-    return tt::importTrlbPair(file(r.instance), file(r.instance + 1), def);
+    const tt::Instance pair = tt::importTrlbPair(file(r.instance), file(r.instance + 1), def);
+    if (!(r.reach > 0)) return pair;
+    tt::InstanceDef with = pair.definition();
+    with.robot.reach = r.reach;
+    return tt::Instance::create(std::move(with));
   }
   tt::GeneratorDef def;
   def.objects = r.n;
   def.density = r.density;
   def.robot = robot;
   def.name = r.key;
+  if (spec.table) def.table = {spec.table->first, spec.table->second};
+  if (r.reach > 0) def.reach = r.reach;  // it draws nothing: one arrangement for every reach
   Rng rng(r.instance_seed);
   return tt::generateInstance(def, rng);
 }
@@ -173,23 +181,35 @@ std::optional<PlanT> planExternally(const InstanceT& inst, const Spec& spec, con
 // A fresh planner of the run (or its external command) solves `inst` under the run's limits
 // and seed; the validator (found by argument-dependent lookup in the family's namespace)
 // re-checks the plan. Empty when an external command gave no plan (the row says why).
+// `fit`, when given, turns a solved plan made on `plan_on` into one of `inst` (it throws
+// InputError when it cannot); without it the planner plans on `inst` itself.
 template <typename Registry, typename InstanceT, typename PlanT, typename Steps>
-std::optional<PlanT> solveChecked(const Registry& registry, const InstanceT& inst, const Spec& spec,
-                                  const RunDef& r, Json& row, Steps steps,
-                                  const FamilyIo<InstanceT, PlanT>& io) {
+std::optional<PlanT> solveChecked(const Registry& registry, const InstanceT& plan_on, const InstanceT& inst,
+                                  const Spec& spec, const RunDef& r, Json& row, Steps steps,
+                                  const FamilyIo<InstanceT, PlanT>& io,
+                                  const std::function<PlanT(const InstanceT&, PlanT)>& fit = nullptr) {
   std::optional<PlanT> plan;
   if (r.planner->command.empty()) {
     auto planner = registry.create(r.planner->planner, r.planner->options);
     Rng rng(r.seed);
-    plan = planner->solve(inst, terminationOf(spec, r), rng);
+    plan = planner->solve(plan_on, terminationOf(spec, r), rng);
   } else {
-    plan = planExternally(inst, spec, r, row, io);
+    plan = planExternally(plan_on, spec, r, row, io);
     if (!plan) return plan;
   }
   const bool solved = plan->status == SolveStatus::kSolved;
+  std::string unfit;
+  if (fit && solved) {
+    try {
+      plan = fit(inst, std::move(*plan));
+    } catch (const InputError& e) {
+      unfit = e.what();
+    }
+  }
   const auto v = validatePlan(inst, steps(*plan));
   if (std::isnan(plan->cost.total)) plan->cost = v.cost;
-  const std::string verdict = verdictOf(solved, v.valid, v.reason, plan->cost.total, v.cost.total);
+  const std::string verdict = unfit.empty() ? verdictOf(solved, v.valid, v.reason, plan->cost.total, v.cost.total)
+                                            : "stands: " + unfit;
   addOutcome(row, plan->status, plan->stats, steps(*plan).size(), plan->cost.total,
              solved && verdict == "valid", verdict);
   return plan;
@@ -199,8 +219,13 @@ Json runTabletop(const Spec& spec, const RunDef& r, Json row) {
   const tt::Instance inst = tabletopInstance(spec, r);
   const FamilyIo<tt::Instance, tt::Plan> io{
       [](const tt::Instance& i) { return tt::toText(tt::instanceToJson(i)); }, tt::planFromJson};
-  const auto plan = solveChecked(tt::tabletopPlanners(), inst, spec, r, row,
-                                 [](const tt::Plan& p) -> const auto& { return p.actions; }, io);
+  const auto steps = [](const tt::Plan& p) -> const auto& { return p.actions; };
+  // "stands": "optimal": planned in the closest-point model, then fitted to the reach
+  const auto plan = r.planner->optimal_stands
+                        ? solveChecked<tt::PlannerRegistry, tt::Instance, tt::Plan>(
+                              tt::tabletopPlanners(), tt::withoutReach(inst), inst, spec, r, row, steps, io,
+                              tt::withOptimalStands)
+                        : solveChecked(tt::tabletopPlanners(), inst, inst, spec, r, row, steps, io);
   row["travel"] = !plan || row["cost"].is_null() ? Json(nullptr) : Json(plan->cost.travel);
   return row;
 }
@@ -213,7 +238,7 @@ Json runLattice(const Spec& spec, const RunDef& r, Json row) {
   const lat::Instance inst = lat::generateInstance(def, instance_rng);
   const FamilyIo<lat::Instance, lat::Plan> io{
       [](const lat::Instance& i) { return lat::toText(lat::instanceToJson(i)); }, lat::planFromJson};
-  const auto plan = solveChecked(lat::latticePlanners(), inst, spec, r, row,
+  const auto plan = solveChecked(lat::latticePlanners(), inst, inst, spec, r, row,
                                  [](const lat::Plan& p) -> const auto& { return p.operations; }, io);
   row["cells"] = inst.cells();
   row["distance"] = !plan || row["cost"].is_null() ? Json(nullptr) : Json(plan->cost.distance);

@@ -1,5 +1,6 @@
 #include "rearrange/bench/spec.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <map>
@@ -17,7 +18,7 @@ namespace {
 // size is the same experiment, smaller).
 const std::set<std::string> kSizedFields = {"robots",     "n",     "density",   "dimensions",
                                             "buffers",    "costs", "instances", "time_limit_s",
-                                            "iterations", "runs", "kill_grace_s"};
+                                            "iterations", "runs", "kill_grace_s", "reach"};
 
 // FNV-1a: a stable 64-bit stream id for a text key.
 std::uint64_t textHash(const std::string& s) {
@@ -97,6 +98,7 @@ PlannerSpec readPlanner(const Json& v, const std::string& path, Family family) {
     if (p.command[0].empty()) throwField(cpath + "[0]", "must not be empty");
     if (r.optional("planner")) throwField(r.fieldPath("planner"), "a planner has a planner or a command, not both");
     if (r.optional("options")) throwField(r.fieldPath("options"), "an external command takes its options in its arguments");
+    if (r.optional("stands")) throwField(r.fieldPath("stands"), "an external command chooses its own stands");
     p.planner = "command";
     p.label = readString(r.required("label"), r.fieldPath("label"));
     if (p.label.empty() || p.label.find('/') != std::string::npos)
@@ -115,6 +117,12 @@ PlannerSpec readPlanner(const Json& v, const std::string& path, Family family) {
     for (auto it = opts->begin(); it != opts->end(); ++it)
       p.options.push_back(it.key() + "=" +
                           optionText(it.value(), r.fieldPath("options") + "." + it.key()));
+  }
+  if (const Json* stands = r.optional("stands")) {
+    if (family != Family::kTabletop) throwField(r.fieldPath("stands"), "stands are the tabletop mobile base's");
+    if (readString(*stands, r.fieldPath("stands")) != "optimal")
+      throwFieldValue(r.fieldPath("stands"), "must be \"optimal\"", *stands);
+    p.optimal_stands = true;
   }
   r.finish();
   if (family == Family::kTabletop)
@@ -194,6 +202,21 @@ Spec specFromJson(const Json& resolved, const std::string& base_dir) {
       if (!(d > 0 && d <= 0.7)) throwFieldValue(p, "must be in (0, 0.7]", v);
       return d;
     });
+    if (const Json* table = r.optional("table")) {
+      if (!s.instances.suite_dir.empty()) throwField("table", "the public suite's instances have their own table");
+      requireArray(*table, "table", 2);
+      const double w = readFiniteNumber((*table)[0], "table[0]"), h = readFiniteNumber((*table)[1], "table[1]");
+      if (!(w > 0 && h > 0 && w <= 1000 && h <= 1000)) throwFieldValue("table", "must be [width, height], both in (0, 1000]", *table);
+      s.table = std::make_pair(w, h);
+    }
+    if (r.optional("reach")) {
+      s.reaches = readList<double>(r, "reach", positiveNumber);
+      for (const std::string& robot : s.robots)
+        if (robot != "mobile") throwField("reach", "is the mobile robot's; robots has " + robot);
+    }
+    for (std::size_t i = 0; i < s.planners.size(); ++i)
+      if (s.planners[i].optimal_stands && s.reaches.empty())
+        throwField("planners[" + std::to_string(i) + "].stands", "needs the spec's reach (stands fit a plan to it)");
   } else {
     if (!s.instances.suite_dir.empty())
       throwField("instances", "the public suite is tabletop only");
@@ -234,6 +257,7 @@ std::uint64_t runCount(const Spec& s) {
   if (s.family == Family::kTabletop) {
     times(s.robots.size());
     times(s.densities.size());
+    times(std::max<std::size_t>(1, s.reaches.size()));
   } else {
     times(s.dimensions.size());
     times(s.buffers.size());
@@ -303,13 +327,17 @@ std::vector<RunDef> enumerateRuns(const Spec& s) {
       base.n = n;
       base.instance = i;
       if (s.family == Family::kTabletop) {
+        // no reach axis: one pass with none, and the keys as they were before it existed
+        const std::vector<double> reaches = s.reaches.empty() ? std::vector<double>{0} : s.reaches;
         for (double d : s.densities)
-          for (const std::string& robot : s.robots) {
-            base.robot = robot;
-            base.density = d;
-            add(base, robot + "/n=" + padded(n, 3) + "/D=" + number(d),
-                "n=" + std::to_string(n) + "/D=" + number(d) + "/i=" + std::to_string(i));
-          }
+          for (const std::string& robot : s.robots)
+            for (double reach : reaches) {
+              base.robot = robot;
+              base.density = d;
+              base.reach = reach;
+              add(base, robot + "/n=" + padded(n, 3) + "/D=" + number(d) + (reach > 0 ? "/R=" + number(reach) : ""),
+                  "n=" + std::to_string(n) + "/D=" + number(d) + "/i=" + std::to_string(i));
+            }
       } else {
         for (int dim : s.dimensions)
           for (int k : s.buffers)

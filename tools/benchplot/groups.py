@@ -9,7 +9,7 @@ from benchplot.log import fmt, markdown, solved
 # (axis, heading) in the order of the tables' columns; "costs" is (pick_swap_cost, travel_cost).
 AXES = {
     "tabletop": [("planner", "planner"), ("robot", "robot"), ("n", "n"), ("density", "density"),
-                 ("time_limit_s", "time limit [s]"), ("iterations", "iterations")],
+                 ("reach", "reach"), ("time_limit_s", "time limit [s]"), ("iterations", "iterations")],
     "lattice": [("planner", "planner"), ("dimension", "dim"), ("n", "m"), ("buffers", "k"),
                 ("costs", "c_p:c_t"), ("time_limit_s", "time limit [s]"), ("iterations", "iterations")],
 }

@@ -20,19 +20,10 @@ void requireStands(const tt::Instance& inst, const std::string& instance_path) {
                      ": robot.type: stands are where a mobile base stops; the robot is stationary");
 }
 
-tt::Plan withOptimalStands(const tt::Instance& inst, tt::Plan plan) {
-  const tt::StandsResult r = tt::optimizeStands(inst, plan.actions);
-  if (!r.feasible) throw InputError(r.reason);
-  std::cerr << "stands: travel " << Json(tt::planCost(inst, plan.actions).travel).dump() << " -> "
-            << Json(r.cost.travel).dump() << "\n";
-  plan.actions = r.actions;
-  plan.cost = r.cost;
-  // the planner's bound and certificate were of the model without the reach (it planned there):
-  // the plan is now one of the reach model, whose bound is the reach-aware one
-  plan.stats.lower_bound = tt::lowerBound(inst);
-  plan.stats.optimal.reset();
-  plan.stats.counters.erase("certified_lower_bound");
-  plan.stats.counters.erase("optimality_gap");
+tt::Plan fitStandsReportingTravel(const tt::Instance& inst, tt::Plan plan) {
+  const double travel = tt::planCost(inst, plan.actions).travel;
+  plan = tt::withOptimalStands(inst, std::move(plan));
+  std::cerr << "stands: travel " << Json(travel).dump() << " -> " << Json(plan.cost.travel).dump() << "\n";
   return plan;
 }
 
@@ -48,7 +39,7 @@ int stands(const StandsArgs& a) {
   requireStands(inst, a.instance);
   tt::Plan optimised;
   try {
-    optimised = withOptimalStands(inst, plan);
+    optimised = fitStandsReportingTravel(inst, plan);
   } catch (const InputError& e) {
     // the files are well formed; the plan asks for what the arm cannot reach
     std::cerr << "stands: " << a.plan << ": " << e.what() << "; nothing written\n";

@@ -15,7 +15,7 @@ void requireStands(const tabletop::Instance& inst, const std::string& instance_p
 // The plan with the stands that minimise the base's travel and its cost recomputed; says on
 // stderr what the travel was and is. Throws InputError when some location is beyond reach of
 // every boundary point.
-tabletop::Plan withOptimalStands(const tabletop::Instance& inst, tabletop::Plan plan);
+tabletop::Plan fitStandsReportingTravel(const tabletop::Instance& inst, tabletop::Plan plan);
 
 void declareStandsCommand(Commands& cli);
 

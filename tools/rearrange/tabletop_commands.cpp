@@ -18,6 +18,7 @@
 #include "rearrange/tabletop/generator.h"
 #include "rearrange/tabletop/io.h"
 #include "rearrange/tabletop/planner.h"
+#include "rearrange/tabletop/stands.h"
 #include "rearrange/tabletop/trlb_import.h"
 #include "rearrange/tabletop/validator.h"
 
@@ -151,12 +152,6 @@ int info(const InfoArgs& a) {
   return valid ? 0 : 1;
 }
 
-tt::Instance withoutReach(const tt::Instance& inst) {
-  tt::InstanceDef def = inst.definition();
-  def.robot.reach.reset();
-  return tt::Instance::create(std::move(def));
-}
-
 int plan(const PlanArgs& a, bool optimize_stands) {
   const auto& registry = tt::tabletopPlanners();
   if (a.planner == "list") {
@@ -168,7 +163,7 @@ int plan(const PlanArgs& a, bool optimize_stands) {
   if (optimize_stands) requireStands(inst, req.instance_path);
   // --optimize-stands: a solved plan gets its stands (a location out of reach is an error)
   const auto finish = [&](tt::Plan p) {
-    return optimize_stands && p.status == tt::SolveStatus::kSolved ? withOptimalStands(inst, std::move(p)) : p;
+    return optimize_stands && p.status == tt::SolveStatus::kSolved ? fitStandsReportingTravel(inst, std::move(p)) : p;
   };
   if (!req.command.empty()) {
     struct Io {
@@ -191,7 +186,7 @@ int plan(const PlanArgs& a, bool optimize_stands) {
     // the registered planners plan under the closest-point model, whose stands may be out of
     // reach: with --optimize-stands they plan as if the arm reached everything, and the
     // optimiser then fits the stands to the reach
-    plan = planner->solve(optimize_stands ? withoutReach(inst) : inst, req.termination, rng);
+    plan = planner->solve(optimize_stands ? tt::withoutReach(inst) : inst, req.termination, rng);
   }
   plan.stats.seed = req.seed;
   const std::string& name = req.planner;

@@ -24,6 +24,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "rearrange/common/input_error.h"
 #include "rearrange/tabletop/cost.h"
 #include "tabletop/point_text.h"
 
@@ -203,6 +204,24 @@ StandsResult optimizeStands(const Instance& instance, const std::vector<Action>&
     }
   }
   return out;
+}
+
+Instance withoutReach(const Instance& instance) {
+  InstanceDef def = instance.definition();
+  def.robot.reach.reset();
+  return Instance::create(std::move(def));
+}
+
+Plan withOptimalStands(const Instance& instance, Plan plan) {
+  const StandsResult r = optimizeStands(instance, plan.actions);
+  if (!r.feasible) throw InputError(r.reason);
+  plan.actions = r.actions;
+  plan.cost = r.cost;
+  plan.stats.lower_bound = lowerBound(instance);
+  plan.stats.optimal.reset();
+  plan.stats.counters.erase("certified_lower_bound");
+  plan.stats.counters.erase("optimality_gap");
+  return plan;
 }
 
 }  // namespace rearrange::tabletop

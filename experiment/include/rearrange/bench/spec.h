@@ -27,6 +27,9 @@ struct PlannerSpec {
   // An external planner in any language (docs/results.md, "External planners"): the program
   // and its arguments, run once per run with the instance on stdin and the plan on stdout.
   std::vector<std::string> command;
+  // "stands": "optimal" (a spec with reach only): the planner plans on the instance without
+  // reach (today's closest-point model) and its plan gets the optimal stands (stands.h).
+  bool optimal_stands = false;
 };
 
 // Instances: `count` seeded ones per cell, or public TRLB suite pairs (a, a+1), a < count,
@@ -50,6 +53,8 @@ struct Spec {
   // tabletop
   std::vector<std::string> robots;
   std::vector<double> densities;
+  std::optional<std::pair<double, double>> table;  // generated instances' table [w, h]
+  std::vector<double> reaches;  // robot.reach axis (mobile only; instance units); empty: none
   // lattice
   std::vector<int> dimensions;
   std::vector<int> buffers;
@@ -75,10 +80,11 @@ struct RunDef {
   int run = 0;
   std::string robot;                           // tabletop
   double density = 0;                          // tabletop
+  double reach = 0;                            // tabletop; 0: the instance has no reach
   int dimension = 0;                           // lattice
   int buffers = 0;                             // lattice
   double pick_swap_cost = 0, travel_cost = 0;  // lattice
-  std::uint64_t instance_seed = 0;             // same for every planner, robot, limit, buffer count
+  std::uint64_t instance_seed = 0;             // same for every planner, robot, reach, limit, buffer count
   std::uint64_t seed = 0;                      // the planner's: (base seed, instance, planner, run)
 };
 

@@ -43,4 +43,13 @@ struct StandsResult {
 // std::invalid_argument for a stationary robot, which has no stands.
 StandsResult optimizeStands(const Instance& instance, const std::vector<Action>& actions);
 
+// The instance as today's closest-point model has it: robot.reach removed.
+Instance withoutReach(const Instance& instance);
+
+// A plan made on withoutReach(instance), given the stands optimizeStands() chooses on `instance`:
+// its cost is then the reach model's, and so is its lower bound; a certificate of optimality
+// (stats.optimal, certified_lower_bound, optimality_gap) was of the other model and is dropped.
+// Throws InputError with optimizeStands()'s reason when no stand reaches some location.
+Plan withOptimalStands(const Instance& instance, Plan plan);
+
 }  // namespace rearrange::tabletop
