@@ -417,6 +417,85 @@ TEST(BenchSpec, ReachAxisAndOptimalStands) {
   }
 }
 
+// Relative limits (Fig. 6 by reruns): the reference runs first; every other planner runs once per
+// multiple with the multiple times the reference's mean planning time in its cell; a log cut
+// after the reference's runs resumes to the same limits; relative specs refuse shards.
+TEST(BenchSpec, RelativeLimitsRerunEachPlannerAtMultiplesOfTheReferencesMeanTime) {
+  ScratchDir dir;
+  const Json spec = Json::parse(R"({"name": "relative", "family": "tabletop", "base_seed": 5,
+    "planners": [{"label": "ORLA*", "planner": "orla"}, {"planner": "itrlb"}, {"planner": "strap"}],
+    "robots": ["stationary", "mobile"], "n": [5], "density": [0.2], "instances": 2,
+    "time_limit_s": {"relative_to": "ORLA*", "multiples": [1, 4], "reference_s": 5}})");
+  const std::string path = writeSpec(dir, "spec.json", spec), log = dir.file("log.jsonl");
+  const CliResult run = runCli("bench " + path + " -o " + log);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<Json> rows = rowsOf(log);
+  ASSERT_EQ(rows.size(), 2u * 2u * (1 + 2 * 2));  // robots x instances x (reference + 2 planners x 2)
+  std::map<std::string, std::pair<double, int>> ref;  // cell -> (sum of times, runs)
+  std::size_t references = 0;
+  for (const Json& row : rows) {
+    EXPECT_TRUE(row["valid"].get<bool>()) << row.dump();
+    if (row["planner"] != "ORLA*") continue;
+    EXPECT_EQ(references, static_cast<std::size_t>(&row - rows.data())) << "the reference's runs come first";
+    ++references;
+    EXPECT_EQ(row["time_limit_s"], 5.0);
+    EXPECT_FALSE(row.contains("time_multiple"));
+    const std::string key = row["key"].get<std::string>();
+    auto& [sum, count] = ref[key.substr(0, key.find("/i="))];
+    sum += row["planning_time_s"].get<double>();
+    ++count;
+  }
+  ASSERT_EQ(references, 4u);
+  for (const Json& row : rows) {
+    if (row["planner"] == "ORLA*") continue;
+    const std::string key = row["key"].get<std::string>();
+    const double m = row["time_multiple"].get<double>();
+    EXPECT_NE(key.find("/t=x" + Json(m).dump() + "/"), std::string::npos) << key;
+    const auto& [sum, count] = ref.at(key.substr(0, key.find("/i=")));
+    EXPECT_NEAR(row["time_limit_s"].get<double>(), m * sum / count, 1e-12) << key;
+  }
+
+  // cut after the reference's runs and one other: the resume gives the others the same limits
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(log);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  {
+    std::ofstream cut(log, std::ios::trunc);
+    for (std::size_t i = 0; i < 1 + references + 1; ++i) cut << lines[i] << "\n";
+  }
+  ASSERT_EQ(runCli("bench " + path + " -o " + log).exit_code, 0);
+  const std::map<std::string, Json> before = untimedByKey(rows), after = untimedByKey(rowsOf(log));
+  ASSERT_EQ(after.size(), before.size());
+  for (const auto& [key, row] : before) {
+    ASSERT_TRUE(after.count(key)) << key;
+    EXPECT_EQ(after.at(key)["time_limit_s"], row["time_limit_s"]) << key;
+  }
+
+  const CliResult shard = runCli("bench " + path + " --shard 1/2 -o " + dir.file("shard.jsonl"));
+  EXPECT_EQ(shard.exit_code, 2);
+  EXPECT_NE(shard.err.find("--shard: a spec with relative time limits"), std::string::npos) << shard.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("shard.jsonl")));
+  const std::vector<std::pair<Json, std::string>> bad = {
+      {Json::parse(R"({"relative_to": "TRLB", "multiples": [1], "reference_s": 5})"),
+       "time_limit_s.relative_to: must be a planner's label"},
+      {Json::parse(R"({"relative_to": "ORLA*", "multiples": [], "reference_s": 5})"),
+       "time_limit_s.multiples: must not be empty"},
+      {Json::parse(R"({"relative_to": "ORLA*", "multiples": [1]})"), "time_limit_s.reference_s"},
+      {Json::parse(R"({"relative_to": "ORLA*", "multiples": [1], "reference_s": 5, "extra": 1})"),
+       "time_limit_s.extra: unknown field"},
+  };
+  for (const auto& [limits, message] : bad) {
+    Json b = spec;
+    b["time_limit_s"] = limits;
+    const CliResult r = runCli("bench " + writeSpec(dir, "bad.json", b) + " -o " + dir.file("bad.jsonl"));
+    EXPECT_EQ(r.exit_code, 2) << limits.dump();
+    EXPECT_NE(r.err.find(message), std::string::npos) << limits.dump() << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("bad.jsonl")));
+  }
+}
+
 // Every experiment spec at its smoke size: runs in seconds, and every plan passes the validator.
 TEST(BenchSmoke, EverySpecInScenesExperimentsRunsAtItsSmokeSize) {
   ScratchDir dir;

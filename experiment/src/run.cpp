@@ -60,6 +60,7 @@ Json rowHead(const Spec& spec, const RunDef& r) {
   row["instance"] = r.instance;
   row["instance_seed"] = r.instance_seed;
   row["time_limit_s"] = r.time_limit_s;
+  if (r.time_multiple > 0) row["time_multiple"] = r.time_multiple;
   row["iterations"] = spec.iterations ? Json(*spec.iterations) : Json(nullptr);
   row["run"] = r.run;
   row["seed"] = r.seed;

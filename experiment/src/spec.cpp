@@ -7,6 +7,7 @@
 #include <set>
 #include <type_traits>
 
+#include "rearrange/common/input_error.h"
 #include "rearrange/common/rng.h"
 #include "rearrange/lattice/planner.h"
 #include "rearrange/tabletop/planner.h"
@@ -180,7 +181,22 @@ Spec specFromJson(const Json& resolved, const std::string& base_dir) {
   s.n = readList<int>(
       r, "n", [](const Json& v, const std::string& p) { return positiveInt(v, p, 100000); });
   s.instances = readInstances(r.required("instances"), "instances", base_dir);
-  s.time_limits_s = readList<double>(r, "time_limit_s", positiveNumber);
+  if (const Json* limits = r.optional("time_limit_s"); limits && limits->is_object()) {
+    JsonObjectReader lr(*limits, "time_limit_s");
+    RelativeLimits rel;
+    rel.reference = readString(lr.required("relative_to"), lr.fieldPath("relative_to"));
+    if (!labels.count(rel.reference))
+      throwFieldValue(lr.fieldPath("relative_to"), "must be a planner's label", rel.reference);
+    rel.multiples = readList<double>(lr, "multiples", positiveNumber);
+    rel.reference_s = positiveNumber(lr.required("reference_s"), lr.fieldPath("reference_s"));
+    lr.finish();
+    if (s.family != Family::kTabletop) throwField("time_limit_s", "relative limits are the tabletop family's");
+    if (s.planners.size() < 2) throwField("time_limit_s", "relative limits need a planner besides the reference");
+    s.time_limits_s = {rel.reference_s};
+    s.relative_limits = rel;
+  } else {
+    s.time_limits_s = readList<double>(r, "time_limit_s", positiveNumber);
+  }
   if (const Json* it = r.optional("iterations"))
     s.iterations =
         static_cast<std::uint64_t>(positiveInt(*it, "iterations", std::int64_t{1} << 40));
@@ -249,10 +265,11 @@ std::uint64_t runCount(const Spec& s) {
   const auto times = [&](std::uint64_t f) {
     count = (f != 0 && count > UINT64_MAX / f) ? UINT64_MAX : count * f;
   };
-  times(s.planners.size());
+  // relative limits: the reference once, every other planner once per multiple
+  times(s.relative_limits ? 1 + (s.planners.size() - 1) * s.relative_limits->multiples.size() : s.planners.size());
   times(s.n.size());
   times(static_cast<std::uint64_t>(s.instances.count));
-  times(s.time_limits_s.size());
+  times(s.relative_limits ? 1 : s.time_limits_s.size());
   times(static_cast<std::uint64_t>(s.runs));
   if (s.family == Family::kTabletop) {
     times(s.robots.size());
@@ -302,24 +319,41 @@ Spec readSpec(const std::string& path, const std::string& size) {
 
 std::vector<RunDef> enumerateRuns(const Spec& s) {
   std::vector<RunDef> out;
+  const auto push = [&](RunDef r, const PlannerSpec& p, int run, double t, const std::string& limit_key,
+                        const std::string& setting, const std::string& instance_key) {
+    r.index = out.size();
+    r.planner = &p;
+    r.time_limit_s = t;
+    r.run = run;
+    r.cell = setting;
+    r.seed = deriveSeed(deriveSeed(deriveSeed(s.base_seed, textHash(instance_key)), textHash(p.label)),
+                        static_cast<std::uint64_t>(run));
+    r.key = setting + "/i=" + padded(r.instance, 3) + "/t=" + limit_key + "/" + p.label + "/r=" + std::to_string(run);
+    out.push_back(r);
+  };
   // the instance's own part of the key: what fixes its arrangement
   auto add = [&](RunDef base, const std::string& setting, const std::string& instance_key) {
     base.instance_seed = deriveSeed(s.base_seed, textHash("instance/" + instance_key));
-    for (double t : s.time_limits_s)
-      for (const PlannerSpec& p : s.planners)
+    if (!s.relative_limits) {
+      for (double t : s.time_limits_s)
+        for (const PlannerSpec& p : s.planners)
+          for (int run = 0; run < s.runs; ++run) push(base, p, run, t, number(t), setting, instance_key);
+      return;
+    }
+    const RelativeLimits& rel = *s.relative_limits;
+    for (const PlannerSpec& p : s.planners) {
+      if (p.label == rel.reference) {
+        for (int run = 0; run < s.runs; ++run)
+          push(base, p, run, rel.reference_s, number(rel.reference_s), setting, instance_key);
+        continue;
+      }
+      for (double m : rel.multiples)
         for (int run = 0; run < s.runs; ++run) {
           RunDef r = base;
-          r.index = out.size();
-          r.planner = &p;
-          r.time_limit_s = t;
-          r.run = run;
-          r.seed = deriveSeed(
-              deriveSeed(deriveSeed(s.base_seed, textHash(instance_key)), textHash(p.label)),
-              static_cast<std::uint64_t>(run));
-          r.key = setting + "/i=" + padded(r.instance, 3) + "/t=" + number(t) + "/" + p.label +
-                  "/r=" + std::to_string(run);
-          out.push_back(r);
+          r.time_multiple = m;
+          push(r, p, run, 0, "x" + number(m), setting, instance_key);
         }
+    }
   };
   for (int n : s.n)
     for (int i = 0; i < s.instances.count; ++i) {
@@ -354,6 +388,34 @@ std::vector<RunDef> enumerateRuns(const Spec& s) {
       }
     }
   return out;
+}
+
+ReferenceTimes referenceTimes(const Spec& s, const std::vector<Json>& rows) {
+  ReferenceTimes out;
+  if (!s.relative_limits) return out;
+  std::map<std::string, std::pair<double, int>> sums;
+  for (const Json& row : rows) {
+    if (row.value("planner", "") != s.relative_limits->reference || !row.contains("planning_time_s") ||
+        !row["planning_time_s"].is_number())
+      continue;
+    const std::string key = row["key"].get<std::string>();
+    auto& [sum, count] = sums[key.substr(0, key.find("/i="))];
+    sum += row["planning_time_s"].get<double>();
+    ++count;
+  }
+  for (const auto& [cell, sc] : sums) out[cell] = sc.first / sc.second;
+  return out;
+}
+
+void applyReferenceTimes(std::vector<RunDef>& runs, const ReferenceTimes& times) {
+  for (RunDef& r : runs) {
+    if (!(r.time_multiple > 0)) continue;
+    const auto mean = times.find(r.cell);
+    if (mean == times.end())
+      throw InputError("time_limit_s.relative_to: no run of the reference in " + r.cell);
+    // a reference that returned at once still leaves the others a time to plan in
+    r.time_limit_s = r.time_multiple * std::max(mean->second, 1e-6);
+  }
 }
 
 Shard parseShard(const std::string& text) {

@@ -27,7 +27,10 @@ bool isFailure(const Json& row) {
 SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   std::ostream& stream = def.stream ? *def.stream : std::cout;
   std::ostream& messages = def.messages ? *def.messages : std::cerr;
-  const std::vector<RunDef> all = enumerateRuns(spec);
+  if (spec.relative_limits && def.shard.count > 1)
+    throw InputError("--shard: a spec with relative time limits (time_limit_s.relative_to) runs unsharded: the "
+                     "other planners' limits come from the reference's runs");
+  std::vector<RunDef> all = enumerateRuns(spec);
   std::vector<const RunDef*> runs;
   for (const RunDef& r : all)
     if (inShard(r, def.shard)) runs.push_back(&r);
@@ -56,6 +59,7 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   // One writer per log: the lock is held from here to the end of the sweep.
   std::optional<LogFile> log;
   std::set<std::string> done;
+  std::vector<Json> logged;  // rows of the log, old and new (relative limits read the reference's)
   if (!def.log_path.empty()) {
     const std::string& out = def.log_path;
     log.emplace(out);
@@ -76,6 +80,7 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
         done.insert(row["key"].get<std::string>());
         if (isFailure(row)) ++result.failed;
       }
+      if (spec.relative_limits) logged = old.rows;
       result.resumed = done.size();
       if (old.torn_tail) messages << "bench: " << out << ": dropped a torn last line; resuming\n";
       log->truncate(old.whole_bytes);
@@ -86,28 +91,41 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
 
   std::optional<StopOnSignals> stop;
   if (def.stop_on_signals) stop.emplace();
-  std::vector<const RunDef*> todo;
+  // relative limits: the reference's runs first, since their mean times are the others' limits
+  std::vector<const RunDef*> first, relative;
   for (const RunDef* r : runs)
-    if (!done.count(r->key)) todo.push_back(r);
+    if (!done.count(r->key)) (r->time_multiple > 0 ? relative : first).push_back(r);
   // one thread forks and watches every child (run.h says why), and is the one writer of the
   // log, the stream and the counts
-  runIsolatedPool(
-      spec, todo, def.jobs, log ? log->fd() : -1, [] { return StopOnSignals::signal() == 0; },
-      [&](const RunDef& r, const Json& row) {
-        if (isInterrupted(row)) {
-          ++result.interrupted;
-          messages << "bench: run " << r.key << " interrupted (" << row["message"].get<std::string>()
-                   << "); not logged, a resume runs it again\n";
-        } else {
-          if (log)
-            log->append(row);
-          else
-            stream << row.dump() << "\n" << std::flush;
-          ++result.ran;
-          if (isFailure(row)) ++result.failed;
-        }
-        if (def.on_run) def.on_run(r, row, result);
-      });
+  const auto run = [&](const std::vector<const RunDef*>& todo) {
+    runIsolatedPool(
+        spec, todo, def.jobs, log ? log->fd() : -1, [] { return StopOnSignals::signal() == 0; },
+        [&](const RunDef& r, const Json& row) {
+          if (isInterrupted(row)) {
+            ++result.interrupted;
+            messages << "bench: run " << r.key << " interrupted (" << row["message"].get<std::string>()
+                     << "); not logged, a resume runs it again\n";
+          } else {
+            if (log)
+              log->append(row);
+            else
+              stream << row.dump() << "\n" << std::flush;
+            ++result.ran;
+            if (isFailure(row)) ++result.failed;
+            if (spec.relative_limits) logged.push_back(row);
+          }
+          if (def.on_run) def.on_run(r, row, result);
+        });
+  };
+  run(first);
+  if (!relative.empty() && StopOnSignals::signal() == 0) {
+    if (result.interrupted > 0) {
+      messages << "bench: the reference's runs were interrupted; a resume runs them, then the others\n";
+    } else {
+      applyReferenceTimes(all, referenceTimes(spec, logged));
+      run(relative);
+    }
+  }
   result.stop_signal = StopOnSignals::signal();
   return result;
 }

@@ -9,7 +9,8 @@ from benchplot.log import fmt, markdown, solved
 # (axis, heading) in the order of the tables' columns; "costs" is (pick_swap_cost, travel_cost).
 AXES = {
     "tabletop": [("planner", "planner"), ("robot", "robot"), ("n", "n"), ("density", "density"),
-                 ("reach", "reach"), ("time_limit_s", "time limit [s]"), ("iterations", "iterations")],
+                 ("reach", "reach"), ("time_limit_s", "time limit [s]"),
+                 ("time_multiple", "x reference's time"), ("iterations", "iterations")],
     "lattice": [("planner", "planner"), ("dimension", "dim"), ("n", "m"), ("buffers", "k"),
                 ("costs", "c_p:c_t"), ("time_limit_s", "time limit [s]"), ("iterations", "iterations")],
 }
@@ -60,8 +61,11 @@ class Grouping:
                 v = axis_value(r, a, planner_options)
                 if v not in values[a]:
                     values[a].append(v)
-        # the planner always; every other axis where it varies
-        self.axes = [a for a, _ in AXES[family] if a == "planner" or len(values[a]) > 1]
+        # the planner always; every other axis where it varies. Relative limits (time_multiple)
+        # differ from cell to cell: the multiple is the axis, not the seconds it came to
+        relative = any(r.get("time_multiple") is not None for r in rows)
+        self.axes = [a for a, _ in AXES[family]
+                     if a == "planner" or (len(values[a]) > 1 and not (relative and a == "time_limit_s"))]
         self.values = {a: values[a] for a in self.axes}
         self.groups = {}
         for r in rows:

@@ -78,27 +78,44 @@ def best_at(r, t):
 FRACTIONS = [0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100]
 
 
+def fig6_fractions(header):
+    limits = header["spec"]["time_limit_s"]
+    return limits["multiples"] if isinstance(limits, dict) else FRACTIONS
+
+
 def fig6_curves(header, rows):
-    """(robot, n) -> {planner: [mean cost ratio to ORLA* at each fraction of ORLA*'s mean time]}."""
+    """(robot, n) -> {planner: [mean cost ratio to ORLA* at each fraction of ORLA*'s mean time]}.
+    A log of reruns (time_limit_s.relative_to: a run per multiple, as the paper has it) gives
+    each point from its own runs; an older log of one run per planner reads its trace."""
+    limits = header["spec"]["time_limit_s"]
+    reruns = isinstance(limits, dict)
     labels = planners_of(header)
-    ref = labels[0]  # ORLA*
+    ref = limits["relative_to"] if reruns else labels[0]  # ORLA*
     cells = tabletop_cells(rows)
     curves = {}
     for robot in header["spec"]["robots"]:
         for n in header["spec"]["n"]:
+            # the mean over every reference run, as the sweep set the limits from it
+            t_ref = mean(r["planning_time_s"] for r in cells.get((robot, n, ref), []))
             refs = {r["instance"]: r for r in cells.get((robot, n, ref), []) if solved(r)}
             if not refs:
                 continue
-            t_ref = mean(r["planning_time_s"] for r in refs.values())
             curve = {}
-            for p in labels[1:]:
+            for p in labels:
+                if p == ref:
+                    continue
                 ys = []
                 runs = [r for r in cells.get((robot, n, p), []) if r["instance"] in refs]
-                for f in FRACTIONS:
-                    best = [best_at(r, f * t_ref) for r in runs]
+                for f in fig6_fractions(header):
+                    if reruns:
+                        at = [r for r in runs if r.get("time_multiple") == f]
+                        best = [r["cost"] if solved(r) else None for r in at]
+                    else:
+                        at = runs
+                        best = [best_at(r, f * t_ref) for r in runs]
                     # a point only once every task has a plan, so the mean is over the same tasks
                     ys.append(float("nan") if None in best or not best else
-                              mean(b / refs[r["instance"]]["cost"] for b, r in zip(best, runs)))
+                              mean(b / refs[r["instance"]]["cost"] for b, r in zip(best, at)))
                 curve[p] = ys
             curves[(robot, n)] = (t_ref, curve)
     return curves
@@ -113,7 +130,7 @@ def plot_strap_fig6(header, rows, ax_grid):
                 continue
             t_ref, curve = curves[(robot, n)]
             for p, ys in curve.items():
-                ax.plot(FRACTIONS, ys, marker="o", ms=3, label=p)
+                ax.plot(fig6_fractions(header), ys, marker="o", ms=3, label=p)
             ax.axhline(1.0, color="grey", lw=0.8, ls="--")
             ax.set_title(f"{robot}, n={n} (ORLA* mean {t_ref:.2g} s)", fontsize=9)
             ax.set_xscale("log")
@@ -123,11 +140,13 @@ def plot_strap_fig6(header, rows, ax_grid):
 
 def fig6_table(header, rows):
     out = []
+    fractions = fig6_fractions(header)
+    shown = [f for f in (0.5, 1, 10, 100) if f in fractions] or fractions[:4]
     for (robot, n), (t_ref, curve) in fig6_curves(header, rows).items():
         for p, ys in curve.items():
-            out.append([robot, n, p, t_ref] + [ys[FRACTIONS.index(f)] for f in (0.5, 1, 10, 100)])
-    return markdown(["robot", "n", "planner", "ORLA* mean time [s]", "cost / ORLA*'s at 0.5 x its time", "at 1 x",
-                     "at 10 x", "at 100 x"], out)
+            out.append([robot, n, p, t_ref] + [ys[fractions.index(f)] for f in shown])
+    return markdown(["robot", "n", "planner", "ORLA* mean time [s]"] +
+                    [f"cost / ORLA*'s at {f:g} x its time" for f in shown], out)
 
 
 def line_vs_n(ax, header, cells, robot, fn):

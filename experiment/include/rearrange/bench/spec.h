@@ -9,6 +9,7 @@
 // planner seed depend only on what the run is (deriveSeed over its parts), never on the order,
 // the shard or what ran before.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +40,20 @@ struct InstanceSource {
   std::string suite_dir;  // empty: seeded
 };
 
+// "time_limit_s": {"relative_to": LABEL, "multiples": [0.1, ..., 100], "reference_s": T}: the
+// reference planner runs with T; every other planner runs once per multiple, its limit the
+// multiple times the reference's mean planning time over the instances of the cell (robot, n,
+// density, reach): the STRAP paper's Fig. 6, each point a run of its own. The sweep runs the
+// reference first (sweep.h).
+struct RelativeLimits {
+  std::string reference;  // a planner's label
+  std::vector<double> multiples;
+  double reference_s = 0;
+};
+
+// A cell's part of a run key ("mobile/n=007/D=0.2") -> the reference's mean planning time [s].
+using ReferenceTimes = std::map<std::string, double>;
+
 struct Spec {
   std::string name;
   Family family = Family::kTabletop;
@@ -46,7 +61,8 @@ struct Spec {
   std::vector<PlannerSpec> planners;
   std::vector<int> n;
   InstanceSource instances;
-  std::vector<double> time_limits_s;
+  std::vector<double> time_limits_s;  // with relative limits: {reference_s}
+  std::optional<RelativeLimits> relative_limits;  // tabletop only
   std::optional<std::uint64_t> iterations;  // budget per run, besides the time limit
   int runs = 1;
   double kill_grace_s = 30;  // a run is killed past twice its time limit plus this
@@ -77,6 +93,8 @@ struct RunDef {
   int n = 0;
   int instance = 0;
   double time_limit_s = 0;
+  double time_multiple = 0;  // relative limits, not the reference: the multiple of its mean time
+  std::string cell;          // the key's cell ("mobile/n=007/D=0.2"): ReferenceTimes' key
   int run = 0;
   std::string robot;                           // tabletop
   double density = 0;                          // tabletop
@@ -88,7 +106,14 @@ struct RunDef {
   std::uint64_t seed = 0;                      // the planner's: (base seed, instance, planner, run)
 };
 
+// With relative limits the runs other than the reference's have time_limit_s 0 (not known yet)
+// until applyReferenceTimes() sets it; their keys and indices do not depend on it.
 std::vector<RunDef> enumerateRuns(const Spec& spec);
+// The reference's mean planning time per cell, from its logged rows (other rows are ignored).
+ReferenceTimes referenceTimes(const Spec& spec, const std::vector<Json>& rows);
+// Sets every relative run's limit: its multiple times its cell's mean. InputError naming a cell
+// the times do not have.
+void applyReferenceTimes(std::vector<RunDef>& runs, const ReferenceTimes& times);
 
 // Runs in the whole sweep, without listing them; a spec may have at most kMaxRuns.
 constexpr std::uint64_t kMaxRuns = 1000000;
