@@ -433,4 +433,10 @@ bool inShard(const RunDef& run, const Shard& shard) {
          static_cast<std::size_t>(shard.index - 1);
 }
 
+void checkShardable(const Spec& spec, const Shard& shard) {
+  if (spec.relative_limits && shard.count > 1)
+    throw InputError("--shard: a spec with relative time limits (time_limit_s.relative_to) runs unsharded: the "
+                     "other planners' limits come from the reference's runs");
+}
+
 }  // namespace rearrange::bench

@@ -27,9 +27,7 @@ bool isFailure(const Json& row) {
 SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   std::ostream& stream = def.stream ? *def.stream : std::cout;
   std::ostream& messages = def.messages ? *def.messages : std::cerr;
-  if (spec.relative_limits && def.shard.count > 1)
-    throw InputError("--shard: a spec with relative time limits (time_limit_s.relative_to) runs unsharded: the "
-                     "other planners' limits come from the reference's runs");
+  checkShardable(spec, def.shard);
   std::vector<RunDef> all = enumerateRuns(spec);
   std::vector<const RunDef*> runs;
   for (const RunDef& r : all)

@@ -125,5 +125,8 @@ struct Shard {
 };
 Shard parseShard(const std::string& text);
 bool inShard(const RunDef& run, const Shard& shard);
+// InputError naming --shard for a spec with relative limits cut into shards: the other planners'
+// limits need every run of the reference.
+void checkShardable(const Spec& spec, const Shard& shard);
 
 }  // namespace rearrange::bench
