@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "rearrange/sim/executor.h"
+#include "support/executed_accuracy.h"
 #include "support/regression_scenes.h"
 
 namespace rearrange::sim {
@@ -28,17 +29,8 @@ TEST_P(ExecutedAccuracy, TrlbPlanExecutesWithinMillimetres) {
   ASSERT_EQ(plan.status, tt::SolveStatus::kSolved);
   ASSERT_FALSE(plan.actions.empty());
   const SimReport r = simulatePlan(inst, plan);
-  for (const Failure& f : r.failures)
-    ADD_FAILURE() << "action " << f.action << " " << f.kind << ": " << f.message;
-  EXPECT_TRUE(r.success);
-  EXPECT_LT(r.max_goal_error_mm, 5.0);
-  EXPECT_LT(r.median_goal_error_mm, 2.0);
   ASSERT_EQ(r.objects.size(), inst.disks().size());
-  for (const ObjectResult& o : r.objects) {
-    EXPECT_FALSE(o.disturbed) << "object " << o.id;
-    EXPECT_TRUE(o.at_rest) << "object " << o.id;
-    EXPECT_TRUE(o.on_table) << "object " << o.id;
-  }
+  rearrange::testing::expectExecutedAccurately(r);
   ASSERT_EQ(r.actions.size(), plan.actions.size());
   for (const ActionResult& a : r.actions) EXPECT_TRUE(a.completed) << "action " << a.index;
   RecordProperty("max_goal_error_mm", std::to_string(r.max_goal_error_mm));

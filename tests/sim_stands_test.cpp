@@ -20,6 +20,7 @@
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/stands.h"
 #include "rearrange/tabletop/validator.h"
+#include "support/executed_accuracy.h"
 
 namespace rearrange::sim {
 namespace {
@@ -57,15 +58,7 @@ void expectExecutedFromStands(const tt::Instance& inst, const tt::Plan& plan) {
   ASSERT_TRUE(hasStands(plan));
   ASSERT_TRUE(tt::validatePlan(inst, plan.actions).valid);
   const SimReport r = simulatePlan(inst, plan);
-  for (const Failure& f : r.failures)
-    ADD_FAILURE() << "action " << f.action << " " << f.kind << ": " << f.message;
-  EXPECT_TRUE(r.success);
-  EXPECT_LT(r.max_goal_error_mm, 5.0);
-  EXPECT_LT(r.median_goal_error_mm, 2.0);
-  for (const ObjectResult& o : r.objects) {
-    EXPECT_FALSE(o.disturbed) << "object " << o.id;
-    EXPECT_TRUE(o.on_table) << "object " << o.id;
-  }
+  rearrange::testing::expectExecutedAccurately(r);
   EXPECT_DOUBLE_EQ(r.world_scale, robots::kMobileKr5StandReach / *inst.robot().reach);
   EXPECT_DOUBLE_EQ(r.model_travel, tt::planCost(inst, plan.actions).travel);
   ASSERT_GT(r.model_travel, 0);
