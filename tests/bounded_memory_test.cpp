@@ -44,7 +44,13 @@ struct Measured {
 // kept to one thread, so the figure does not follow the machine's load. wait4's ru_maxrss is the
 // largest of the process and its children: where ffmpeg is installed, the MP4 encoder's
 // (180-310 MB, growing with the cores x264 threads over) would stand in for ours, so the PATH
-// holds no programs and the figure is the CLI's own.
+// holds no programs and the figure is the CLI's own. What is measured is the memory our code
+// holds, not how glibc's heap fragments: frames are megabyte blocks made on the render thread
+// and freed on the encoder's, and once glibc raises its mmap threshold to their size they come
+// from the heap, whose fragmentation follows the threads' timing (the long run's peak moved
+// from 201 to 241 MB under load). A fixed threshold keeps every such block in a mapping of its
+// own (190.1-190.5 MB over 6 loaded runs); the CLI itself keeps glibc's default, which renders
+// 13% faster (4.1 against 4.6 s here).
 Measured runMeasured(const std::vector<std::string>& args, const ScratchDir& io) {
   const std::string err_path = io.file("stderr");
   const std::string no_programs = io.file("no-programs");
@@ -57,6 +63,7 @@ Measured runMeasured(const std::vector<std::string>& args, const ScratchDir& io)
     ::dup2(err, 2);
     ::setenv("LP_NUM_THREADS", "0", 1);
     ::setenv("PATH", no_programs.c_str(), 1);
+    ::setenv("MALLOC_MMAP_THRESHOLD_", "262144", 1);
     std::vector<char*> argv{const_cast<char*>(REARRANGE_CLI)};
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
