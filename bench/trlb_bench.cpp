@@ -4,11 +4,12 @@
 // the machine counts them: perf_event_open, PERF_COUNT_HW_INSTRUCTIONS, user space) or else
 // the planner's deterministic work counter, and, on the pairs the public Python TRLB was timed
 // on (python-trlb-times.jsonl beside the data), its median time, ours on the same pairs, the
-// ratio of the two medians and the actions per object of both. --per-pair prints each pair.
+// ratio of the two medians and the actions per object of both. --per-pair prints each pair,
+// with a fingerprint of its plan (equal before and after a speed change: the same plans).
 // With --itrlb: Iterative TRLB's best cost after 1 s and after the cap, as a ratio to
 // single-shot TRLB's, for both robots.
 //
-//   trlb_bench [--data DIR] [--densities 0.2,0.3] [--objects 10,20] [--pairs K] [--cap SEC]
+//   trlb_bench [--data DIR] [--densities 0.2,0.3] [--objects 10,20] [--pairs K] [--pair A] [--cap SEC]
 //              [--robot stationary|mobile] [--seed S] [--itrlb] [--per-pair] [--repeat R]
 //              [--python FILE] [--python-pairs] [--option NAME=VALUE]...
 #include <linux/perf_event.h>
@@ -164,6 +165,21 @@ std::map<PythonKey, PythonTime> readPythonTimes(const std::string& path) {
 
 double median(const std::vector<double>& v) { return quantile(v, 0.5); }
 
+// FNV-1a over each action's object and pick and place coordinates (their bytes): equal
+// fingerprints pair by pair mean the same plans, the check of a speed change
+std::uint64_t fingerprint(const std::vector<tt::Action>& actions) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  const auto mix = [&h](const void* data, std::size_t size) {
+    const unsigned char* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+  };
+  for (const tt::Action& a : actions) {
+    mix(&a.object, sizeof a.object);
+    for (double x : {a.pick.x(), a.pick.y(), a.place.x(), a.place.y()}) mix(&x, sizeof x);
+  }
+  return h;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -171,6 +187,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> densities = {"0.2", "0.3", "0.4", "0.5"};
   std::vector<std::string> objects = {"10", "20", "30", "40", "50", "60", "80", "100"};
   int pairs = 9;
+  int only = -1;  // --pair A: the pair (A, A+1) alone (a profile of one pair)
   double cap = 10.0;
   std::uint64_t seed = 1;
   bool itrlb = false;
@@ -197,7 +214,17 @@ int main(int argc, char** argv) {
       objects = split(value());
     else if (a == "--pairs")
       pairs = std::atoi(value().c_str());
-    else if (a == "--cap")
+    else if (a == "--pair") {
+      const std::string v = value();
+      char* end = nullptr;
+      const long id = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || id < 0 || id > 1000000) {
+        std::fprintf(stderr, "trlb_bench: --pair: needs a start id in [0, 1000000], got '%s'\n", v.c_str());
+        return 2;
+      }
+      only = static_cast<int>(id);
+      pairs = std::max(pairs, only + 1);
+    } else if (a == "--cap")
       cap = std::atof(value().c_str());
     else if (a == "--seed")
       seed = std::strtoull(value().c_str(), nullptr, 10);
@@ -218,7 +245,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: trlb_bench [--data DIR] [--densities L] [--objects L] [--pairs K] "
-                   "[--cap SEC] [--robot R] [--seed S] [--itrlb] [--per-pair] [--repeat R] "
+                   "[--pair A] [--cap SEC] [--robot R] [--seed S] [--itrlb] [--per-pair] [--repeat R] "
                    "[--python FILE] [--python-pairs] [--option NAME=VALUE]...\n");
       return a == "--help" ? 0 : 2;
     }
@@ -303,6 +330,7 @@ int main(int argc, char** argv) {
       std::vector<double> times, actions_per_n, ratio, counts, py_ms, ours_ms, py_apn, ours_apn;
       int total = 0, solved = 0;
       for (int a = 0; a < pairs; ++a) {
+        if (only >= 0 && a != only) continue;
         const std::string s = pairPath(data, d, n, a), g = pairPath(data, d, n, a + 1);
         if (!fs::exists(s) || !fs::exists(g)) continue;
         const auto known = py.find({milli(std::atof(d.c_str())), std::atoi(n.c_str()), a});
@@ -340,8 +368,9 @@ int main(int argc, char** argv) {
           ours_apn.push_back(static_cast<double>(plan.actions.size()) / static_cast<double>(inst.size()));
         }
         if (per_pair) {
-          std::printf("  pair %d: %s %.3f ms, %s %.0f, %zu actions", a, tt::solveStatusName(plan.status),
-                      secs * 1e3, count_name, std::max(count, 0.0), plan.actions.size());
+          std::printf("  pair %d: %s %.3f ms, %s %.0f, %zu actions, plan %016llx", a,
+                      tt::solveStatusName(plan.status), secs * 1e3, count_name, std::max(count, 0.0),
+                      plan.actions.size(), static_cast<unsigned long long>(fingerprint(plan.actions)));
           if (timed)
             std::printf(", python %.3f ms (%.0fx), %d actions", known->second.seconds * 1e3,
                         known->second.seconds / secs, known->second.actions);

@@ -97,17 +97,15 @@ template <int W>
 int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int size, int parent,
                                    int last, std::size_t slot) {
   const int words = W > 0 ? W : words_;
-  const int id = static_cast<int>(parent_.size());
+  const int id = static_cast<int>(meta_.size());
   for (int w = 0; w < words; ++w) {
     sets_.push_back(set[w]);
     buffers_.push_back(buffer[w]);
   }
-  parent_.push_back(parent);
-  last_.push_back(last);
-  buffer_size_.push_back(size);
+  meta_.push_back(Meta{parent, last, size});
   ++states_created_;
   // keep the load factor under one half; `slot` (from findState) is stale after a growth
-  if (2 * (parent_.size() + 1) > table_.size()) {
+  if (2 * (meta_.size() + 1) > table_.size()) {
     growTable();
     findState<W>(set, slot);
   }
@@ -155,9 +153,7 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
   const int words = W > 0 ? W : words_;
   sets_.clear();
   buffers_.clear();
-  parent_.clear();
-  last_.clear();
-  buffer_size_.clear();
+  meta_.clear();
   // the pools of a bounded search: reserved once, so no search copies them while growing
   if (max_states > 0) {
     // at most 64 MiB of sets up front: a component of 20000 objects has a budget of 2 k^2 =
@@ -167,9 +163,7 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
                                      (std::size_t{64} << 20) / (sizeof(Word) * words));
     sets_.reserve(cap * words);
     buffers_.reserve(cap * words);
-    parent_.reserve(cap);
-    last_.reserve(cap);
-    buffer_size_.reserve(cap);
+    meta_.reserve(cap);
   }
   if (table_.empty()) table_.assign(256, Slot{});  // most searches never grow it
   if (++stamp_ == 0) {  // wrapped: stale stamps could match again
@@ -205,48 +199,39 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
     if ((++expansions & poll_mask) == 0 && stop.shouldStopNow()) return -1;
     const int old = stack_.back();
     stack_.pop_back();
-    // copy: the pools below may reallocate
-    std::memcpy(old_set, &sets_[static_cast<std::size_t>(old) * words], sizeof(Word) * words);
-    std::memcpy(old_buf, &buffers_[static_cast<std::size_t>(old) * words], sizeof(Word) * words);
-    const int old_size = buffer_size_[old];
-    // an object whose remaining blockers all sit in buffers already goes to its goal without
-    // growing any later buffer (buffer(S + g) = buffer(S) - g for every later S): take it
-    // alone, which keeps the search exact and shrinks it a lot
-    // candidates_ is sized k once per search: filled by index, no push_back per candidate
-    int* const candidates = candidates_.data();
-    int count = 0;
-    // added[c]: the blockers candidate c newly sends to buffers (DG[c] \ S \ buffer(S), one
-    // word); none: it is free
-    Word* const added_bits = added_.data();
-    for (int w = 0; w < words && count >= 0; ++w)
-      for (Word open = full[w] & ~old_set[w]; open != 0; open &= open - 1) {
-        const int i = w * 64 + __builtin_ctzll(open);
-        const Word* succ = &successors[static_cast<std::size_t>(i) * words];
-        bool free = true;
-        if constexpr (W == 1) {
-          added_bits[count] = succ[0] & ~old_set[0] & ~old_buf[0];
-          free = added_bits[count] == 0;
-        } else {
-          for (int u = 0; u < words && free; ++u) free = (succ[u] & ~old_set[u] & ~old_buf[u]) == 0;
-        }
-        if (free) {
+    children_.clear();
+    if constexpr (W == 1) {
+      // one word: S and buffer(S) copied to registers (the pools may reallocate below, and the
+      // stores to added_bits cannot alias them); the same candidates, tests and children in
+      // the same order as the general case
+      const Word set = sets_[static_cast<std::size_t>(old)];
+      const Word buf = buffers_[static_cast<std::size_t>(old)];
+      const int old_size = meta_[static_cast<std::size_t>(old)].size;
+      const Word all = full[0];
+      int* const candidates = candidates_.data();
+      Word* const added_bits = added_.data();
+      int count = 0;
+      for (Word open = all & ~set; open != 0; open &= open - 1) {
+        const int i = __builtin_ctzll(open);
+        const Word added = successors[i] & ~set & ~buf;
+        if (added == 0) {  // free: alone (see below)
           candidates[0] = i;
-          if constexpr (W == 1) added_bits[0] = 0;
-          count = -1;  // alone
+          added_bits[0] = 0;
+          count = 1;
           break;
         }
-        candidates[count++] = i;
+        candidates[count] = i;
+        added_bits[count++] = added;
       }
-    if (count < 0) count = 1;
-    children_weighed_ += static_cast<std::uint64_t>(count);
-    children_.clear();
-    for (int c = 0; c < count; ++c) {
-      const int next = candidates[c];
-      int new_size;
-      if constexpr (W == 1) {
+      children_weighed_ += static_cast<std::uint64_t>(count);
+      for (int c = 0; c < count; ++c) {
+        const int next = candidates[c];
+        const Word bit = Word{1} << next;
+        const int was = (buf & bit) != 0 ? 1 : 0;
         // |new buffer| = |buffer(S)| + |added| - (next was buffered); over the limit when added
-        // has more than `slack` bits, found by clearing at most slack + 1 of them (no popcount)
-        const int was = testBit(old_buf, next) ? 1 : 0;
+        // has more than `slack` bits, found by clearing at most slack + 1 of them (no popcount);
+        // buffer(S) depends on S only: a dead end for every path at this limit, known again at
+        // once without a state (most children are dead ends)
         const int slack = limit_ - old_size + was;
         Word rest = added_bits[c];
         int bits = 0;
@@ -255,36 +240,74 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
           ++dead_ends;
           continue;
         }
-        new_size = old_size + bits - was;
-        new_buf[0] = (old_buf[0] | added_bits[c]) & ~(Word{1} << next);
-      } else {
+        const int new_size = old_size + bits - was;
+        // over the limit, or a set already met: no state either way
+        if (std::max(old_size, new_size + was) > limit_) continue;
+        const Word next_set = set | bit;
+        if (findState<1>(&next_set, slot) >= 0) continue;
+        const Word new_buf = (buf | added_bits[c]) & ~bit;
+        const int id = newState<1>(&next_set, &new_buf, new_size, old, next, slot);
+        if (next_set == all) {
+          found = id;
+          break;
+        }
+        children_.push_back({bits * (k + 1) + new_size, id});  // bits: newly buffered
+      }
+    } else {
+      // copy: the pools below may reallocate
+      std::memcpy(old_set, &sets_[static_cast<std::size_t>(old) * words], sizeof(Word) * words);
+      std::memcpy(old_buf, &buffers_[static_cast<std::size_t>(old) * words], sizeof(Word) * words);
+      const int old_size = meta_[static_cast<std::size_t>(old)].size;
+      // an object whose remaining blockers all sit in buffers already goes to its goal without
+      // growing any later buffer (buffer(S + g) = buffer(S) - g for every later S): take it
+      // alone, which keeps the search exact and shrinks it a lot
+      // candidates_ is sized k once per search: filled by index, no push_back per candidate
+      int* const candidates = candidates_.data();
+      int count = 0;
+      for (int w = 0; w < words && count >= 0; ++w)
+        for (Word open = full[w] & ~old_set[w]; open != 0; open &= open - 1) {
+          const int i = w * 64 + __builtin_ctzll(open);
+          const Word* succ = &successors[static_cast<std::size_t>(i) * words];
+          bool free = true;
+          for (int u = 0; u < words && free; ++u) free = (succ[u] & ~old_set[u] & ~old_buf[u]) == 0;
+          if (free) {
+            candidates[0] = i;
+            count = -1;  // alone
+            break;
+          }
+          candidates[count++] = i;
+        }
+      if (count < 0) count = 1;
+      children_weighed_ += static_cast<std::uint64_t>(count);
+      for (int c = 0; c < count; ++c) {
+        const int next = candidates[c];
         // new_buffer = (buffer(S) U (DG[next] \ S)) \ {next}
         const Word* succ = &successors[static_cast<std::size_t>(next) * words];
         for (int w = 0; w < words; ++w) new_buf[w] = (old_buf[w] | (succ[w] & ~old_set[w]));
         clearBit(new_buf, next);
-        new_size = popcount(new_buf, words);
+        const int new_size = popcount(new_buf, words);
         if (new_size > limit_) {
           // buffer(S) depends on S only: a dead end for every path at this limit, known again
           // at once without a state (most children are dead ends)
           ++dead_ends;
           continue;
         }
+        // over the limit, or a set already met: no state either way (the test without a lookup
+        // first)
+        const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
+        if (cost > limit_) continue;  // another path into the same set may still be cheaper
+        std::memcpy(next_set, old_set, sizeof(Word) * words);
+        setBit(next_set, next);
+        if (findState<W>(next_set, slot) >= 0) continue;
+        const int id = newState<W>(next_set, new_buf, new_size, old, next, slot);
+        if (std::memcmp(next_set, full, sizeof(Word) * words) == 0) {
+          found = id;
+          break;
+        }
+        // objects this step newly sends to a buffer: each costs an extra action
+        const int added = new_size - old_size + (testBit(old_buf, next) ? 1 : 0);
+        children_.push_back({added * (k + 1) + new_size, id});
       }
-      // over the limit, or a set already met: no state either way (the test without a lookup
-      // first)
-      const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
-      if (cost > limit_) continue;  // another path into the same set may still be cheaper
-      std::memcpy(next_set, old_set, sizeof(Word) * words);
-      setBit(next_set, next);
-      if (findState<W>(next_set, slot) >= 0) continue;
-      const int id = newState<W>(next_set, new_buf, new_size, old, next, slot);
-      if (std::memcmp(next_set, full, sizeof(Word) * words) == 0) {
-        found = id;
-        break;
-      }
-      // objects this step newly sends to a buffer: each costs an extra action
-      const int added = new_size - old_size + (testBit(old_buf, next) ? 1 : 0);
-      children_.push_back({added * (k + 1) + new_size, id});
     }
     // the child sending the fewest new objects to buffers is expanded first, then the one with
     // the smallest buffer (ties in the search's random order); a stable insertion sort, largest
@@ -296,13 +319,14 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
       children_[j] = c;
     }
     for (const auto& c : children_) stack_.push_back(c.second);
-    if (found < 0 && ((max_states > 0 && parent_.size() + dead_ends >= max_states) ||
-                      parent_.size() >= kHardStateCap))
+    if (found < 0 && ((max_states > 0 && meta_.size() + dead_ends >= max_states) ||
+                      meta_.size() >= kHardStateCap))
       return 0;
   }
   if (found < 0) return 0;
   order_.clear();
-  for (int s = found; parent_[s] >= 0; s = parent_[s]) order_.push_back(rank_[last_[s]]);
+  for (int s = found; meta_[static_cast<std::size_t>(s)].parent >= 0; s = meta_[static_cast<std::size_t>(s)].parent)
+    order_.push_back(rank_[meta_[static_cast<std::size_t>(s)].last]);
   std::reverse(order_.begin(), order_.end());
   return 1;
 }
@@ -389,7 +413,7 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
 
 std::size_t RunningBufferPlanner::footprintBytes() const {
   return sizeof(Word) * (sets_.capacity() + buffers_.capacity() + successors_.capacity() + ranked_.capacity()) +
-         sizeof(int) * (parent_.capacity() + last_.capacity() + buffer_size_.capacity() + stack_.capacity()) +
+         sizeof(Meta) * meta_.capacity() + sizeof(int) * stack_.capacity() +
          sizeof(Slot) * table_.capacity();
 }
 

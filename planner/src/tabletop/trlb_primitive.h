@@ -112,9 +112,12 @@ class RunningBufferPlanner {
   std::vector<Word> ranked_;      // the same, renumbered by rank_ (drawRank)
   std::vector<int> position_;     // local id -> its position in rank_
   std::vector<Word> added_;       // per candidate of an expansion: the blockers it buffers anew
-  std::vector<Word> sets_;        // per state: S
-  std::vector<Word> buffers_;     // per state: buffer(S)
-  std::vector<int> parent_, last_, buffer_size_;
+  std::vector<Word> sets_;     // per state: S (words_ each)
+  std::vector<Word> buffers_;  // per state: buffer(S) (words_ each)
+  struct Meta {
+    int parent, last, size;  // the state before, the object placed last, |buffer(S)|
+  };
+  std::vector<Meta> meta_;  // per state: one push_back where there were three
   std::vector<Slot> table_;  // open addressing over state ids
   std::vector<int> stack_, candidates_, order_, best_order_, rank_;
   std::vector<char> buffered_;
