@@ -119,10 +119,15 @@ long BufferAllocator::allocateSegment(std::size_t begin, std::size_t end) {
 
 bool BufferAllocator::clearOf(const Vec2& p, double r, const std::vector<Circle>& obstacles,
                               std::size_t from) {
-  for (std::size_t i = from; i < obstacles.size(); ++i) {
-    ++disk_tests_;
-    if (disksCollide(p, r, obstacles[i].centre, obstacles[i].radius)) return false;
-  }
+  // the count kept in a local: a member incremented in the loop is a store per test
+  const Circle* const begin = obstacles.data() + from;
+  const Circle* const end = obstacles.data() + obstacles.size();
+  for (const Circle* c = begin; c < end; ++c)
+    if (disksCollide(p, r, c->centre, c->radius)) {
+      disk_tests_ += static_cast<std::uint64_t>(c - begin) + 1;
+      return false;
+    }
+  disk_tests_ += static_cast<std::uint64_t>(end > begin ? end - begin : 0);
   return true;
 }
 
@@ -130,7 +135,9 @@ int BufferAllocator::sampleBuffers() {
   if (buffers_.empty()) return 1;
   const std::vector<double>& radii = *radii_;
   for (int round = 0; round < params_->rounds; ++round) {
-    if ((round & 7) == 0 && stop_->shouldStopNow()) return -1;
+    // the clock (tens of nanoseconds a read) every 8th round, counted over calls: most calls
+    // take one round
+    if ((++rounds_ & 7) == 0 && stop_->shouldStopNow()) return -1;
     shuffle(buffers_, *rng_);
     placed_.clear();
     bool ok = true;

@@ -66,6 +66,7 @@ class BufferAllocator {
 
   std::uint64_t failures_ = 0;
   std::uint64_t disk_tests_ = 0;
+  std::uint64_t rounds_ = 0;  // sampling rounds since construction (when to poll the clock)
   // collidesWithAny, counting the tests made
   bool clearOf(const Vec2& p, double r, const std::vector<Circle>& obstacles, std::size_t from = 0);
   std::vector<char> at_start_;                  // still at its position when the segment began

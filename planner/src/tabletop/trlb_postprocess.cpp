@@ -34,7 +34,8 @@ bool mergeRepeatedMoves(const Instance& instance, const Arrangement& start, cons
     for (std::size_t k = 0; k < actions.size(); ++k) index[k] = instance.indexOf(actions[k].object);
     const double before = actionsCost(instance, robot, actions).total;
     for (std::size_t k1 = 0; k1 < actions.size() && !changed; ++k1) {
-      if (stop.shouldStopNow()) return changed_any;
+      // the clock (tens of nanoseconds a read) every 16th action: each is O(actions + objects)
+      if ((k1 & 15) == 0 && stop.shouldStopNow()) return changed_any;
       const int o = index[k1];
       std::size_t k2 = k1 + 1;
       while (k2 < actions.size() && index[k2] != o) ++k2;

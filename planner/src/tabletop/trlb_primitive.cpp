@@ -336,50 +336,69 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
   const int words = W > 0 ? W : words_;
   drawRank(k, rng);
   const Word* const successors = ranked_.data();
+  order_.clear();
+  // a step is O(k * words): the clock (tens of nanoseconds a read) once per 64 steps on small
+  // components, every step on large ones (20000 objects: k steps take minutes)
+  const int poll_mask = static_cast<std::uint64_t>(k) * words > 4096 ? 0 : 63;
+  if constexpr (W == 1) {
+    // one word: the sets in registers; the same choices as the general case below, with
+    // |cand| = size + |added| - was and added counted only up to the limit
+    const Word all = k == 64 ? ~Word{0} : (Word{1} << k) - 1;
+    Word set = 0, buf = 0;
+    int size = 0;
+    for (int step = 0; step < k; ++step) {
+      if ((step & poll_mask) == 0 && stop.shouldStopNow()) return -1;
+      // the child the search would pop first: a free object, else the smallest key, the last
+      // in the search's order (bit order) among equal keys
+      int best = -1, best_key = 0, best_size = 0;
+      Word best_buf = 0;
+      const int room = limit_ - size;  // std::max(size, new_size + was) <= limit_
+      for (Word open = all & ~set; open != 0; open &= open - 1) {
+        const int i = __builtin_ctzll(open);
+        const Word bit = Word{1} << i;
+        const Word added = successors[i] & ~set & ~buf;
+        const int was = (buf & bit) != 0 ? 1 : 0;
+        if (added == 0) {
+          best = i;
+          best_size = size - was;
+          best_buf = buf & ~bit;
+          break;
+        }
+        Word rest = added;
+        int bits = 0;
+        for (; rest != 0 && bits <= room; ++bits) rest &= rest - 1;
+        if (rest != 0 || bits > room) continue;
+        const int key = bits * (k + 1) + size + bits - was;
+        if (best < 0 || key <= best_key) {
+          best = i;
+          best_key = key;
+          best_size = size + bits - was;
+          best_buf = (buf | added) & ~bit;
+        }
+      }
+      children_weighed_ += static_cast<std::uint64_t>(k - step);
+      if (best < 0) return 0;
+      set |= Word{1} << best;
+      buf = best_buf;
+      size = best_size;
+      order_.push_back(rank_[best]);
+    }
+    return 1;
+  }
   scratch_.assign(4 * static_cast<std::size_t>(words), 0);
   Word* set = scratch_.data();
   Word* buf = set + words;
   Word* cand = buf + words;
   Word* best_buf = cand + words;
   int size = 0;
-  order_.clear();
   for (int step = 0; step < k; ++step) {
-    // each step is O(k * words): k steps on a 20000-object component take minutes
-    if (stop.shouldStopNow()) return -1;
+    if ((step & poll_mask) == 0 && stop.shouldStopNow()) return -1;
     // the child the search would pop first: a free object, else the smallest key, the last
-    // in the search's order among equal keys
+    // in the search's order among equal keys (renumbered: bit order is the search's order)
     int best = -1, best_key = 0, best_size = 0;
-    // renumbered: bit order is the search's order; one word: only the objects not yet placed
-    Word open = W == 1 ? (k == 64 ? ~Word{0} : (Word{1} << k) - 1) & ~set[0] : 0;
-    for (int i = W == 1 ? (open != 0 ? __builtin_ctzll(open) : k) : 0; i < k;
-         i = W == 1 ? (open &= open - 1, open != 0 ? __builtin_ctzll(open) : k) : i + 1) {
-      if (W != 1 && testBit(set, i)) continue;
+    for (int i = 0; i < k; ++i) {
+      if (testBit(set, i)) continue;
       const Word* succ = &successors[static_cast<std::size_t>(i) * words];
-      if constexpr (W == 1) {
-        // as below, with |cand| = size + |added| - was and added counted only up to the limit
-        const Word added = succ[0] & ~set[0] & ~buf[0];
-        const int was = testBit(buf, i) ? 1 : 0;
-        if (added == 0) {
-          best = i;
-          best_size = size - was;
-          best_buf[0] = buf[0] & ~(Word{1} << i);
-          break;
-        }
-        Word rest = added;
-        int bits = 0;
-        const int room = limit_ - size;  // std::max(size, new_size + was) <= limit_
-        for (; rest != 0 && bits <= room; ++bits) rest &= rest - 1;
-        if (rest != 0 || bits > room) continue;
-        const int new_size = size + bits - was;
-        const int key = bits * (k + 1) + new_size;
-        if (best < 0 || key <= best_key) {
-          best = i;
-          best_key = key;
-          best_size = new_size;
-          best_buf[0] = (buf[0] | added) & ~(Word{1} << i);
-        }
-        continue;
-      }
       bool free = true;
       for (int w = 0; w < words && free; ++w) free = (succ[w] & ~set[w] & ~buf[w]) == 0;
       for (int w = 0; w < words; ++w) cand[w] = buf[w] | (succ[w] & ~set[w]);
