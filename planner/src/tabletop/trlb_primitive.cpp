@@ -337,8 +337,9 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
   drawRank(k, rng);
   const Word* const successors = ranked_.data();
   order_.clear();
-  // a step is O(k * words): the clock (tens of nanoseconds a read) once per 64 steps on small
-  // components, every step on large ones (20000 objects: k steps take minutes)
+  // a step is O(k * words): the clock (tens of nanoseconds a read) after every 64th step on
+  // small components (plan() polls between retries), after every step on large ones (20000
+  // objects: k steps take minutes)
   const int poll_mask = static_cast<std::uint64_t>(k) * words > 4096 ? 0 : 63;
   if constexpr (W == 1) {
     // one word: the sets in registers; the same choices as the general case below, with
@@ -347,7 +348,7 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
     Word set = 0, buf = 0;
     int size = 0;
     for (int step = 0; step < k; ++step) {
-      if ((step & poll_mask) == 0 && stop.shouldStopNow()) return -1;
+      if (step > 0 && (step & poll_mask) == 0 && stop.shouldStopNow()) return -1;
       // the child the search would pop first: a free object, else the smallest key, the last
       // in the search's order (bit order) among equal keys
       int best = -1, best_key = 0, best_size = 0;
@@ -392,7 +393,7 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
   Word* best_buf = cand + words;
   int size = 0;
   for (int step = 0; step < k; ++step) {
-    if ((step & poll_mask) == 0 && stop.shouldStopNow()) return -1;
+    if (step > 0 && (step & poll_mask) == 0 && stop.shouldStopNow()) return -1;
     // the child the search would pop first: a free object, else the smallest key, the last
     // in the search's order among equal keys (renumbered: bit order is the search's order)
     int best = -1, best_key = 0, best_size = 0;
@@ -535,6 +536,11 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
       // the spread of the count grows with the component: more tries on large ones
       const int retries = retries_ * (k >= 64 ? k / 16 : 1);
       for (int r = 0; r < retries && best > 1; ++r) {
+        // a small component's dive reads no clock: every 8th retry does
+        if ((r & 7) == 7 && stop.shouldStopNow()) {
+          result = -1;
+          break;
+        }
         // a greedy dive is the search's first path at a tenth of its cost (no states); the
         // search itself only where the dive runs into a dead end
         int again = words_ == 1 ? dive<1>(k, rng, stop) : words_ == 2 ? dive<2>(k, rng, stop) : dive<0>(k, rng, stop);
