@@ -93,8 +93,9 @@ void RunningBufferPlanner::growTable() {
   }
 }
 
+// inlined into the search: an out-of-line call spilled a dozen registers per state
 template <int W>
-int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int size, int parent,
+[[gnu::always_inline]] inline int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int size, int parent,
                                    int last, std::size_t slot) {
   const int words = W > 0 ? W : words_;
   const int id = static_cast<int>(meta_.size());
@@ -122,9 +123,19 @@ void RunningBufferPlanner::drawRank(int k, Rng& rng) {
   for (int i = k; i > 1; --i) std::swap(rank_[i - 1], rank_[uniform(rng, i)]);
   position_.resize(k);
   for (int p = 0; p < k; ++p) position_[rank_[p]] = p;
-  ranked_.assign(static_cast<std::size_t>(k) * words_, 0);
   candidates_.resize(k);
   added_.resize(k);
+  if (words_ == 1) {  // a row per object, built in a register
+    ranked_.resize(static_cast<std::size_t>(k));
+    for (int p = 0; p < k; ++p) {
+      Word row = 0;
+      for (Word bits = successors_[static_cast<std::size_t>(rank_[p])]; bits != 0; bits &= bits - 1)
+        row |= Word{1} << position_[__builtin_ctzll(bits)];
+      ranked_[static_cast<std::size_t>(p)] = row;
+    }
+    return;
+  }
+  ranked_.assign(static_cast<std::size_t>(k) * words_, 0);
   for (int p = 0; p < k; ++p) {
     const Word* succ = &successors_[static_cast<std::size_t>(rank_[p]) * words_];
     Word* row = &ranked_[static_cast<std::size_t>(p) * words_];
