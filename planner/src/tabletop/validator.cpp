@@ -80,6 +80,8 @@ std::optional<ValidationResult> checkStand(const Instance& instance, const Actio
 ValidationResult replay(const Instance& instance, const std::vector<Action>& actions) {
   Arrangement at = instance.startArrangement();
   const std::size_t n = instance.size();
+  std::vector<double> radii(n);
+  for (std::size_t j = 0; j < n; ++j) radii[j] = instance.radius(j);
   for (std::size_t k = 0; k < actions.size(); ++k) {
     const Action& a = actions[k];
     const int ak = static_cast<int>(k);
@@ -102,15 +104,15 @@ ValidationResult replay(const Instance& instance, const std::vector<Action>& act
       return fail(Violation::kPlaceOffTable, ak, a.object,
                   head() + "place " + pointText(a.place) + " of object " + std::to_string(a.object) +
                       " is not fully on the table");
+    // every other object in index order (the first overlap is the one reported); the radii
+    // read from one array, not from the instance's disks a stride apart
     for (std::size_t j = 0; j < n; ++j) {
-      if (static_cast<int>(j) == i) continue;
-      if (disksCollide(a.place, r, at[j], instance.radius(j))) {
-        const int other = instance.disk(j).id;
-        return fail(Violation::kPlaceOverlaps, ak, a.object,
-                    head() + "place " + pointText(a.place) + " of object " + std::to_string(a.object) +
-                        " overlaps object " + std::to_string(other) + " at " + pointText(at[j]),
-                    other);
-      }
+      if (!disksCollide(a.place, r, at[j], radii[j]) || static_cast<int>(j) == i) continue;
+      const int other = instance.disk(j).id;
+      return fail(Violation::kPlaceOverlaps, ak, a.object,
+                  head() + "place " + pointText(a.place) + " of object " + std::to_string(a.object) +
+                      " overlaps object " + std::to_string(other) + " at " + pointText(at[j]),
+                  other);
     }
     if (auto bad = checkStand(instance, a, ak, "place", a.place, a.place_stand)) return *bad;
     at[i] = a.place;
