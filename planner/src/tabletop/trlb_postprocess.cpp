@@ -1,4 +1,6 @@
 // TRLB's post-processing, and plan cost from an arbitrary robot position.
+#include <algorithm>
+
 #include "rearrange/tabletop/cost.h"
 #include "rearrange/tabletop/geometry.h"
 #include "rearrange/tabletop/trlb.h"
@@ -27,18 +29,29 @@ bool mergeRepeatedMoves(const Instance& instance, const Arrangement& start, cons
                         std::vector<Action>& actions, const Termination& stop) {
   bool changed_any = false;
   std::vector<int> index(actions.size());
+  // next[k]: the next action of the same object (actions.size(): none), one backward pass
+  // where a scan from every action was quadratic
+  std::vector<std::size_t> next(actions.size()), seen(instance.size());
   Arrangement at;
   std::vector<Action> trial;
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t k = 0; k < actions.size(); ++k) index[k] = instance.indexOf(actions[k].object);
+    std::fill(seen.begin(), seen.end(), actions.size());
+    for (std::size_t k = actions.size(); k-- > 0;) {
+      if (index[k] < 0) {
+        next[k] = actions.size();
+        continue;
+      }
+      next[k] = seen[static_cast<std::size_t>(index[k])];
+      seen[static_cast<std::size_t>(index[k])] = k;
+    }
     const double before = actionsCost(instance, robot, actions).total;
     for (std::size_t k1 = 0; k1 < actions.size() && !changed; ++k1) {
       // the clock (tens of nanoseconds a read) every 16th action: each is O(actions + objects)
       if ((k1 & 15) == 0 && stop.shouldStopNow()) return changed_any;
       const int o = index[k1];
-      std::size_t k2 = k1 + 1;
-      while (k2 < actions.size() && index[k2] != o) ++k2;
+      const std::size_t k2 = next[k1];
       if (k2 >= actions.size()) continue;
       const double r = instance.radius(o);
       const Vec2 a = actions[k1].pick, c = actions[k2].place;
