@@ -4,6 +4,38 @@
 #include <algorithm>
 
 namespace rearrange::tabletop {
+namespace {
+
+// uniformIndex(rng, N) of rng.h, the same draws and result, with N a constant: its two 64-bit
+// divisions (tens of cycles each) become multiplications
+template <std::uint64_t N>
+std::uint64_t indexBelow(Rng& rng) {
+  constexpr std::uint64_t limit = UINT64_MAX - UINT64_MAX % N;
+  std::uint64_t x;
+  do x = rng();
+  while (x >= limit);
+  return x % N;
+}
+
+std::uint64_t smallIndex(Rng& rng, std::uint64_t n) {
+  switch (n) {
+    case 2: return indexBelow<2>(rng);
+    case 3: return indexBelow<3>(rng);
+    case 4: return indexBelow<4>(rng);
+    case 5: return indexBelow<5>(rng);
+    case 6: return indexBelow<6>(rng);
+    case 7: return indexBelow<7>(rng);
+    case 8: return indexBelow<8>(rng);
+    default: return uniformIndex(rng, n);
+  }
+}
+
+// shuffle() of rng.h, the same permutation: a buffer set is a few objects, shuffled each round
+void shuffleFew(std::vector<int>& v, Rng& rng) {
+  for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[smallIndex(rng, i)]);
+}
+
+}  // namespace
 
 BufferAllocator::Outcome BufferAllocator::execute(
     const Table& table, const std::vector<double>& radii, const Arrangement& from,
@@ -138,7 +170,7 @@ int BufferAllocator::sampleBuffers() {
     // the clock (tens of nanoseconds a read) every 8th round, counted over calls: most calls
     // take one round
     if ((++rounds_ & 7) == 0 && stop_->shouldStopNow()) return -1;
-    shuffle(buffers_, *rng_);
+    shuffleFew(buffers_, *rng_);
     placed_.clear();
     bool ok = true;
     for (int b : buffers_) {

@@ -499,8 +499,9 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
   for (int c = 0; c < m; ++c)
     if (waiting_[c] == 0) ready_.push_back(c);
   comp_order_.clear();
+  prepareDivisors(m);  // uniform(): the draws of uniformIndex without its two divisions
   while (!ready_.empty()) {
-    const std::size_t pick = uniformIndex(rng, ready_.size());
+    const std::size_t pick = static_cast<std::size_t>(uniform(rng, static_cast<int>(ready_.size())));
     const int c = ready_[pick];
     ready_[pick] = ready_.back();
     ready_.pop_back();
