@@ -27,7 +27,23 @@ int popcount(const Word* s, int words) {
   return c;
 }
 
+// min(popcount(x), cap + 1): the instruction where the caller is built for it, else clearing
+// at most cap + 1 bits (no popcount); either way "more than cap bits" is the result > cap
+template <bool kPopcnt>
+inline int bitsUpTo(Word x, int cap) {
+  if constexpr (kPopcnt) {
+    return __builtin_popcountll(x);
+  } else {
+    int bits = 0;
+    for (; x != 0 && bits <= cap; ++bits) x &= x - 1;
+    return bits;
+  }
+}
+
 }  // namespace
+
+RunningBufferPlanner::RunningBufferPlanner(std::size_t states_per_limit, int retries)
+    : popcnt_(__builtin_cpu_supports("popcnt")), state_budget_(states_per_limit), retries_(retries) {}
 
 // uniformIndex(rng, n) without its two 64-bit divisions: the same rejection limit, taken from
 // a table, and x % n by Lemire's direct remainder (exact for 64-bit x with a 128-bit
@@ -150,7 +166,8 @@ int RunningBufferPlanner::search(int k, std::size_t max_states, Rng& rng, const 
   // word loops
   switch (words_) {
     case 1:
-      return searchWords<1>(k, max_states, rng, stop);
+      return popcnt_ ? searchOneWordPopcnt(k, max_states, rng, stop)
+                     : searchWords<1>(k, max_states, rng, stop);
     case 2:
       return searchWords<2>(k, max_states, rng, stop);
     default:
@@ -158,8 +175,8 @@ int RunningBufferPlanner::search(int k, std::size_t max_states, Rng& rng, const 
   }
 }
 
-template <int W>
-int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
+template <int W, bool kPopcnt>
+[[gnu::always_inline]] inline int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
                                       const Termination& stop) {
   const int words = W > 0 ? W : words_;
   sets_.clear();
@@ -240,14 +257,12 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
         const Word bit = Word{1} << next;
         const int was = (buf & bit) != 0 ? 1 : 0;
         // |new buffer| = |buffer(S)| + |added| - (next was buffered); over the limit when added
-        // has more than `slack` bits, found by clearing at most slack + 1 of them (no popcount);
+        // has more than `slack` bits;
         // buffer(S) depends on S only: a dead end for every path at this limit, known again at
         // once without a state (most children are dead ends)
         const int slack = limit_ - old_size + was;
-        Word rest = added_bits[c];
-        int bits = 0;
-        for (; rest != 0 && bits <= slack; ++bits) rest &= rest - 1;
-        if (rest != 0 || bits > slack) {
+        const int bits = bitsUpTo<kPopcnt>(added_bits[c], slack);
+        if (bits > slack) {
           ++dead_ends;
           continue;
         }
@@ -342,8 +357,8 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
   return 1;
 }
 
-template <int W>
-int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
+template <int W, bool kPopcnt>
+[[gnu::always_inline]] inline int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
   const int words = W > 0 ? W : words_;
   drawRank(k, rng);
   const Word* const successors = ranked_.data();
@@ -376,10 +391,8 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
           best_buf = buf & ~bit;
           break;
         }
-        Word rest = added;
-        int bits = 0;
-        for (; rest != 0 && bits <= room; ++bits) rest &= rest - 1;
-        if (rest != 0 || bits > room) continue;
+        const int bits = bitsUpTo<kPopcnt>(added, room);
+        if (bits > room) continue;
         const int key = bits * (k + 1) + size + bits - was;
         if (best < 0 || key <= best_key) {
           best = i;
@@ -440,6 +453,18 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
     order_.push_back(rank_[best]);
   }
   return 1;
+}
+
+// the one-word search and dive, compiled with popcnt: the same steps, the same results (after
+// their definitions: always_inline takes effect where it is seen)
+[[gnu::target("popcnt")]] int RunningBufferPlanner::searchOneWordPopcnt(int k, std::size_t max_states,
+                                                                        Rng& rng, const Termination& stop) {
+  return searchWords<1, true>(k, max_states, rng, stop);
+}
+
+[[gnu::target("popcnt")]] int RunningBufferPlanner::diveOneWordPopcnt(int k, Rng& rng,
+                                                                      const Termination& stop) {
+  return dive<1, true>(k, rng, stop);
 }
 
 std::size_t RunningBufferPlanner::footprintBytes() const {
@@ -555,7 +580,9 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
         }
         // a greedy dive is the search's first path at a tenth of its cost (no states); the
         // search itself only where the dive runs into a dead end
-        int again = words_ == 1 ? dive<1>(k, rng, stop) : words_ == 2 ? dive<2>(k, rng, stop) : dive<0>(k, rng, stop);
+        int again = words_ == 1   ? (popcnt_ ? diveOneWordPopcnt(k, rng, stop) : dive<1>(k, rng, stop))
+                    : words_ == 2 ? dive<2>(k, rng, stop)
+                                  : dive<0>(k, rng, stop);
         if (again == 0) again = search(k, limit_ >= k - 1 ? 0 : max_states, rng, stop);
         if (again < 0) {
           result = -1;

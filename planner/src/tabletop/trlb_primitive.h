@@ -43,8 +43,7 @@ class RunningBufferPlanner {
   // object is buffered, the least a cycle needs; each a greedy dive first, the full search
   // only where the dive dead-ends). Whatever the budget, one search stops at kHardStateCap
   // states (memory).
-  explicit RunningBufferPlanner(std::size_t states_per_limit = 0, int retries = 0)
-      : state_budget_(states_per_limit), retries_(retries) {}
+  explicit RunningBufferPlanner(std::size_t states_per_limit = 0, int retries = 0);
   void setStateBudget(std::size_t states_per_limit) { state_budget_ = states_per_limit; }
   void setRetries(int retries) { retries_ = retries; }
   static constexpr std::size_t kHardStateCap = std::size_t{1} << 22;
@@ -69,8 +68,13 @@ class RunningBufferPlanner {
   // DFS over subsets of one component (local vertex ids 0..k-1) within the current limit;
   // fills order_ on success. 1: found, 0: not within the limit, -1: stopped.
   int search(int k, std::size_t max_states, Rng& rng, const Termination& stop);
-  template <int W>  // W words per set, 0: words_
+  // W words per set, 0: words_; kPopcnt: bits counted by the popcnt instruction (one word only,
+  // inlined into a function built for it, where the CPU has it: the build is portable)
+  template <int W, bool kPopcnt = false>
   int searchWords(int k, std::size_t max_states, Rng& rng, const Termination& stop);
+  int searchOneWordPopcnt(int k, std::size_t max_states, Rng& rng, const Termination& stop);
+  int diveOneWordPopcnt(int k, Rng& rng, const Termination& stop);
+  bool popcnt_;  // the CPU has popcnt
   // findState: the state with this set, or -1 and the free slot where newState puts it
   template <int W>
   int newState(const Word* set, const Word* buffer, int size, int parent, int last,
@@ -98,7 +102,7 @@ class RunningBufferPlanner {
 
   // One greedy path at the current limit, the search's first: 1 with order_ filled, 0 at a
   // dead end.
-  template <int W>
+  template <int W, bool kPopcnt = false>
   int dive(int k, Rng& rng, const Termination& stop);  // -1: stopped
   int bufferedCount(int k);  // of order_
   std::size_t state_budget_ = 0;
