@@ -486,6 +486,7 @@ int RunningBufferPlanner::bufferedCount(int k) {
     const Word* succ = &successors_[static_cast<std::size_t>(g) * words_];
     for (int w = 0; w < words_; ++w) {
       const Word fresh = succ[w] & ~placed[w] & ~buffered[w];
+      if (fresh == 0) continue;  // most steps buffer nothing new: no count to take
       buffered[w] |= fresh;
       count += popcount(&fresh, 1);
     }
