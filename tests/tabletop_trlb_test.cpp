@@ -31,6 +31,15 @@ DependencyGraph graphOf(int n, const std::vector<std::pair<int, int>>& edges) {
   return g;
 }
 
+// n vertices, each ordered pair an edge with probability p (draws from rng, row by row)
+DependencyGraph randomGraph(int n, double p, Rng& rng) {
+  std::vector<std::pair<int, int>> edges;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (i != j && uniform01(rng) < p) edges.push_back({i, j});
+  return graphOf(n, edges);
+}
+
 DependencyGraph complete(int n) {
   std::vector<std::pair<int, int>> edges;
   for (int i = 0; i < n; ++i)
@@ -132,11 +141,7 @@ TEST(TrlbRunningBuffer, ExactSearchMatchesBruteForceOnRandomGraphs) {
   for (std::uint64_t seed = 1; seed <= 60; ++seed) {
     Rng rng(seed);
     const int n = 2 + static_cast<int>(uniformIndex(rng, 5));  // 2..6
-    std::vector<std::pair<int, int>> edges;
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        if (i != j && uniform01(rng) < 0.4) edges.push_back({i, j});
-    const DependencyGraph g = graphOf(n, edges);
+    const DependencyGraph g = randomGraph(n, 0.4, rng);
     // brute force: the best order is the best over all permutations that respect nothing
     // but the cost (components need not be kept together for the minimum)
     std::vector<int> order(n);
@@ -180,6 +185,42 @@ TEST(TrlbRunningBuffer, DeadEndsAreNotStoredAsStates) {
   // k - 1 roots, then at limit k - 1: the root, its k children, and one child per later step
   // (every object left is free once the first is placed)
   EXPECT_EQ(rbm.statesCreated(), static_cast<std::uint64_t>(3 * k - 1));
+}
+
+// The popcnt path of the one-word search and dive and the portable one take the same steps:
+// the same plan, running buffer, states and children weighed on random graphs whose cycles
+// need buffers and retries (components of up to 40 objects, the default budget and retries).
+TEST(TrlbRunningBuffer, PopcntAndPortableCountingGiveTheSamePlans) {
+  RunningBufferPlanner hw(3000, 8), portable(3000, 8);
+  hw.usePopcnt(true);
+  portable.usePopcnt(false);
+  int with_buffers = 0;  // graphs whose plan needs two running buffers or more
+  std::uint64_t states = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    Rng gen(seed);
+    const int n = 8 + static_cast<int>(uniformIndex(gen, 33));  // 8..40
+    const DependencyGraph g = randomGraph(n, 3.0 / n, gen);
+    Rng rng_hw(seed), rng_portable(seed);
+    std::vector<PrimitiveStep> a, b;
+    ASSERT_TRUE(hw.plan(g, rng_hw, Termination(), a));
+    ASSERT_TRUE(portable.plan(g, rng_portable, Termination(), b));
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].object, b[i].object);
+      EXPECT_EQ(a[i].to_buffer, b[i].to_buffer);
+    }
+    EXPECT_EQ(hw.runningBuffer(), portable.runningBuffer());
+    EXPECT_EQ(hw.statesCreated(), portable.statesCreated());
+    EXPECT_EQ(hw.childrenWeighed(), portable.childrenWeighed());
+    EXPECT_EQ(rng_hw(), rng_portable());  // the same draws
+    with_buffers += hw.runningBuffer() >= 2 ? 1 : 0;
+    states += hw.statesCreated();
+  }
+  // the graphs exercise the search: buffers, retries and tens of thousands of states (40 and
+  // 49060 today)
+  EXPECT_GE(with_buffers, 30);
+  EXPECT_GT(states, 10000u);
 }
 
 TEST(TrlbPostProcess, DropsNullMovesAndMergesMovesOfOneObject) {

@@ -46,6 +46,9 @@ class RunningBufferPlanner {
   explicit RunningBufferPlanner(std::size_t states_per_limit = 0, int retries = 0);
   void setStateBudget(std::size_t states_per_limit) { state_budget_ = states_per_limit; }
   void setRetries(int retries) { retries_ = retries; }
+  // Counts bits with the popcnt instruction where the CPU has it (the default); off: the
+  // portable counting, the same plans (a test compares the two).
+  void usePopcnt(bool on) { popcnt_ = on && __builtin_cpu_supports("popcnt"); }
   static constexpr std::size_t kHardStateCap = std::size_t{1} << 22;
 
   // Plans over graph.objects; successors[g] lists the s that must leave before g is placed.
