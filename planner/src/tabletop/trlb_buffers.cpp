@@ -4,6 +4,38 @@
 #include <algorithm>
 
 namespace rearrange::tabletop {
+namespace {
+
+// uniformIndex(rng, N) of rng.h, the same draws and result, with N a constant: its two 64-bit
+// divisions (tens of cycles each) become multiplications
+template <std::uint64_t N>
+std::uint64_t indexBelow(Rng& rng) {
+  constexpr std::uint64_t limit = UINT64_MAX - UINT64_MAX % N;
+  std::uint64_t x;
+  do x = rng();
+  while (x >= limit);
+  return x % N;
+}
+
+std::uint64_t smallIndex(Rng& rng, std::uint64_t n) {
+  switch (n) {
+    case 2: return indexBelow<2>(rng);
+    case 3: return indexBelow<3>(rng);
+    case 4: return indexBelow<4>(rng);
+    case 5: return indexBelow<5>(rng);
+    case 6: return indexBelow<6>(rng);
+    case 7: return indexBelow<7>(rng);
+    case 8: return indexBelow<8>(rng);
+    default: return uniformIndex(rng, n);
+  }
+}
+
+// shuffle() of rng.h, the same permutation: a buffer set is a few objects, shuffled each round
+void shuffleFew(std::vector<int>& v, Rng& rng) {
+  for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[smallIndex(rng, i)]);
+}
+
+}  // namespace
 
 BufferAllocator::Outcome BufferAllocator::execute(
     const Table& table, const std::vector<double>& radii, const Arrangement& from,
@@ -119,10 +151,15 @@ long BufferAllocator::allocateSegment(std::size_t begin, std::size_t end) {
 
 bool BufferAllocator::clearOf(const Vec2& p, double r, const std::vector<Circle>& obstacles,
                               std::size_t from) {
-  for (std::size_t i = from; i < obstacles.size(); ++i) {
-    ++disk_tests_;
-    if (disksCollide(p, r, obstacles[i].centre, obstacles[i].radius)) return false;
-  }
+  // the count kept in a local: a member incremented in the loop is a store per test
+  const Circle* const begin = obstacles.data() + from;
+  const Circle* const end = obstacles.data() + obstacles.size();
+  for (const Circle* c = begin; c < end; ++c)
+    if (disksCollide(p, r, c->centre, c->radius)) {
+      disk_tests_ += static_cast<std::uint64_t>(c - begin) + 1;
+      return false;
+    }
+  disk_tests_ += static_cast<std::uint64_t>(end > begin ? end - begin : 0);
   return true;
 }
 
@@ -130,8 +167,10 @@ int BufferAllocator::sampleBuffers() {
   if (buffers_.empty()) return 1;
   const std::vector<double>& radii = *radii_;
   for (int round = 0; round < params_->rounds; ++round) {
-    if ((round & 7) == 0 && stop_->shouldStopNow()) return -1;
-    shuffle(buffers_, *rng_);
+    // the clock (tens of nanoseconds a read) every 8th round, counted over calls: most calls
+    // take one round
+    if ((++rounds_ & 7) == 0 && stop_->shouldStopNow()) return -1;
+    shuffleFew(buffers_, *rng_);
     placed_.clear();
     bool ok = true;
     for (int b : buffers_) {

@@ -27,7 +27,23 @@ int popcount(const Word* s, int words) {
   return c;
 }
 
+// min(popcount(x), cap + 1): the instruction where the caller is built for it, else clearing
+// at most cap + 1 bits (no popcount); either way "more than cap bits" is the result > cap
+template <bool kPopcnt>
+inline int bitsUpTo(Word x, int cap) {
+  if constexpr (kPopcnt) {
+    return __builtin_popcountll(x);
+  } else {
+    int bits = 0;
+    for (; x != 0 && bits <= cap; ++bits) x &= x - 1;
+    return bits;
+  }
+}
+
 }  // namespace
+
+RunningBufferPlanner::RunningBufferPlanner(std::size_t states_per_limit, int retries)
+    : popcnt_(__builtin_cpu_supports("popcnt")), state_budget_(states_per_limit), retries_(retries) {}
 
 // uniformIndex(rng, n) without its two 64-bit divisions: the same rejection limit, taken from
 // a table, and x % n by Lemire's direct remainder (exact for 64-bit x with a 128-bit
@@ -93,21 +109,20 @@ void RunningBufferPlanner::growTable() {
   }
 }
 
+// inlined into the search: an out-of-line call spilled a dozen registers per state
 template <int W>
-int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int size, int parent,
+[[gnu::always_inline]] inline int RunningBufferPlanner::newState(const Word* set, const Word* buffer, int size, int parent,
                                    int last, std::size_t slot) {
   const int words = W > 0 ? W : words_;
-  const int id = static_cast<int>(parent_.size());
+  const int id = static_cast<int>(meta_.size());
   for (int w = 0; w < words; ++w) {
     sets_.push_back(set[w]);
     buffers_.push_back(buffer[w]);
   }
-  parent_.push_back(parent);
-  last_.push_back(last);
-  buffer_size_.push_back(size);
+  meta_.push_back(Meta{parent, last, size});
   ++states_created_;
   // keep the load factor under one half; `slot` (from findState) is stale after a growth
-  if (2 * (parent_.size() + 1) > table_.size()) {
+  if (2 * (meta_.size() + 1) > table_.size()) {
     growTable();
     findState<W>(set, slot);
   }
@@ -124,9 +139,19 @@ void RunningBufferPlanner::drawRank(int k, Rng& rng) {
   for (int i = k; i > 1; --i) std::swap(rank_[i - 1], rank_[uniform(rng, i)]);
   position_.resize(k);
   for (int p = 0; p < k; ++p) position_[rank_[p]] = p;
-  ranked_.assign(static_cast<std::size_t>(k) * words_, 0);
   candidates_.resize(k);
   added_.resize(k);
+  if (words_ == 1) {  // a row per object, built in a register
+    ranked_.resize(static_cast<std::size_t>(k));
+    for (int p = 0; p < k; ++p) {
+      Word row = 0;
+      for (Word bits = successors_[static_cast<std::size_t>(rank_[p])]; bits != 0; bits &= bits - 1)
+        row |= Word{1} << position_[__builtin_ctzll(bits)];
+      ranked_[static_cast<std::size_t>(p)] = row;
+    }
+    return;
+  }
+  ranked_.assign(static_cast<std::size_t>(k) * words_, 0);
   for (int p = 0; p < k; ++p) {
     const Word* succ = &successors_[static_cast<std::size_t>(rank_[p]) * words_];
     Word* row = &ranked_[static_cast<std::size_t>(p) * words_];
@@ -141,7 +166,8 @@ int RunningBufferPlanner::search(int k, std::size_t max_states, Rng& rng, const 
   // word loops
   switch (words_) {
     case 1:
-      return searchWords<1>(k, max_states, rng, stop);
+      return popcnt_ ? searchOneWordPopcnt(k, max_states, rng, stop)
+                     : searchWords<1>(k, max_states, rng, stop);
     case 2:
       return searchWords<2>(k, max_states, rng, stop);
     default:
@@ -149,15 +175,13 @@ int RunningBufferPlanner::search(int k, std::size_t max_states, Rng& rng, const 
   }
 }
 
-template <int W>
-int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
+template <int W, bool kPopcnt>
+[[gnu::always_inline]] inline int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
                                       const Termination& stop) {
   const int words = W > 0 ? W : words_;
   sets_.clear();
   buffers_.clear();
-  parent_.clear();
-  last_.clear();
-  buffer_size_.clear();
+  meta_.clear();
   // the pools of a bounded search: reserved once, so no search copies them while growing
   if (max_states > 0) {
     // at most 64 MiB of sets up front: a component of 20000 objects has a budget of 2 k^2 =
@@ -167,9 +191,7 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
                                      (std::size_t{64} << 20) / (sizeof(Word) * words));
     sets_.reserve(cap * words);
     buffers_.reserve(cap * words);
-    parent_.reserve(cap);
-    last_.reserve(cap);
-    buffer_size_.reserve(cap);
+    meta_.reserve(cap);
   }
   if (table_.empty()) table_.assign(256, Slot{});  // most searches never grow it
   if (++stamp_ == 0) {  // wrapped: stale stamps could match again
@@ -205,86 +227,113 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
     if ((++expansions & poll_mask) == 0 && stop.shouldStopNow()) return -1;
     const int old = stack_.back();
     stack_.pop_back();
-    // copy: the pools below may reallocate
-    std::memcpy(old_set, &sets_[static_cast<std::size_t>(old) * words], sizeof(Word) * words);
-    std::memcpy(old_buf, &buffers_[static_cast<std::size_t>(old) * words], sizeof(Word) * words);
-    const int old_size = buffer_size_[old];
-    // an object whose remaining blockers all sit in buffers already goes to its goal without
-    // growing any later buffer (buffer(S + g) = buffer(S) - g for every later S): take it
-    // alone, which keeps the search exact and shrinks it a lot
-    // candidates_ is sized k once per search: filled by index, no push_back per candidate
-    int* const candidates = candidates_.data();
-    int count = 0;
-    // added[c]: the blockers candidate c newly sends to buffers (DG[c] \ S \ buffer(S), one
-    // word); none: it is free
-    Word* const added_bits = added_.data();
-    for (int w = 0; w < words && count >= 0; ++w)
-      for (Word open = full[w] & ~old_set[w]; open != 0; open &= open - 1) {
-        const int i = w * 64 + __builtin_ctzll(open);
-        const Word* succ = &successors[static_cast<std::size_t>(i) * words];
-        bool free = true;
-        if constexpr (W == 1) {
-          added_bits[count] = succ[0] & ~old_set[0] & ~old_buf[0];
-          free = added_bits[count] == 0;
-        } else {
-          for (int u = 0; u < words && free; ++u) free = (succ[u] & ~old_set[u] & ~old_buf[u]) == 0;
-        }
-        if (free) {
+    children_.clear();
+    if constexpr (W == 1) {
+      // one word: S and buffer(S) copied to registers (the pools may reallocate below, and the
+      // stores to added_bits cannot alias them); the same candidates, tests and children in
+      // the same order as the general case
+      const Word set = sets_[static_cast<std::size_t>(old)];
+      const Word buf = buffers_[static_cast<std::size_t>(old)];
+      const int old_size = meta_[static_cast<std::size_t>(old)].size;
+      const Word all = full[0];
+      int* const candidates = candidates_.data();
+      Word* const added_bits = added_.data();
+      int count = 0;
+      for (Word open = all & ~set; open != 0; open &= open - 1) {
+        const int i = __builtin_ctzll(open);
+        const Word added = successors[i] & ~set & ~buf;
+        if (added == 0) {  // free: alone (see below)
           candidates[0] = i;
-          if constexpr (W == 1) added_bits[0] = 0;
-          count = -1;  // alone
+          added_bits[0] = 0;
+          count = 1;
           break;
         }
-        candidates[count++] = i;
+        candidates[count] = i;
+        added_bits[count++] = added;
       }
-    if (count < 0) count = 1;
-    children_weighed_ += static_cast<std::uint64_t>(count);
-    children_.clear();
-    for (int c = 0; c < count; ++c) {
-      const int next = candidates[c];
-      int new_size;
-      if constexpr (W == 1) {
+      children_weighed_ += static_cast<std::uint64_t>(count);
+      for (int c = 0; c < count; ++c) {
+        const int next = candidates[c];
+        const Word bit = Word{1} << next;
+        const int was = (buf & bit) != 0 ? 1 : 0;
         // |new buffer| = |buffer(S)| + |added| - (next was buffered); over the limit when added
-        // has more than `slack` bits, found by clearing at most slack + 1 of them (no popcount)
-        const int was = testBit(old_buf, next) ? 1 : 0;
+        // has more than `slack` bits;
+        // buffer(S) depends on S only: a dead end for every path at this limit, known again at
+        // once without a state (most children are dead ends)
         const int slack = limit_ - old_size + was;
-        Word rest = added_bits[c];
-        int bits = 0;
-        for (; rest != 0 && bits <= slack; ++bits) rest &= rest - 1;
-        if (rest != 0 || bits > slack) {
+        const int bits = bitsUpTo<kPopcnt>(added_bits[c], slack);
+        if (bits > slack) {
           ++dead_ends;
           continue;
         }
-        new_size = old_size + bits - was;
-        new_buf[0] = (old_buf[0] | added_bits[c]) & ~(Word{1} << next);
-      } else {
+        const int new_size = old_size + bits - was;
+        // over the limit, or a set already met: no state either way
+        if (std::max(old_size, new_size + was) > limit_) continue;
+        const Word next_set = set | bit;
+        if (findState<1>(&next_set, slot) >= 0) continue;
+        const Word new_buf = (buf | added_bits[c]) & ~bit;
+        const int id = newState<1>(&next_set, &new_buf, new_size, old, next, slot);
+        if (next_set == all) {
+          found = id;
+          break;
+        }
+        children_.push_back({bits * (k + 1) + new_size, id});  // bits: newly buffered
+      }
+    } else {
+      // copy: the pools below may reallocate
+      std::memcpy(old_set, &sets_[static_cast<std::size_t>(old) * words], sizeof(Word) * words);
+      std::memcpy(old_buf, &buffers_[static_cast<std::size_t>(old) * words], sizeof(Word) * words);
+      const int old_size = meta_[static_cast<std::size_t>(old)].size;
+      // an object whose remaining blockers all sit in buffers already goes to its goal without
+      // growing any later buffer (buffer(S + g) = buffer(S) - g for every later S): take it
+      // alone, which keeps the search exact and shrinks it a lot
+      // candidates_ is sized k once per search: filled by index, no push_back per candidate
+      int* const candidates = candidates_.data();
+      int count = 0;
+      for (int w = 0; w < words && count >= 0; ++w)
+        for (Word open = full[w] & ~old_set[w]; open != 0; open &= open - 1) {
+          const int i = w * 64 + __builtin_ctzll(open);
+          const Word* succ = &successors[static_cast<std::size_t>(i) * words];
+          bool free = true;
+          for (int u = 0; u < words && free; ++u) free = (succ[u] & ~old_set[u] & ~old_buf[u]) == 0;
+          if (free) {
+            candidates[0] = i;
+            count = -1;  // alone
+            break;
+          }
+          candidates[count++] = i;
+        }
+      if (count < 0) count = 1;
+      children_weighed_ += static_cast<std::uint64_t>(count);
+      for (int c = 0; c < count; ++c) {
+        const int next = candidates[c];
         // new_buffer = (buffer(S) U (DG[next] \ S)) \ {next}
         const Word* succ = &successors[static_cast<std::size_t>(next) * words];
         for (int w = 0; w < words; ++w) new_buf[w] = (old_buf[w] | (succ[w] & ~old_set[w]));
         clearBit(new_buf, next);
-        new_size = popcount(new_buf, words);
+        const int new_size = popcount(new_buf, words);
         if (new_size > limit_) {
           // buffer(S) depends on S only: a dead end for every path at this limit, known again
           // at once without a state (most children are dead ends)
           ++dead_ends;
           continue;
         }
+        // over the limit, or a set already met: no state either way (the test without a lookup
+        // first)
+        const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
+        if (cost > limit_) continue;  // another path into the same set may still be cheaper
+        std::memcpy(next_set, old_set, sizeof(Word) * words);
+        setBit(next_set, next);
+        if (findState<W>(next_set, slot) >= 0) continue;
+        const int id = newState<W>(next_set, new_buf, new_size, old, next, slot);
+        if (std::memcmp(next_set, full, sizeof(Word) * words) == 0) {
+          found = id;
+          break;
+        }
+        // objects this step newly sends to a buffer: each costs an extra action
+        const int added = new_size - old_size + (testBit(old_buf, next) ? 1 : 0);
+        children_.push_back({added * (k + 1) + new_size, id});
       }
-      // over the limit, or a set already met: no state either way (the test without a lookup
-      // first)
-      const int cost = std::max(old_size, new_size + (testBit(old_buf, next) ? 1 : 0));
-      if (cost > limit_) continue;  // another path into the same set may still be cheaper
-      std::memcpy(next_set, old_set, sizeof(Word) * words);
-      setBit(next_set, next);
-      if (findState<W>(next_set, slot) >= 0) continue;
-      const int id = newState<W>(next_set, new_buf, new_size, old, next, slot);
-      if (std::memcmp(next_set, full, sizeof(Word) * words) == 0) {
-        found = id;
-        break;
-      }
-      // objects this step newly sends to a buffer: each costs an extra action
-      const int added = new_size - old_size + (testBit(old_buf, next) ? 1 : 0);
-      children_.push_back({added * (k + 1) + new_size, id});
     }
     // the child sending the fewest new objects to buffers is expanded first, then the one with
     // the smallest buffer (ties in the search's random order); a stable insertion sort, largest
@@ -296,66 +345,85 @@ int RunningBufferPlanner::searchWords(int k, std::size_t max_states, Rng& rng,
       children_[j] = c;
     }
     for (const auto& c : children_) stack_.push_back(c.second);
-    if (found < 0 && ((max_states > 0 && parent_.size() + dead_ends >= max_states) ||
-                      parent_.size() >= kHardStateCap))
+    if (found < 0 && ((max_states > 0 && meta_.size() + dead_ends >= max_states) ||
+                      meta_.size() >= kHardStateCap))
       return 0;
   }
   if (found < 0) return 0;
   order_.clear();
-  for (int s = found; parent_[s] >= 0; s = parent_[s]) order_.push_back(rank_[last_[s]]);
+  for (int s = found; meta_[static_cast<std::size_t>(s)].parent >= 0; s = meta_[static_cast<std::size_t>(s)].parent)
+    order_.push_back(rank_[meta_[static_cast<std::size_t>(s)].last]);
   std::reverse(order_.begin(), order_.end());
   return 1;
 }
 
-template <int W>
-int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
+template <int W, bool kPopcnt>
+[[gnu::always_inline]] inline int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
   const int words = W > 0 ? W : words_;
   drawRank(k, rng);
   const Word* const successors = ranked_.data();
+  order_.clear();
+  // a step is O(k * words): the clock (tens of nanoseconds a read) after every 64th step on
+  // small components (plan() polls between retries), after every step on large ones (20000
+  // objects: k steps take minutes)
+  const int poll_mask = static_cast<std::uint64_t>(k) * words > 4096 ? 0 : 63;
+  if constexpr (W == 1) {
+    // one word: the sets in registers; the same choices as the general case below, with
+    // |cand| = size + |added| - was and added counted only up to the limit
+    const Word all = k == 64 ? ~Word{0} : (Word{1} << k) - 1;
+    Word set = 0, buf = 0;
+    int size = 0;
+    for (int step = 0; step < k; ++step) {
+      if (step > 0 && (step & poll_mask) == 0 && stop.shouldStopNow()) return -1;
+      // the child the search would pop first: a free object, else the smallest key, the last
+      // in the search's order (bit order) among equal keys
+      int best = -1, best_key = 0, best_size = 0;
+      Word best_buf = 0;
+      const int room = limit_ - size;  // std::max(size, new_size + was) <= limit_
+      for (Word open = all & ~set; open != 0; open &= open - 1) {
+        const int i = __builtin_ctzll(open);
+        const Word bit = Word{1} << i;
+        const Word added = successors[i] & ~set & ~buf;
+        const int was = (buf & bit) != 0 ? 1 : 0;
+        if (added == 0) {
+          best = i;
+          best_size = size - was;
+          best_buf = buf & ~bit;
+          break;
+        }
+        const int bits = bitsUpTo<kPopcnt>(added, room);
+        if (bits > room) continue;
+        const int key = bits * (k + 1) + size + bits - was;
+        if (best < 0 || key <= best_key) {
+          best = i;
+          best_key = key;
+          best_size = size + bits - was;
+          best_buf = (buf | added) & ~bit;
+        }
+      }
+      children_weighed_ += static_cast<std::uint64_t>(k - step);
+      if (best < 0) return 0;
+      set |= Word{1} << best;
+      buf = best_buf;
+      size = best_size;
+      order_.push_back(rank_[best]);
+    }
+    return 1;
+  }
   scratch_.assign(4 * static_cast<std::size_t>(words), 0);
   Word* set = scratch_.data();
   Word* buf = set + words;
   Word* cand = buf + words;
   Word* best_buf = cand + words;
   int size = 0;
-  order_.clear();
   for (int step = 0; step < k; ++step) {
-    // each step is O(k * words): k steps on a 20000-object component take minutes
-    if (stop.shouldStopNow()) return -1;
+    if (step > 0 && (step & poll_mask) == 0 && stop.shouldStopNow()) return -1;
     // the child the search would pop first: a free object, else the smallest key, the last
-    // in the search's order among equal keys
+    // in the search's order among equal keys (renumbered: bit order is the search's order)
     int best = -1, best_key = 0, best_size = 0;
-    // renumbered: bit order is the search's order; one word: only the objects not yet placed
-    Word open = W == 1 ? (k == 64 ? ~Word{0} : (Word{1} << k) - 1) & ~set[0] : 0;
-    for (int i = W == 1 ? (open != 0 ? __builtin_ctzll(open) : k) : 0; i < k;
-         i = W == 1 ? (open &= open - 1, open != 0 ? __builtin_ctzll(open) : k) : i + 1) {
-      if (W != 1 && testBit(set, i)) continue;
+    for (int i = 0; i < k; ++i) {
+      if (testBit(set, i)) continue;
       const Word* succ = &successors[static_cast<std::size_t>(i) * words];
-      if constexpr (W == 1) {
-        // as below, with |cand| = size + |added| - was and added counted only up to the limit
-        const Word added = succ[0] & ~set[0] & ~buf[0];
-        const int was = testBit(buf, i) ? 1 : 0;
-        if (added == 0) {
-          best = i;
-          best_size = size - was;
-          best_buf[0] = buf[0] & ~(Word{1} << i);
-          break;
-        }
-        Word rest = added;
-        int bits = 0;
-        const int room = limit_ - size;  // std::max(size, new_size + was) <= limit_
-        for (; rest != 0 && bits <= room; ++bits) rest &= rest - 1;
-        if (rest != 0 || bits > room) continue;
-        const int new_size = size + bits - was;
-        const int key = bits * (k + 1) + new_size;
-        if (best < 0 || key <= best_key) {
-          best = i;
-          best_key = key;
-          best_size = new_size;
-          best_buf[0] = (buf[0] | added) & ~(Word{1} << i);
-        }
-        continue;
-      }
       bool free = true;
       for (int w = 0; w < words && free; ++w) free = (succ[w] & ~set[w] & ~buf[w]) == 0;
       for (int w = 0; w < words; ++w) cand[w] = buf[w] | (succ[w] & ~set[w]);
@@ -387,9 +455,21 @@ int RunningBufferPlanner::dive(int k, Rng& rng, const Termination& stop) {
   return 1;
 }
 
+// the one-word search and dive, compiled with popcnt: the same steps, the same results (after
+// their definitions: always_inline takes effect where it is seen)
+[[gnu::target("popcnt")]] int RunningBufferPlanner::searchOneWordPopcnt(int k, std::size_t max_states,
+                                                                        Rng& rng, const Termination& stop) {
+  return searchWords<1, true>(k, max_states, rng, stop);
+}
+
+[[gnu::target("popcnt")]] int RunningBufferPlanner::diveOneWordPopcnt(int k, Rng& rng,
+                                                                      const Termination& stop) {
+  return dive<1, true>(k, rng, stop);
+}
+
 std::size_t RunningBufferPlanner::footprintBytes() const {
   return sizeof(Word) * (sets_.capacity() + buffers_.capacity() + successors_.capacity() + ranked_.capacity()) +
-         sizeof(int) * (parent_.capacity() + last_.capacity() + buffer_size_.capacity() + stack_.capacity()) +
+         sizeof(Meta) * meta_.capacity() + sizeof(int) * stack_.capacity() +
          sizeof(Slot) * table_.capacity();
 }
 
@@ -406,6 +486,7 @@ int RunningBufferPlanner::bufferedCount(int k) {
     const Word* succ = &successors_[static_cast<std::size_t>(g) * words_];
     for (int w = 0; w < words_; ++w) {
       const Word fresh = succ[w] & ~placed[w] & ~buffered[w];
+      if (fresh == 0) continue;  // most steps buffer nothing new: no count to take
       buffered[w] |= fresh;
       count += popcount(&fresh, 1);
     }
@@ -444,8 +525,9 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
   for (int c = 0; c < m; ++c)
     if (waiting_[c] == 0) ready_.push_back(c);
   comp_order_.clear();
+  prepareDivisors(m);  // uniform(): the draws of uniformIndex without its two divisions
   while (!ready_.empty()) {
-    const std::size_t pick = uniformIndex(rng, ready_.size());
+    const std::size_t pick = static_cast<std::size_t>(uniform(rng, static_cast<int>(ready_.size())));
     const int c = ready_[pick];
     ready_[pick] = ready_.back();
     ready_.pop_back();
@@ -492,9 +574,16 @@ bool RunningBufferPlanner::plan(const DependencyGraph& graph, Rng& rng, const Te
       // the spread of the count grows with the component: more tries on large ones
       const int retries = retries_ * (k >= 64 ? k / 16 : 1);
       for (int r = 0; r < retries && best > 1; ++r) {
+        // a small component's dive reads no clock: every 8th retry does
+        if ((r & 7) == 7 && stop.shouldStopNow()) {
+          result = -1;
+          break;
+        }
         // a greedy dive is the search's first path at a tenth of its cost (no states); the
         // search itself only where the dive runs into a dead end
-        int again = words_ == 1 ? dive<1>(k, rng, stop) : words_ == 2 ? dive<2>(k, rng, stop) : dive<0>(k, rng, stop);
+        int again = words_ == 1   ? (popcnt_ ? diveOneWordPopcnt(k, rng, stop) : dive<1>(k, rng, stop))
+                    : words_ == 2 ? dive<2>(k, rng, stop)
+                                  : dive<0>(k, rng, stop);
         if (again == 0) again = search(k, limit_ >= k - 1 ? 0 : max_states, rng, stop);
         if (again < 0) {
           result = -1;
