@@ -183,13 +183,16 @@ int main(int argc, char** argv) {
         // STRAP and ORLA* under the closest-point model; their plans again with optimal stands
         const Run strap = planOnce("strap", closest, limit, deriveSeed(inst_seed, 1));
         const Run fitted = withStands(reachable, strap);
-        const Run orla = withStands(reachable, planOnce("orla", closest, limit, deriveSeed(inst_seed, 3)));
+        const Run orla =
+            withStands(reachable, planOnce("orla", closest, limit, deriveSeed(inst_seed, 3)));
         const Run mine = planOnce("mobile-reach", reachable, limit, deriveSeed(inst_seed, 2));
         const bool ok = strap.valid && fitted.valid && orla.valid && mine.valid;
         const double ratio = ok ? mine.cost / strap.cost : 0;
-        std::printf("%4g %5.2f %4d %9.3f (%2zu) %13.3f (%2zu) %13.3f (%2zu) %15.3f (%2zu) %8.3f%s\n", n, density,
-                    k, strap.cost, strap.actions, fitted.cost, fitted.actions, orla.cost, orla.actions,
-                    mine.cost, mine.actions, ratio, ok ? "" : "  (a plan missing or invalid)");
+        std::printf(
+            "%4g %5.2f %4d %9.3f (%2zu) %13.3f (%2zu) %13.3f (%2zu) %15.3f (%2zu) %8.3f%s\n", n,
+            density, k, strap.cost, strap.actions, fitted.cost, fitted.actions, orla.cost,
+            orla.actions, mine.cost, mine.actions, ratio,
+            ok ? "" : "  (a plan missing or invalid)");
         std::fflush(stdout);
         if (simulate) {
           // STRAP's plan from the closest points: within reach (reach >= 0.5 on a 2 x 1 table)

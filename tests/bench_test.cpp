@@ -363,20 +363,25 @@ TEST(BenchSpec, ReachAxisAndOptimalStands) {
   for (const Json& row : rows) {
     EXPECT_TRUE(row["valid"].get<bool>()) << row.dump();
     const double reach = row["reach"].get<double>();
-    EXPECT_NE(row["key"].get<std::string>().find("/R=" + Json(reach).dump() + "/"), std::string::npos) << row["key"];
+    EXPECT_NE(row["key"].get<std::string>().find("/R=" + Json(reach).dump() + "/"),
+              std::string::npos)
+        << row["key"];
     seeds_by_instance[row["instance"].dump()].insert(row["instance_seed"].get<std::uint64_t>());
   }
   for (const auto& [instance, seeds] : seeds_by_instance) EXPECT_EQ(seeds.size(), 1u) << instance;
   // the fitted row of instance 1 at reach 0.6, replayed through the CLI
   const Json* fitted = nullptr;
   for (const Json& row : rows)
-    if (row["planner"] == "TRLB + stands" && row["instance"] == 1 && row["reach"] == 0.6) fitted = &row;
+    if (row["planner"] == "TRLB + stands" && row["instance"] == 1 && row["reach"] == 0.6)
+      fitted = &row;
   ASSERT_NE(fitted, nullptr);
-  ASSERT_EQ(runCli("generate --objects 6 --density 0.2 --robot mobile --table 2,1 --reach 0.6 --seed " +
-                   (*fitted)["instance_seed"].dump() + " -o " + dir.file("inst.json"))
-                .exit_code,
-            0);
-  ASSERT_EQ(runCli("plan " + dir.file("inst.json") + " --planner trlb --time-limit 10 --optimize-stands --seed " +
+  ASSERT_EQ(
+      runCli("generate --objects 6 --density 0.2 --robot mobile --table 2,1 --reach 0.6 --seed " +
+             (*fitted)["instance_seed"].dump() + " -o " + dir.file("inst.json"))
+          .exit_code,
+      0);
+  ASSERT_EQ(runCli("plan " + dir.file("inst.json") +
+                   " --planner trlb --time-limit 10 --optimize-stands --seed " +
                    (*fitted)["seed"].dump() + " -o " + dir.file("plan.json"))
                 .exit_code,
             0);
@@ -391,26 +396,33 @@ TEST(BenchSpec, ReachAxisAndOptimalStands) {
     const char* message;
   };
   const std::vector<Case> cases = {
-      {"robots", Json::array({"mobile", "stationary"}), "reach: is the mobile robot's; robots has stationary"},
+      {"robots", Json::array({"mobile", "stationary"}),
+       "reach: is the mobile robot's; robots has stationary"},
       {"table", Json::array({2, 0}), "table: must be [width, height], both in (0, 1000]"},
       {"reach", Json::array({0}), "reach[0]: must be positive"},
-      {"planners", Json::parse(R"([{"planner": "trlb", "stands": "best"}])"), "planners[0].stands: must be \"optimal\""},
+      {"planners", Json::parse(R"([{"planner": "trlb", "stands": "best"}])"),
+       "planners[0].stands: must be \"optimal\""},
   };
   for (const Case& c : cases) {
     Json bad = spec;
     bad[c.field] = c.value;
-    const CliResult r = runCli("bench " + writeSpec(dir, "bad.json", bad) + " -o " + dir.file("bad.jsonl"));
+    const CliResult r =
+        runCli("bench " + writeSpec(dir, "bad.json", bad) + " -o " + dir.file("bad.jsonl"));
     EXPECT_EQ(r.exit_code, 2) << c.field;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.field << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir.file("bad.jsonl"))) << c.field;
   }
   Json no_reach = spec;
   no_reach.erase("reach");
-  const CliResult r = runCli("bench " + writeSpec(dir, "bad.json", no_reach) + " -o " + dir.file("bad.jsonl"));
+  const CliResult r =
+      runCli("bench " + writeSpec(dir, "bad.json", no_reach) + " -o " + dir.file("bad.jsonl"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("planners[1].stands: needs the spec's reach"), std::string::npos) << r.err;
   no_reach["planners"] = Json::parse(R"([{"planner": "trlb"}])");
-  ASSERT_EQ(runCli("bench " + writeSpec(dir, "plain.json", no_reach) + " -o " + dir.file("plain.jsonl")).exit_code, 0);
+  ASSERT_EQ(
+      runCli("bench " + writeSpec(dir, "plain.json", no_reach) + " -o " + dir.file("plain.jsonl"))
+          .exit_code,
+      0);
   for (const Json& row : rowsOf(dir.file("plain.jsonl"))) {
     EXPECT_FALSE(row.contains("reach")) << row.dump();
     EXPECT_EQ(row["key"].get<std::string>().find("/R="), std::string::npos) << row["key"];
@@ -430,13 +442,15 @@ TEST(BenchSpec, RelativeLimitsRerunEachPlannerAtMultiplesOfTheReferencesMeanTime
   const CliResult run = runCli("bench " + path + " -o " + log);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::vector<Json> rows = rowsOf(log);
-  ASSERT_EQ(rows.size(), 2u * 2u * (1 + 2 * 2));  // robots x instances x (reference + 2 planners x 2)
+  ASSERT_EQ(rows.size(),
+            2u * 2u * (1 + 2 * 2));  // robots x instances x (reference + 2 planners x 2)
   std::map<std::string, std::pair<double, int>> ref;  // cell -> (sum of times, runs)
   std::size_t references = 0;
   for (const Json& row : rows) {
     EXPECT_TRUE(row["valid"].get<bool>()) << row.dump();
     if (row["planner"] != "ORLA*") continue;
-    EXPECT_EQ(references, static_cast<std::size_t>(&row - rows.data())) << "the reference's runs come first";
+    EXPECT_EQ(references, static_cast<std::size_t>(&row - rows.data()))
+        << "the reference's runs come first";
     ++references;
     EXPECT_EQ(row["time_limit_s"], 5.0);
     EXPECT_FALSE(row.contains("time_multiple"));
@@ -475,7 +489,8 @@ TEST(BenchSpec, RelativeLimitsRerunEachPlannerAtMultiplesOfTheReferencesMeanTime
 
   const CliResult shard = runCli("bench " + path + " --shard 1/2 -o " + dir.file("shard.jsonl"));
   EXPECT_EQ(shard.exit_code, 2);
-  EXPECT_NE(shard.err.find("--shard: a spec with relative time limits"), std::string::npos) << shard.err;
+  EXPECT_NE(shard.err.find("--shard: a spec with relative time limits"), std::string::npos)
+      << shard.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("shard.jsonl")));
   const std::vector<std::pair<Json, std::string>> bad = {
       {Json::parse(R"({"relative_to": "TRLB", "multiples": [1], "reference_s": 5})"),
@@ -489,7 +504,8 @@ TEST(BenchSpec, RelativeLimitsRerunEachPlannerAtMultiplesOfTheReferencesMeanTime
   for (const auto& [limits, message] : bad) {
     Json b = spec;
     b["time_limit_s"] = limits;
-    const CliResult r = runCli("bench " + writeSpec(dir, "bad.json", b) + " -o " + dir.file("bad.jsonl"));
+    const CliResult r =
+        runCli("bench " + writeSpec(dir, "bad.json", b) + " -o " + dir.file("bad.jsonl"));
     EXPECT_EQ(r.exit_code, 2) << limits.dump();
     EXPECT_NE(r.err.find(message), std::string::npos) << limits.dump() << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir.file("bad.jsonl")));

@@ -185,10 +185,10 @@ std::optional<PlanT> planExternally(const InstanceT& inst, const Spec& spec, con
 // `fit`, when given, turns a solved plan made on `plan_on` into one of `inst` (it throws
 // InputError when it cannot); without it the planner plans on `inst` itself.
 template <typename Registry, typename InstanceT, typename PlanT, typename Steps>
-std::optional<PlanT> solveChecked(const Registry& registry, const InstanceT& plan_on, const InstanceT& inst,
-                                  const Spec& spec, const RunDef& r, Json& row, Steps steps,
-                                  const FamilyIo<InstanceT, PlanT>& io,
-                                  const std::function<PlanT(const InstanceT&, PlanT)>& fit = nullptr) {
+std::optional<PlanT> solveChecked(
+    const Registry& registry, const InstanceT& plan_on, const InstanceT& inst, const Spec& spec,
+    const RunDef& r, Json& row, Steps steps, const FamilyIo<InstanceT, PlanT>& io,
+    const std::function<PlanT(const InstanceT&, PlanT)>& fit = nullptr) {
   std::optional<PlanT> plan;
   if (r.planner->command.empty()) {
     auto planner = registry.create(r.planner->planner, r.planner->options);
@@ -209,8 +209,9 @@ std::optional<PlanT> solveChecked(const Registry& registry, const InstanceT& pla
   }
   const auto v = validatePlan(inst, steps(*plan));
   if (std::isnan(plan->cost.total)) plan->cost = v.cost;
-  const std::string verdict = unfit.empty() ? verdictOf(solved, v.valid, v.reason, plan->cost.total, v.cost.total)
-                                            : "stands: " + unfit;
+  const std::string verdict =
+      unfit.empty() ? verdictOf(solved, v.valid, v.reason, plan->cost.total, v.cost.total)
+                    : "stands: " + unfit;
   addOutcome(row, plan->status, plan->stats, steps(*plan).size(), plan->cost.total,
              solved && verdict == "valid", verdict);
   return plan;
@@ -224,8 +225,8 @@ Json runTabletop(const Spec& spec, const RunDef& r, Json row) {
   // "stands": "optimal": planned in the closest-point model, then fitted to the reach
   const auto plan = r.planner->optimal_stands
                         ? solveChecked<tt::PlannerRegistry, tt::Instance, tt::Plan>(
-                              tt::tabletopPlanners(), tt::withoutReach(inst), inst, spec, r, row, steps, io,
-                              tt::withOptimalStands)
+                              tt::tabletopPlanners(), tt::withoutReach(inst), inst, spec, r, row,
+                              steps, io, tt::withOptimalStands)
                         : solveChecked(tt::tabletopPlanners(), inst, inst, spec, r, row, steps, io);
   row["travel"] = !plan || row["cost"].is_null() ? Json(nullptr) : Json(plan->cost.travel);
   return row;
@@ -239,8 +240,9 @@ Json runLattice(const Spec& spec, const RunDef& r, Json row) {
   const lat::Instance inst = lat::generateInstance(def, instance_rng);
   const FamilyIo<lat::Instance, lat::Plan> io{
       [](const lat::Instance& i) { return lat::toText(lat::instanceToJson(i)); }, lat::planFromJson};
-  const auto plan = solveChecked(lat::latticePlanners(), inst, inst, spec, r, row,
-                                 [](const lat::Plan& p) -> const auto& { return p.operations; }, io);
+  const auto plan = solveChecked(
+      lat::latticePlanners(), inst, inst, spec, r, row,
+      [](const lat::Plan& p) -> const auto& { return p.operations; }, io);
   row["cells"] = inst.cells();
   row["distance"] = !plan || row["cost"].is_null() ? Json(nullptr) : Json(plan->cost.distance);
   return row;

@@ -17,9 +17,9 @@ namespace {
 
 // The fields a size may replace (everything but name, family, planners and base_seed, so a
 // size is the same experiment, smaller).
-const std::set<std::string> kSizedFields = {"robots",     "n",     "density",   "dimensions",
-                                            "buffers",    "costs", "instances", "time_limit_s",
-                                            "iterations", "runs", "kill_grace_s", "reach"};
+const std::set<std::string> kSizedFields = {"robots",     "n",     "density",      "dimensions",
+                                            "buffers",    "costs", "instances",    "time_limit_s",
+                                            "iterations", "runs",  "kill_grace_s", "reach"};
 
 // FNV-1a: a stable 64-bit stream id for a text key.
 std::uint64_t textHash(const std::string& s) {
@@ -99,7 +99,8 @@ PlannerSpec readPlanner(const Json& v, const std::string& path, Family family) {
     if (p.command[0].empty()) throwField(cpath + "[0]", "must not be empty");
     if (r.optional("planner")) throwField(r.fieldPath("planner"), "a planner has a planner or a command, not both");
     if (r.optional("options")) throwField(r.fieldPath("options"), "an external command takes its options in its arguments");
-    if (r.optional("stands")) throwField(r.fieldPath("stands"), "an external command chooses its own stands");
+    if (r.optional("stands"))
+      throwField(r.fieldPath("stands"), "an external command chooses its own stands");
     p.planner = "command";
     p.label = readString(r.required("label"), r.fieldPath("label"));
     if (p.label.empty() || p.label.find('/') != std::string::npos)
@@ -120,7 +121,8 @@ PlannerSpec readPlanner(const Json& v, const std::string& path, Family family) {
                           optionText(it.value(), r.fieldPath("options") + "." + it.key()));
   }
   if (const Json* stands = r.optional("stands")) {
-    if (family != Family::kTabletop) throwField(r.fieldPath("stands"), "stands are the tabletop mobile base's");
+    if (family != Family::kTabletop)
+      throwField(r.fieldPath("stands"), "stands are the tabletop mobile base's");
     if (readString(*stands, r.fieldPath("stands")) != "optimal")
       throwFieldValue(r.fieldPath("stands"), "must be \"optimal\"", *stands);
     p.optimal_stands = true;
@@ -190,8 +192,10 @@ Spec specFromJson(const Json& resolved, const std::string& base_dir) {
     rel.multiples = readList<double>(lr, "multiples", positiveNumber);
     rel.reference_s = positiveNumber(lr.required("reference_s"), lr.fieldPath("reference_s"));
     lr.finish();
-    if (s.family != Family::kTabletop) throwField("time_limit_s", "relative limits are the tabletop family's");
-    if (s.planners.size() < 2) throwField("time_limit_s", "relative limits need a planner besides the reference");
+    if (s.family != Family::kTabletop)
+      throwField("time_limit_s", "relative limits are the tabletop family's");
+    if (s.planners.size() < 2)
+      throwField("time_limit_s", "relative limits need a planner besides the reference");
     s.time_limits_s = {rel.reference_s};
     s.relative_limits = rel;
   } else {
@@ -219,10 +223,13 @@ Spec specFromJson(const Json& resolved, const std::string& base_dir) {
       return d;
     });
     if (const Json* table = r.optional("table")) {
-      if (!s.instances.suite_dir.empty()) throwField("table", "the public suite's instances have their own table");
+      if (!s.instances.suite_dir.empty())
+        throwField("table", "the public suite's instances have their own table");
       requireArray(*table, "table", 2);
-      const double w = readFiniteNumber((*table)[0], "table[0]"), h = readFiniteNumber((*table)[1], "table[1]");
-      if (!(w > 0 && h > 0 && w <= 1000 && h <= 1000)) throwFieldValue("table", "must be [width, height], both in (0, 1000]", *table);
+      const double w = readFiniteNumber((*table)[0], "table[0]"),
+                   h = readFiniteNumber((*table)[1], "table[1]");
+      if (!(w > 0 && h > 0 && w <= 1000 && h <= 1000))
+        throwFieldValue("table", "must be [width, height], both in (0, 1000]", *table);
       s.table = std::make_pair(w, h);
     }
     if (r.optional("reach")) {
@@ -232,7 +239,8 @@ Spec specFromJson(const Json& resolved, const std::string& base_dir) {
     }
     for (std::size_t i = 0; i < s.planners.size(); ++i)
       if (s.planners[i].optimal_stands && s.reaches.empty())
-        throwField("planners[" + std::to_string(i) + "].stands", "needs the spec's reach (stands fit a plan to it)");
+        throwField("planners[" + std::to_string(i) + "].stands",
+                   "needs the spec's reach (stands fit a plan to it)");
   } else {
     if (!s.instances.suite_dir.empty())
       throwField("instances", "the public suite is tabletop only");
@@ -266,7 +274,8 @@ std::uint64_t runCount(const Spec& s) {
     count = (f != 0 && count > UINT64_MAX / f) ? UINT64_MAX : count * f;
   };
   // relative limits: the reference once, every other planner once per multiple
-  times(s.relative_limits ? 1 + (s.planners.size() - 1) * s.relative_limits->multiples.size() : s.planners.size());
+  times(s.relative_limits ? 1 + (s.planners.size() - 1) * s.relative_limits->multiples.size()
+                          : s.planners.size());
   times(s.n.size());
   times(static_cast<std::uint64_t>(s.instances.count));
   times(s.relative_limits ? 1 : s.time_limits_s.size());
@@ -319,16 +328,19 @@ Spec readSpec(const std::string& path, const std::string& size) {
 
 std::vector<RunDef> enumerateRuns(const Spec& s) {
   std::vector<RunDef> out;
-  const auto push = [&](RunDef r, const PlannerSpec& p, int run, double t, const std::string& limit_key,
-                        const std::string& setting, const std::string& instance_key) {
+  const auto push = [&](RunDef r, const PlannerSpec& p, int run, double t,
+                        const std::string& limit_key, const std::string& setting,
+                        const std::string& instance_key) {
     r.index = out.size();
     r.planner = &p;
     r.time_limit_s = t;
     r.run = run;
     r.cell = setting;
-    r.seed = deriveSeed(deriveSeed(deriveSeed(s.base_seed, textHash(instance_key)), textHash(p.label)),
-                        static_cast<std::uint64_t>(run));
-    r.key = setting + "/i=" + padded(r.instance, 3) + "/t=" + limit_key + "/" + p.label + "/r=" + std::to_string(run);
+    r.seed =
+        deriveSeed(deriveSeed(deriveSeed(s.base_seed, textHash(instance_key)), textHash(p.label)),
+                   static_cast<std::uint64_t>(run));
+    r.key = setting + "/i=" + padded(r.instance, 3) + "/t=" + limit_key + "/" + p.label +
+            "/r=" + std::to_string(run);
     out.push_back(r);
   };
   // the instance's own part of the key: what fixes its arrangement
@@ -337,7 +349,8 @@ std::vector<RunDef> enumerateRuns(const Spec& s) {
     if (!s.relative_limits) {
       for (double t : s.time_limits_s)
         for (const PlannerSpec& p : s.planners)
-          for (int run = 0; run < s.runs; ++run) push(base, p, run, t, number(t), setting, instance_key);
+          for (int run = 0; run < s.runs; ++run)
+            push(base, p, run, t, number(t), setting, instance_key);
       return;
     }
     const RelativeLimits& rel = *s.relative_limits;
@@ -369,7 +382,9 @@ std::vector<RunDef> enumerateRuns(const Spec& s) {
               base.robot = robot;
               base.density = d;
               base.reach = reach;
-              add(base, robot + "/n=" + padded(n, 3) + "/D=" + number(d) + (reach > 0 ? "/R=" + number(reach) : ""),
+              add(base,
+                  robot + "/n=" + padded(n, 3) + "/D=" + number(d) +
+                      (reach > 0 ? "/R=" + number(reach) : ""),
                   "n=" + std::to_string(n) + "/D=" + number(d) + "/i=" + std::to_string(i));
             }
       } else {
@@ -395,8 +410,8 @@ ReferenceTimes referenceTimes(const Spec& s, const std::vector<Json>& rows) {
   if (!s.relative_limits) return out;
   std::map<std::string, std::pair<double, int>> sums;
   for (const Json& row : rows) {
-    if (row.value("planner", "") != s.relative_limits->reference || !row.contains("planning_time_s") ||
-        !row["planning_time_s"].is_number())
+    if (row.value("planner", "") != s.relative_limits->reference ||
+        !row.contains("planning_time_s") || !row["planning_time_s"].is_number())
       continue;
     const std::string key = row["key"].get<std::string>();
     auto& [sum, count] = sums[key.substr(0, key.find("/i="))];
@@ -435,8 +450,9 @@ bool inShard(const RunDef& run, const Shard& shard) {
 
 void checkShardable(const Spec& spec, const Shard& shard) {
   if (spec.relative_limits && shard.count > 1)
-    throw InputError("--shard: a spec with relative time limits (time_limit_s.relative_to) runs unsharded: the "
-                     "other planners' limits come from the reference's runs");
+    throw InputError(
+        "--shard: a spec with relative time limits (time_limit_s.relative_to) runs unsharded: the "
+        "other planners' limits come from the reference's runs");
 }
 
 }  // namespace rearrange::bench

@@ -101,7 +101,8 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
         [&](const RunDef& r, const Json& row) {
           if (isInterrupted(row)) {
             ++result.interrupted;
-            messages << "bench: run " << r.key << " interrupted (" << row["message"].get<std::string>()
+            messages << "bench: run " << r.key << " interrupted ("
+                     << row["message"].get<std::string>()
                      << "); not logged, a resume runs it again\n";
           } else {
             if (log)
@@ -118,7 +119,8 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   run(first);
   if (!relative.empty() && StopOnSignals::signal() == 0) {
     if (result.interrupted > 0) {
-      messages << "bench: the reference's runs were interrupted; a resume runs them, then the others\n";
+      messages
+          << "bench: the reference's runs were interrupted; a resume runs them, then the others\n";
     } else {
       applyReferenceTimes(all, referenceTimes(spec, logged));
       run(relative);

@@ -9,7 +9,8 @@
 namespace rearrange::testing {
 
 inline void expectExecutedAccurately(const sim::SimReport& r) {
-  for (const sim::Failure& f : r.failures) ADD_FAILURE() << "action " << f.action << " " << f.kind << ": " << f.message;
+  for (const sim::Failure& f : r.failures)
+    ADD_FAILURE() << "action " << f.action << " " << f.kind << ": " << f.message;
   EXPECT_TRUE(r.success);
   EXPECT_LT(r.max_goal_error_mm, 5.0);
   EXPECT_LT(r.median_goal_error_mm, 2.0);

@@ -69,7 +69,8 @@ int bench(const BenchArgs& a) {
   const std::string spec_path = a.spec, size = a.size, out = a.out;
   const bench::Spec spec = bench::readSpec(spec_path, size);
   const bench::Shard shard = a.shard ? bench::parseShard(*a.shard) : bench::Shard{};
-  bench::checkShardable(spec, shard);  // here too: --check (tools/slurm/submit) refuses before queueing
+  bench::checkShardable(spec,
+                        shard);  // here too: --check (tools/slurm/submit) refuses before queueing
   std::vector<bench::RunDef> runs;
   for (const bench::RunDef& r : bench::enumerateRuns(spec))
     if (bench::inShard(r, shard)) runs.push_back(r);

@@ -23,7 +23,8 @@ void requireStands(const tt::Instance& inst, const std::string& instance_path) {
 tt::Plan fitStandsReportingTravel(const tt::Instance& inst, tt::Plan plan) {
   const double travel = tt::planCost(inst, plan.actions).travel;
   plan = tt::withOptimalStands(inst, std::move(plan));
-  std::cerr << "stands: travel " << Json(travel).dump() << " -> " << Json(plan.cost.travel).dump() << "\n";
+  std::cerr << "stands: travel " << Json(travel).dump() << " -> " << Json(plan.cost.travel).dump()
+            << "\n";
   return plan;
 }
 

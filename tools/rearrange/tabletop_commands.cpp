@@ -7,10 +7,9 @@
 #include <sstream>
 
 #include "cli.h"
-#include "commands.h"
 #include "command_plan.h"
+#include "commands.h"
 #include "plan_request.h"
-#include "stands_command.h"
 #include "rearrange/common/input_error.h"
 #include "rearrange/common/json_reader.h"
 #include "rearrange/tabletop/cost.h"
@@ -21,6 +20,7 @@
 #include "rearrange/tabletop/stands.h"
 #include "rearrange/tabletop/trlb_import.h"
 #include "rearrange/tabletop/validator.h"
+#include "stands_command.h"
 
 namespace rearrange::cli {
 namespace tt = rearrange::tabletop;
@@ -163,7 +163,9 @@ int plan(const PlanArgs& a, bool optimize_stands) {
   if (optimize_stands) requireStands(inst, req.instance_path);
   // --optimize-stands: a solved plan gets its stands (a location out of reach is an error)
   const auto finish = [&](tt::Plan p) {
-    return optimize_stands && p.status == tt::SolveStatus::kSolved ? fitStandsReportingTravel(inst, std::move(p)) : p;
+    return optimize_stands && p.status == tt::SolveStatus::kSolved
+               ? fitStandsReportingTravel(inst, std::move(p))
+               : p;
   };
   if (!req.command.empty()) {
     struct Io {

@@ -61,7 +61,7 @@ struct Spec {
   std::vector<PlannerSpec> planners;
   std::vector<int> n;
   InstanceSource instances;
-  std::vector<double> time_limits_s;  // with relative limits: {reference_s}
+  std::vector<double> time_limits_s;              // with relative limits: {reference_s}
   std::optional<RelativeLimits> relative_limits;  // tabletop only
   std::optional<std::uint64_t> iterations;  // budget per run, besides the time limit
   int runs = 1;
@@ -102,7 +102,7 @@ struct RunDef {
   int dimension = 0;                           // lattice
   int buffers = 0;                             // lattice
   double pick_swap_cost = 0, travel_cost = 0;  // lattice
-  std::uint64_t instance_seed = 0;             // same for every planner, robot, reach, limit, buffer count
+  std::uint64_t instance_seed = 0;  // same for every planner, robot, reach, limit, buffer count
   std::uint64_t seed = 0;                      // the planner's: (base seed, instance, planner, run)
 };
 
