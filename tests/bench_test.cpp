@@ -512,6 +512,140 @@ TEST(BenchSpec, RelativeLimitsRerunEachPlannerAtMultiplesOfTheReferencesMeanTime
   }
 }
 
+// --reference LOG (relative limits in shards): the reference's runs and mean times come from the
+// log of an earlier sweep of the same spec and size; the reference is not rerun, its rows are
+// copied into the shards that hold them, and the shards' merge has every row of the whole sweep
+// with the whole sweep's limits. A reference log that is another sweep's or lacks a reference
+// run is refused (exit 2, nothing written).
+TEST(BenchSpec, RelativeLimitsInShardsFromAReferenceLog) {
+  ScratchDir dir;
+  const Json spec = Json::parse(R"({"name": "relative", "family": "tabletop", "base_seed": 5,
+    "planners": [{"label": "ORLA*", "planner": "orla"}, {"planner": "itrlb"}, {"planner": "strap"}],
+    "robots": ["stationary", "mobile"], "n": [5], "density": [0.2], "instances": 2,
+    "time_limit_s": {"relative_to": "ORLA*", "multiples": [1, 4], "reference_s": 5},
+    "sizes": {"one": {"robots": ["mobile"]}}})");
+  const std::string path = writeSpec(dir, "spec.json", spec), all = dir.file("all.jsonl");
+  const CliResult whole = runCli("bench " + path + " -o " + all);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const std::vector<Json> all_rows = rowsOf(all);
+  ASSERT_EQ(all_rows.size(), 20u);
+  std::map<std::size_t, Json> by_index;
+  for (const Json& row : all_rows) by_index[row["index"].get<std::size_t>()] = row;
+
+  const CliResult check = runCli("bench " + path + " --reference " + all + " --shard 1/2 --check");
+  ASSERT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_EQ(Json::parse(check.out), Json::parse(R"({"runs_total": 20, "runs_in_shard": 10})"));
+  std::string logs;
+  std::size_t rows = 0;
+  for (int i = 1; i <= 2; ++i) {
+    const std::string log = dir.file("shard" + std::to_string(i) + ".jsonl");
+    const CliResult r = runCli("bench " + path + " --reference " + all + " --shard " +
+                               std::to_string(i) + "/2 -o " + log);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::vector<Json> lines = readLines(log);
+    EXPECT_EQ(lines[0]["reference"], all);
+    for (std::size_t k = 1; k < lines.size(); ++k) {
+      const Json& row = lines[k];
+      EXPECT_EQ(row["index"].get<std::size_t>() % 2, static_cast<std::size_t>(i - 1));
+      // the reference's rows are the reference log's, timing and all: copied, not rerun
+      if (row["planner"] == "ORLA*") {
+        EXPECT_EQ(row, by_index.at(row["index"])) << row.dump();
+      }
+    }
+    rows += lines.size() - 1;
+    logs += " " + log;
+  }
+  EXPECT_EQ(rows, 20u);
+  const CliResult merge = runCli("bench merge" + logs + " -o " + dir.file("merged.jsonl"));
+  ASSERT_EQ(merge.exit_code, 0) << merge.err;
+  const std::vector<Json> merged = rowsOf(dir.file("merged.jsonl"));
+  ASSERT_EQ(merged.size(), all_rows.size());
+  for (const Json& row : merged) {
+    const Json& theirs = by_index.at(row["index"]);
+    EXPECT_EQ(row["key"], theirs["key"]);
+    EXPECT_EQ(row["seed"], theirs["seed"]);
+    EXPECT_EQ(row["time_limit_s"], theirs["time_limit_s"]) << row["key"];  // the same mean times
+    EXPECT_TRUE(row["valid"].get<bool>()) << row.dump();
+  }
+
+  // a shard log cut short resumes to the same rows; a resume under another reference is refused
+  const std::string shard1 = dir.file("shard1.jsonl");
+  const std::vector<Json> before = rowsOf(shard1);
+  {
+    std::vector<std::string> lines;
+    std::ifstream in(shard1);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    in.close();
+    std::ofstream cut(shard1, std::ios::trunc);
+    for (std::size_t i = 0; i < 3; ++i) cut << lines[i] << "\n";
+  }
+  ASSERT_EQ(runCli("bench " + path + " --reference " + all + " --shard 1/2 -o " + shard1).exit_code,
+            0);
+  // (the others plan under time limits: their keys and limits are the same, their plans may not be)
+  const std::map<std::string, Json> resumed = untimedByKey(rowsOf(shard1));
+  ASSERT_EQ(resumed.size(), before.size());
+  for (const Json& row : before) {
+    const std::string key = row["key"].get<std::string>();
+    ASSERT_TRUE(resumed.count(key)) << key;
+    EXPECT_EQ(resumed.at(key)["time_limit_s"], row["time_limit_s"]) << key;
+    if (row["planner"] == "ORLA*") {
+      EXPECT_EQ(resumed.at(key), untimed(row)) << key;
+    }
+  }
+  const std::string rerun = dir.file("rerun.jsonl");
+  ASSERT_EQ(runCli("bench " + path + " -o " + rerun).exit_code, 0);  // other reference times
+  const CliResult other_ref =
+      runCli("bench " + path + " --reference " + rerun + " --shard 1/2 -o " + shard1);
+  EXPECT_EQ(other_ref.exit_code, 2);
+  EXPECT_NE(other_ref.err.find("differs from " + rerun + "'s (another reference)"),
+            std::string::npos)
+      << other_ref.err;
+
+  // bad reference logs: exit 2, naming --reference and what is wrong, no log written
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(all);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  std::string without_one, first_reference;
+  for (const std::string& line : lines) {
+    const Json j = Json::parse(line);
+    if (first_reference.empty() && j.value("planner", "") == "ORLA*") {
+      first_reference = j["key"].get<std::string>();
+      continue;
+    }
+    without_one += line + "\n";
+  }
+  ASSERT_EQ(runCli("bench " + path + " --size one -o " + dir.file("one.jsonl")).exit_code, 0);
+  Json plain = spec;
+  plain["time_limit_s"] = Json::array({5});
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {path + " --reference " + dir.write("cut.jsonl", without_one),
+       "--reference: " + dir.file("cut.jsonl") +
+           ": lacks 1 of the 4 runs of the reference ORLA* "
+           "(the first: " +
+           first_reference + ")"},
+      {path + " --reference " + dir.file("one.jsonl"),
+       "--reference: " + dir.file("one.jsonl") +
+           ": is a log of another sweep (header.spec differs)"},
+      {path + " --size one --reference " + all, "(header.spec differs)"},
+      {path + " --reference " + dir.file("absent.jsonl"),
+       "--reference: " + dir.file("absent.jsonl")},
+      {writeSpec(dir, "plain.json", plain) + " --reference " + all,
+       "--reference: the spec has no relative time limits"},
+  };
+  for (const auto& [args, message] : bad) {
+    for (const std::string shard : {"", " --shard 2/2", " --check"}) {
+      const std::string out = dir.file("bad.jsonl");
+      const CliResult r =
+          runCli("bench " + args + shard + (shard == " --check" ? "" : " -o " + out));
+      EXPECT_EQ(r.exit_code, 2) << args << shard;
+      EXPECT_NE(r.err.find(message), std::string::npos) << args << shard << ": " << r.err;
+      EXPECT_FALSE(std::filesystem::exists(out)) << args << shard;
+    }
+  }
+}
+
 // Every experiment spec at its smoke size: runs in seconds, and every plan passes the validator.
 TEST(BenchSmoke, EverySpecInScenesExperimentsRunsAtItsSmokeSize) {
   ScratchDir dir;

@@ -333,7 +333,8 @@ struct Child {
   int fd = -1;  // the read end of the child's row
   std::chrono::steady_clock::time_point deadline;
   std::string text;
-  bool killed = false, stopped = false, ended = false;
+  std::string stopped;  // why the sweep stopped it (empty: it was not)
+  bool killed = false, ended = false;
 };
 
 // Forks the child of one run. `siblings`' pipes are closed in it: it keeps no other run's
@@ -385,10 +386,11 @@ Json reapChild(const Spec& spec, Child& c) {
   const RunDef& r = *c.run;
   const double peak_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB on Linux
   Json row;
-  if (c.stopped || (WIFSIGNALED(status) && !c.killed && !selfInflicted(WTERMSIG(status)))) {
-    const int sig = c.stopped ? static_cast<int>(g_stop_signal) : WTERMSIG(status);
+  if (!c.stopped.empty()) {
+    row = failedRow(spec, r, "interrupted", c.stopped);
+  } else if (WIFSIGNALED(status) && !c.killed && !selfInflicted(WTERMSIG(status))) {
     row = failedRow(spec, r, "interrupted",
-                    std::string(c.stopped ? "the sweep got " : "the run got ") + strsignal(sig));
+                    std::string("the run got ") + strsignal(WTERMSIG(status)));
   } else if (c.killed) {
     row = failedRow(spec, r, "killed", "no result within twice the time limit plus " + Json(spec.kill_grace_s).dump() + " s");
   } else if (WIFSIGNALED(status) || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
@@ -420,14 +422,16 @@ struct ChildGuard {
 
 // Reads what the ready children wrote, waiting at most 0.2 s (a stop signal interrupts the
 // poll of one thread only) or until the nearest deadline; marks the ones whose row is whole.
-void pollChildren(std::vector<Child>& active) {
+// With `stop` (why the sweep stops) every child is killed instead.
+void pollChildren(std::vector<Child>& active, const std::string& stop) {
   const auto now = std::chrono::steady_clock::now();
   double wait_s = 0.2;
   std::vector<pollfd> fds;
   for (Child& c : active) {
-    if (g_stop_signal != 0) {
+    if (!stop.empty()) {
       ::kill(c.pid, SIGKILL);
-      c.stopped = c.ended = true;
+      c.stopped = stop;
+      c.ended = true;
     } else if (now >= c.deadline) {
       ::kill(c.pid, SIGKILL);
       c.killed = c.ended = true;
@@ -456,17 +460,20 @@ void pollChildren(std::vector<Child>& active) {
 }  // namespace
 
 void runIsolatedPool(const Spec& spec, const std::vector<const RunDef*>& runs, int jobs,
-                     int close_in_child, const std::function<bool()>& keep_starting,
+                     int close_in_child, const std::function<std::string()>& stop,
                      const std::function<void(const RunDef&, const Json&)>& on_row) {
   std::vector<Child> active;
   const ChildGuard guard{active};
   std::size_t next = 0;
   for (;;) {
-    while (active.size() < static_cast<std::size_t>(std::max(jobs, 1)) && next < runs.size() &&
-           keep_starting())
+    std::string why = stop();
+    while (why.empty() && active.size() < static_cast<std::size_t>(std::max(jobs, 1)) &&
+           next < runs.size()) {
       active.push_back(startChild(spec, *runs[next++], close_in_child, active));
+      why = stop();
+    }
     if (active.empty()) return;
-    pollChildren(active);
+    pollChildren(active, why);
     for (std::size_t i = 0; i < active.size();) {
       if (!active[i].ended) {
         ++i;
@@ -483,7 +490,7 @@ void runIsolatedPool(const Spec& spec, const std::vector<const RunDef*>& runs, i
 Json runIsolated(const Spec& spec, const RunDef& r, int close_in_child) {
   Json row;
   runIsolatedPool(
-      spec, {&r}, 1, close_in_child, [] { return true; },
+      spec, {&r}, 1, close_in_child, [] { return std::string(); },
       [&](const RunDef&, const Json& got) { row = got; });
   return row;
 }

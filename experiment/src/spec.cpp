@@ -293,8 +293,14 @@ std::uint64_t runCount(const Spec& s) {
 }
 
 Spec readSpec(const std::string& path, const std::string& size) {
-  Json j = readJsonFile(path);
-  if (!j.is_object()) throwFieldValue(path, "must be a JSON object", j);
+  const std::size_t slash = path.find_last_of('/');
+  return specFromDocument(readJsonFile(path), size,
+                          slash == std::string::npos ? "." : path.substr(0, slash), path);
+}
+
+Spec specFromDocument(Json j, const std::string& size, const std::string& base_dir,
+                      const std::string& what) {
+  if (!j.is_object()) throwFieldValue(what, "must be a JSON object", j);
   if (j.contains("sizes")) {
     const Json sizes = j["sizes"];
     j.erase("sizes");
@@ -318,11 +324,10 @@ Spec readSpec(const std::string& path, const std::string& size) {
   } else if (!size.empty()) {
     throw InputError("--size: the spec has no sizes");
   }
-  const std::size_t slash = path.find_last_of('/');
   try {
-    return specFromJson(j, slash == std::string::npos ? "." : path.substr(0, slash));
+    return specFromJson(j, base_dir);
   } catch (const InputError& e) {
-    throw InputError(path + ": " + e.what());
+    throw InputError(what + ": " + e.what());
   }
 }
 
@@ -448,11 +453,12 @@ bool inShard(const RunDef& run, const Shard& shard) {
          static_cast<std::size_t>(shard.index - 1);
 }
 
-void checkShardable(const Spec& spec, const Shard& shard) {
-  if (spec.relative_limits && shard.count > 1)
+void checkShardable(const Spec& spec, const Shard& shard, bool with_reference) {
+  if (spec.relative_limits && shard.count > 1 && !with_reference)
     throw InputError(
-        "--shard: a spec with relative time limits (time_limit_s.relative_to) runs unsharded: the "
-        "other planners' limits come from the reference's runs");
+        "--shard: a spec with relative time limits (time_limit_s.relative_to) runs unsharded "
+        "unless --reference LOG gives the reference's runs: the other planners' limits come from "
+        "them");
 }
 
 }  // namespace rearrange::bench

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <set>
 #include <thread>
@@ -15,7 +17,45 @@ namespace rearrange::bench {
 
 int SweepResult::exitCode() const {
   if (stop_signal != 0) return 128 + stop_signal;
-  return failed > 0 || interrupted > 0 ? 1 : 0;
+  return !stopped.empty() || failed > 0 || interrupted > 0 ? 1 : 0;
+}
+
+std::vector<Json> referenceRows(const Spec& spec, const std::string& size,
+                                const std::string& path) {
+  if (!spec.relative_limits)
+    throw InputError(
+        "--reference: the spec has no relative time limits (time_limit_s.relative_to)");
+  Log log;
+  const std::vector<RunDef> all = enumerateRuns(spec);
+  try {
+    log = readLog(path);
+    for (const auto& [field, value] : {std::pair<const char*, Json>{"spec", spec.resolved},
+                                       std::pair<const char*, Json>{"size", size}})
+      if (log.header[field] != value)
+        throw InputError(path + ": is a log of another sweep (header." + field + " differs)");
+    checkRows(log, all, headerShard(log.header, path), path);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--reference: ") + e.what());
+  }
+  std::vector<const Json*> by_index(all.size(), nullptr);
+  for (const Json& row : log.rows) by_index[row["index"].get<std::size_t>()] = &row;
+  std::vector<Json> out;
+  std::size_t missing = 0, runs = 0;
+  std::string first_missing;
+  for (const RunDef& r : all) {
+    if (r.planner->label != spec.relative_limits->reference) continue;
+    ++runs;
+    if (by_index[r.index]) {
+      out.push_back(*by_index[r.index]);
+    } else if (missing++ == 0) {
+      first_missing = r.key;
+    }
+  }
+  if (missing > 0)
+    throw InputError("--reference: " + path + ": lacks " + std::to_string(missing) + " of the " +
+                     std::to_string(runs) + " runs of the reference " +
+                     spec.relative_limits->reference + " (the first: " + first_missing + ")");
+  return out;
 }
 
 bool isFailure(const Json& row) {
@@ -27,14 +67,23 @@ bool isFailure(const Json& row) {
 SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   std::ostream& stream = def.stream ? *def.stream : std::cout;
   std::ostream& messages = def.messages ? *def.messages : std::cerr;
-  checkShardable(spec, def.shard);
+  checkShardable(spec, def.shard, !def.reference_path.empty());
   std::vector<RunDef> all = enumerateRuns(spec);
   std::vector<const RunDef*> runs;
   for (const RunDef& r : all)
     if (inShard(r, def.shard)) runs.push_back(&r);
   if (def.jobs < 1 || def.jobs > kMaxJobs)
     throw InputError("--jobs: must be in [1, " + std::to_string(kMaxJobs) + "], got " + std::to_string(def.jobs));
+  // the reference's rows, read and checked before anything is written
+  std::map<std::string, Json> reference;  // key -> row
+  std::vector<Json> logged;  // rows of the log, old and new (relative limits read the reference's)
+  if (!def.reference_path.empty()) {
+    logged = referenceRows(spec, def.size, def.reference_path);
+    for (const Json& row : logged) reference.emplace(row["key"].get<std::string>(), row);
+    applyReferenceTimes(all, referenceTimes(spec, logged));  // a cell without a time: refused now
+  }
   Json header = makeHeader(spec, def.spec_path, def.size, def.shard, runs.size());
+  if (!def.reference_path.empty()) header["reference"] = def.reference_path;
   // how the machine was shared: times of time-limited runs depend on it
   const unsigned cores = std::thread::hardware_concurrency();
   double load[3] = {0, 0, 0};
@@ -57,7 +106,6 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   // One writer per log: the lock is held from here to the end of the sweep.
   std::optional<LogFile> log;
   std::set<std::string> done;
-  std::vector<Json> logged;  // rows of the log, old and new (relative limits read the reference's)
   if (!def.log_path.empty()) {
     const std::string& out = def.log_path;
     log.emplace(out);
@@ -75,10 +123,17 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
                            " differs); remove it or choose another -o");
       checkRows(old, all, def.shard, out);
       for (const Json& row : old.rows) {
-        done.insert(row["key"].get<std::string>());
+        const std::string key = row["key"].get<std::string>();
+        const auto ref = reference.find(key);
+        if (ref != reference.end() && ref->second != row)
+          throw InputError(out + ": its row of the reference's run " + key + " differs from " +
+                           def.reference_path + "'s (another reference); remove it or choose " +
+                           "another -o");
+        done.insert(key);
         if (isFailure(row)) ++result.failed;
       }
-      if (spec.relative_limits) logged = old.rows;
+      // with a reference log its rows hold every reference time; else the log's own
+      if (spec.relative_limits && reference.empty()) logged = old.rows;
       result.resumed = done.size();
       if (old.torn_tail) messages << "bench: " << out << ": dropped a torn last line; resuming\n";
       log->truncate(old.whole_bytes);
@@ -87,8 +142,31 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
     stream << header.dump() << "\n" << std::flush;
   }
 
+  // the reference's rows of this shard from the reference log, in the sweep's order
+  const auto write = [&](const Json& row) {
+    if (log)
+      log->append(row);
+    else
+      stream << row.dump() << "\n" << std::flush;
+    if (isFailure(row)) ++result.failed;
+  };
+  for (const RunDef* r : runs) {
+    const auto ref = reference.find(r->key);
+    if (ref == reference.end() || done.count(r->key)) continue;
+    write(ref->second);
+    done.insert(r->key);
+    ++result.from_reference;
+  }
+
   std::optional<StopOnSignals> stop;
   if (def.stop_on_signals) stop.emplace();
+  const auto stopping = [&]() -> std::string {
+    if (stop && StopOnSignals::signal() != 0)
+      return std::string("the sweep got ") + strsignal(StopOnSignals::signal());
+    if (!result.stopped.empty()) return result.stopped;
+    if (def.stop_requested) result.stopped = def.stop_requested();
+    return result.stopped;
+  };
   // relative limits: the reference's runs first, since their mean times are the others' limits
   std::vector<const RunDef*> first, relative;
   for (const RunDef* r : runs)
@@ -97,7 +175,7 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   // log, the stream and the counts
   const auto run = [&](const std::vector<const RunDef*>& todo) {
     runIsolatedPool(
-        spec, todo, def.jobs, log ? log->fd() : -1, [] { return StopOnSignals::signal() == 0; },
+        spec, todo, def.jobs, log ? log->fd() : -1, stopping,
         [&](const RunDef& r, const Json& row) {
           if (isInterrupted(row)) {
             ++result.interrupted;
@@ -105,19 +183,15 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
                      << row["message"].get<std::string>()
                      << "); not logged, a resume runs it again\n";
           } else {
-            if (log)
-              log->append(row);
-            else
-              stream << row.dump() << "\n" << std::flush;
+            write(row);
             ++result.ran;
-            if (isFailure(row)) ++result.failed;
             if (spec.relative_limits) logged.push_back(row);
           }
           if (def.on_run) def.on_run(r, row, result);
         });
   };
   run(first);
-  if (!relative.empty() && StopOnSignals::signal() == 0) {
+  if (!relative.empty() && stopping().empty()) {
     if (result.interrupted > 0) {
       messages
           << "bench: the reference's runs were interrupted; a resume runs them, then the others\n";
@@ -126,7 +200,7 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
       run(relative);
     }
   }
-  result.stop_signal = StopOnSignals::signal();
+  result.stop_signal = stop ? StopOnSignals::signal() : 0;
   return result;
 }
 

@@ -60,6 +60,7 @@ struct BenchArgs {
   std::string size;
   std::string out;
   std::optional<std::string> shard;
+  std::string reference;
   int jobs = 1;
   bool check = false;
 };
@@ -69,8 +70,9 @@ int bench(const BenchArgs& a) {
   const std::string spec_path = a.spec, size = a.size, out = a.out;
   const bench::Spec spec = bench::readSpec(spec_path, size);
   const bench::Shard shard = a.shard ? bench::parseShard(*a.shard) : bench::Shard{};
-  bench::checkShardable(spec,
-                        shard);  // here too: --check (tools/slurm/submit) refuses before queueing
+  // here too: --check (tools/slurm/submit) refuses before queueing
+  bench::checkShardable(spec, shard, !a.reference.empty());
+  if (!a.reference.empty()) bench::referenceRows(spec, size, a.reference);
   std::vector<bench::RunDef> runs;
   for (const bench::RunDef& r : bench::enumerateRuns(spec))
     if (bench::inShard(r, shard)) runs.push_back(r);
@@ -87,6 +89,7 @@ int bench(const BenchArgs& a) {
   def.shard = shard;
   def.log_path = out;
   def.jobs = a.jobs;
+  def.reference_path = a.reference;
   const auto start = std::chrono::steady_clock::now();
   def.on_run = [&](const bench::RunDef&, const Json&, const bench::SweepResult& so_far) {
     showProgress(so_far, start);
@@ -139,6 +142,10 @@ void declareBenchCommands(Commands& cli) {
   });
   option(c, "-o", a->out, "LOG", "the log: written, or resumed when it exists (default: stdout)");
   option(c, "--shard", a->shard, "I/N", "run only the deterministic slice I of N");
+  option(
+      c, "--reference", a->reference, "LOG",
+      "relative time limits: the reference's runs and mean times from LOG (a log of this spec and "
+      "size holding every reference run); the reference is not rerun and --shard is allowed");
   option(c, "--jobs", a->jobs, "N",
          "runs at once, each in its own child (the log gets the same rows whatever N is; more than the "
          "machine's cores, or than its cores less its load, draws a warning)")

@@ -7,6 +7,7 @@
 // a crash or a hang (killed past twice the time limit plus a grace period) becomes a row with
 // status "crashed" or "killed" instead of the end of the sweep.
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "rearrange/bench/spec.h"
@@ -20,11 +21,13 @@ Json runIsolated(const Spec& spec, const RunDef& run, int close_in_child = -1);
 
 // Runs `runs` isolated, up to `jobs` children at once, all forked and watched from the calling
 // thread: fork() in a process with other threads can leave the child waiting forever on a lock
-// one of them held (the sanitizers' allocator is one such lock). `keep_starting` is asked before
-// each start (false: start no more); `on_row` gets each run's row as the run ends, in the order
-// they end. Children still running when a callback throws are killed.
+// one of them held (the sanitizers' allocator is one such lock). `stop` is asked before each
+// start and at least every 0.2 s while children run; once it says why the sweep stops (not
+// empty), no run starts and the running children are killed, their rows "interrupted" with that
+// message. `on_row` gets each run's row as the run ends, in the order they end. Children still
+// running when a callback throws are killed.
 void runIsolatedPool(const Spec& spec, const std::vector<const RunDef*>& runs, int jobs,
-                     int close_in_child, const std::function<bool()>& keep_starting,
+                     int close_in_child, const std::function<std::string()>& stop,
                      const std::function<void(const RunDef&, const Json&)>& on_row);
 
 // A run stopped from outside, by a signal the runner did not send (to the child, or to the sweep

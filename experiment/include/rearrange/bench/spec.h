@@ -82,6 +82,11 @@ struct Spec {
 // Reads `path`, applies size `size` (empty: the top level) and checks everything, planner names
 // and options included. Throws InputError naming the field.
 Spec readSpec(const std::string& path, const std::string& size);
+// The same from a spec document already parsed (sizes included); `what` names it in messages
+// as readSpec names the file ("spec: planners[0].planner: ..."), `base_dir` resolves suite
+// paths and external commands.
+Spec specFromDocument(Json document, const std::string& size, const std::string& base_dir,
+                      const std::string& what);
 // The same from JSON already read (a log header's "spec"); `base_dir` resolves suite paths.
 Spec specFromJson(const Json& resolved, const std::string& base_dir);
 
@@ -126,7 +131,8 @@ struct Shard {
 Shard parseShard(const std::string& text);
 bool inShard(const RunDef& run, const Shard& shard);
 // InputError naming --shard for a spec with relative limits cut into shards: the other planners'
-// limits need every run of the reference.
-void checkShardable(const Spec& spec, const Shard& shard);
+// limits need every run of the reference, so shards need them from a log (`with_reference`:
+// --reference LOG, sweep.h).
+void checkShardable(const Spec& spec, const Shard& shard, bool with_reference = false);
 
 }  // namespace rearrange::bench

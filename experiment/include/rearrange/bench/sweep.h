@@ -13,6 +13,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "rearrange/bench/spec.h"
 
@@ -38,16 +39,28 @@ struct SweepDef {
   // While the sweep runs, SIGINT, SIGTERM and SIGHUP stop it (the running child is killed and
   // reported interrupted) instead of killing the process.
   bool stop_on_signals = true;
+  // Asked before each start and at least every 0.2 s while runs go on, from the sweep's thread:
+  // an answer other than empty (why) stops the sweep as a signal does, the running children
+  // killed and reported interrupted with that message (the Python module's Ctrl-C).
+  std::function<std::string()> stop_requested;
+  // A spec with relative limits (time_limit_s.relative_to): the log of an earlier sweep of the
+  // same spec and size holding every run of the reference (referenceRows). The reference is then
+  // not run: its rows in this shard are copied from that log into this one, the others' limits
+  // come from its mean times, and the sweep may be cut into shards whose merge is the whole log.
+  std::string reference_path;
 };
 
 struct SweepResult {
   std::size_t runs_in_shard = 0;
   std::size_t resumed = 0;      // finished runs already in the log, skipped
+  std::size_t from_reference = 0;  // the reference's rows copied from reference_path
   std::size_t ran = 0;          // runs done by this call and logged
   std::size_t failed = 0;       // logged runs (old or new) that crashed, were killed, erred or were invalid
   std::size_t interrupted = 0;  // runs stopped from outside: not logged, a resume runs them again
   int stop_signal = 0;          // the signal that stopped the sweep (0: it ran to the end)
-  // 128 + signal when stopped, 1 when a run failed or was interrupted, else 0.
+  std::string stopped;          // why stop_requested stopped it (empty: it did not)
+  // 128 + signal when stopped by one, 1 when stopped otherwise or when a run failed or was
+  // interrupted, else 0.
   int exitCode() const;
 };
 
@@ -55,6 +68,12 @@ struct SweepResult {
 // jobs outside [1, kMaxJobs].
 constexpr int kMaxJobs = 256;
 SweepResult runSweep(const Spec& spec, const SweepDef& def);
+
+// The rows of the reference's runs (every one, in the sweep's order) from the log `path` of a
+// sweep of `spec` at `size` (the header's spec and size must be these; its rows are checked as a
+// resume checks them). InputError naming --reference for a spec without relative limits, a log
+// of another sweep or one that lacks a run of the reference (it names how many and the first).
+std::vector<Json> referenceRows(const Spec& spec, const std::string& size, const std::string& path);
 
 // A logged run that counts against the sweep: crashed, killed, error, or solved with a plan the
 // validator rejected.
