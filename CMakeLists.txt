@@ -65,7 +65,7 @@ add_subdirectory(sim)
 add_subdirectory(sim/render)
 add_subdirectory(tools)
 if(REARRANGE_PYTHON)
-  set_target_properties(rearrange_planner rearrange_robots rearrange_sim rearrange_render PROPERTIES
+  set_target_properties(rearrange_planner rearrange_bench rearrange_robots rearrange_sim rearrange_render PROPERTIES
                         POSITION_INDEPENDENT_CODE ON)
   add_subdirectory(python)
 endif()

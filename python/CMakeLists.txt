@@ -13,16 +13,17 @@ pybind11_add_module(_rearrange MODULE NO_EXTRAS
   src/picture.cpp
   src/tabletop.cpp
   src/lattice.cpp
+  src/bench.cpp
 )
 target_include_directories(_rearrange PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(_rearrange PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(_rearrange PRIVATE rearrange::planner rearrange::render rearrange::sim rearrange::robots
+target_link_libraries(_rearrange PRIVATE rearrange::bench rearrange::planner rearrange::render rearrange::sim rearrange::robots
                                          Threads::Threads)
 target_compile_definitions(_rearrange PRIVATE REARRANGE_VERSION="${PROJECT_VERSION}")
 
 set(REARRANGE_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/rearrange)
 set_target_properties(_rearrange PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${REARRANGE_PYTHON_PACKAGE_DIR})
-set(REARRANGE_PYTHON_FILES rearrange/__init__.py rearrange/lattice.py)
+set(REARRANGE_PYTHON_FILES rearrange/__init__.py rearrange/lattice.py rearrange/bench.py)
 foreach(f ${REARRANGE_PYTHON_FILES})
   configure_file(${f} ${CMAKE_BINARY_DIR}/python/${f} COPYONLY)
 endforeach()

@@ -11,7 +11,8 @@ Instances, plans and reports are plain dicts shaped exactly like the published J
     report = rearrange.simulate(inst, plan, render_dir="evidence")
     image = rearrange.render(inst, plan)                 # (480, 640, 3) uint8
 
-rearrange.lattice has generate, planners, plan, validate and simulate for lattice instances.
+rearrange.lattice has generate, planners, plan, validate and simulate for lattice instances;
+rearrange.bench runs experiment specs (run, check, merge) as `rearrange bench` does.
 """
 import os as _os
 
@@ -25,7 +26,7 @@ _rearrange._set_data_directory(
 
 from ._rearrange import (__version__, generate, planners, plan, validate, optimize_stands,  # noqa: E402
                          simulate, rollout, render, _time_plan_cpp)
-from . import lattice  # noqa: E402
+from . import lattice, bench  # noqa: E402
 
 __all__ = ["__version__", "generate", "planners", "plan", "validate", "optimize_stands", "simulate", "rollout",
-           "render", "lattice"]
+           "render", "lattice", "bench"]

@@ -43,4 +43,7 @@ PYBIND11_MODULE(_rearrange, m) {
   py::module_ lattice =
       m.def_submodule("lattice", "The lattice family: pick-n-swaps with k buffers");
   rearrange::python::defineLattice(lattice);
+  py::module_ bench = m.def_submodule(
+      "bench", "Experiments: specs run into resumable logs, shards and their merge");
+  rearrange::python::defineBench(bench);
 }

@@ -16,5 +16,6 @@ class TimedOut : public std::runtime_error {
 
 void defineTabletop(py::module_& m);  // rearrange.*
 void defineLattice(py::module_& m);   // rearrange.lattice.*
+void defineBench(py::module_& m);     // rearrange.bench.*
 
 }  // namespace rearrange::python
