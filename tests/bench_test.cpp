@@ -607,9 +607,12 @@ TEST(BenchSpec, RelativeLimitsInShardsFromAReferenceLog) {
     std::ifstream in(all);
     for (std::string line; std::getline(in, line);) lines.push_back(line);
   }
-  std::string without_one, first_reference;
+  std::string without_one, first_reference, timeless;  // timeless: the mobile cell's times gone
   for (const std::string& line : lines) {
-    const Json j = Json::parse(line);
+    Json j = Json::parse(line);
+    if (j.value("planner", "") == "ORLA*" && j.value("robot", "") == "mobile")
+      j.erase("planning_time_s");
+    timeless += j.dump() + "\n";
     if (first_reference.empty() && j.value("planner", "") == "ORLA*") {
       first_reference = j["key"].get<std::string>();
       continue;
@@ -631,6 +634,9 @@ TEST(BenchSpec, RelativeLimitsInShardsFromAReferenceLog) {
       {path + " --size one --reference " + all, "(header.spec differs)"},
       {path + " --reference " + dir.file("absent.jsonl"),
        "--reference: " + dir.file("absent.jsonl")},
+      {path + " --reference " + dir.write("timeless.jsonl", timeless),
+       "--reference: " + dir.file("timeless.jsonl") +
+           ": time_limit_s.relative_to: no run of the reference in mobile/n=005/D=0.2"},
       {writeSpec(dir, "plain.json", plain) + " --reference " + all,
        "--reference: the spec has no relative time limits"},
   };

@@ -26,7 +26,7 @@ std::vector<Json> referenceRows(const Spec& spec, const std::string& size,
     throw InputError(
         "--reference: the spec has no relative time limits (time_limit_s.relative_to)");
   Log log;
-  const std::vector<RunDef> all = enumerateRuns(spec);
+  std::vector<RunDef> all = enumerateRuns(spec);
   try {
     log = readLog(path);
     for (const auto& [field, value] : {std::pair<const char*, Json>{"spec", spec.resolved},
@@ -55,6 +55,12 @@ std::vector<Json> referenceRows(const Spec& spec, const std::string& size,
     throw InputError("--reference: " + path + ": lacks " + std::to_string(missing) + " of the " +
                      std::to_string(runs) + " runs of the reference " +
                      spec.relative_limits->reference + " (the first: " + first_missing + ")");
+  // every cell needs a time: a cell whose reference runs all failed has none
+  try {
+    applyReferenceTimes(all, referenceTimes(spec, out));
+  } catch (const InputError& e) {
+    throw InputError("--reference: " + path + ": " + e.what());
+  }
   return out;
 }
 
@@ -80,7 +86,7 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def) {
   if (!def.reference_path.empty()) {
     logged = referenceRows(spec, def.size, def.reference_path);
     for (const Json& row : logged) reference.emplace(row["key"].get<std::string>(), row);
-    applyReferenceTimes(all, referenceTimes(spec, logged));  // a cell without a time: refused now
+    applyReferenceTimes(all, referenceTimes(spec, logged));
   }
   Json header = makeHeader(spec, def.spec_path, def.size, def.shard, runs.size());
   if (!def.reference_path.empty()) header["reference"] = def.reference_path;

@@ -72,7 +72,8 @@ SweepResult runSweep(const Spec& spec, const SweepDef& def);
 // The rows of the reference's runs (every one, in the sweep's order) from the log `path` of a
 // sweep of `spec` at `size` (the header's spec and size must be these; its rows are checked as a
 // resume checks them). InputError naming --reference for a spec without relative limits, a log
-// of another sweep or one that lacks a run of the reference (it names how many and the first).
+// of another sweep, one that lacks a run of the reference (it names how many and the first) or
+// one whose reference runs of a cell all failed (no time to take a multiple of).
 std::vector<Json> referenceRows(const Spec& spec, const std::string& size, const std::string& path);
 
 // A logged run that counts against the sweep: crashed, killed, error, or solved with a plan the
