@@ -25,7 +25,8 @@ namespace {
 void showProgress(const bench::SweepResult& so_far, std::chrono::steady_clock::time_point start) {
   if (::isatty(STDERR_FILENO) == 0) return;
   const std::size_t this_call = so_far.ran + so_far.interrupted;
-  const std::size_t done = so_far.resumed + this_call, total = so_far.runs_in_shard;
+  const std::size_t done = so_far.resumed + so_far.from_reference + this_call,
+                    total = so_far.runs_in_shard;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double rate = secs > 0 ? static_cast<double>(this_call) / secs : 0;
   const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0;
@@ -72,12 +73,12 @@ int bench(const BenchArgs& a) {
   const bench::Shard shard = a.shard ? bench::parseShard(*a.shard) : bench::Shard{};
   // here too: --check (tools/slurm/submit) refuses before queueing
   bench::checkShardable(spec, shard, !a.reference.empty());
-  if (!a.reference.empty()) bench::referenceRows(spec, size, a.reference);
   std::vector<bench::RunDef> runs;
   for (const bench::RunDef& r : bench::enumerateRuns(spec))
     if (bench::inShard(r, shard)) runs.push_back(r);
   const Json header = bench::makeHeader(spec, spec_path, size, shard, runs.size());
   if (a.check) {
+    if (!a.reference.empty()) bench::referenceRows(spec, size, a.reference);  // the sweep does too
     std::cout << Json{{"runs_total", header["runs_total"]}, {"runs_in_shard", runs.size()}}.dump()
               << "\n";
     return 0;
