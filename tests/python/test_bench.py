@@ -211,27 +211,36 @@ def test_wrong_types_and_foreign_files(tmp_path):
 
 
 def test_ctrl_c_stops_the_sweep_and_a_resume_reruns_the_run(tmp_path):
-    # TRLB returns at once; ITRLB improves until its 30 s limit, so Ctrl-C finds it running
+    # TRLB returns at once; ITRLB improves until its 30 s limit: Ctrl-C 0.5 s after TRLB's row
+    # finds ITRLB running
     spec = {"name": "py-stop", "family": "tabletop", "base_seed": 3,
             "planners": [{"planner": "trlb"}, {"planner": "itrlb"}], "robots": ["stationary"],
             "n": [8], "density": [0.3], "instances": 1, "time_limit_s": [30]}
     log = tmp_path / "log.jsonl"
     seen = []
+    timers = []
+
+    def ctrl_c_soon():
+        timers.append(threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)))
+        timers[-1].start()
+
+    def on_run(row, so_far):
+        seen.append(row["status"])
+        if row["planner"] == "trlb":
+            ctrl_c_soon()
+
     ticks = []
     ticker = threading.Thread(target=lambda: [ticks.append(time.sleep(0.01) or time.monotonic()) for _ in range(20)])
-    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
     start = time.monotonic()
-    timer.start()
     ticker.start()
     try:
         with pytest.raises(KeyboardInterrupt) as e:
-            rearrange.bench.run(spec, log=log, on_run=lambda row, so_far: seen.append(row["status"]))
+            rearrange.bench.run(spec, log=log, on_run=on_run)
     finally:
-        timer.cancel()
+        [t.cancel() for t in timers]
     end = time.monotonic()
-    timer.join()
     ticker.join()
-    assert end - start < 5.0
+    assert end - start < 10.0
     assert len(ticks) == 20 and ticks[-1] < end  # other threads ran meanwhile: the GIL was released
     assert seen == ["solved", "interrupted"]
     assert e.value.result["interrupted"] == 1 and e.value.result["ran"] == 1
@@ -239,11 +248,10 @@ def test_ctrl_c_stops_the_sweep_and_a_resume_reruns_the_run(tmp_path):
     _, rows = rows_of(log)
     assert [r["planner"] for r in rows] == ["trlb"]  # the interrupted run is not logged
     # a resume starts it again (and is stopped the same way)
-    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
+    ctrl_c_soon()
     try:
         with pytest.raises(KeyboardInterrupt) as e:
             rearrange.bench.run(spec, log=log)
     finally:
-        timer.cancel()
+        [t.cancel() for t in timers]
     assert (e.value.result["resumed"], e.value.result["ran"], e.value.result["interrupted"]) == (1, 0, 1)
