@@ -1,6 +1,7 @@
 // ORLA* optimal within its model: the exact buffer allocation against brute force, ORLA*
 // against an exhaustive search of the same model, and against every other planner's plans that
 // fit the model.
+#include <cstdio>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -358,8 +359,7 @@ bool fitsModel(const Instance& inst, const std::vector<Action>& actions) {
 TEST(OrlaOptimal, NoPlanOfAnotherPlannerInTheModelIsCheaper) {
   int instances = 0, fitting = 0;
   for (RobotType robot : {RobotType::kStationary, RobotType::kMobile})
-    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-      // n <= 4: the exact allocation of coupled buffers can take seconds (issue #15)
+    for (std::uint64_t seed = 1; seed <= 120; ++seed) {
       const int n = 3 + static_cast<int>(seed % 2);
       const Instance inst = randomInstance(n, 0.3, robot, 7000 + seed);
       const Plan orla = runPlanner("orla", inst, Termination::iterations(5000000), seed, {"allocation=exact", "allocation_nodes=20000"});
@@ -373,8 +373,9 @@ TEST(OrlaOptimal, NoPlanOfAnotherPlannerInTheModelIsCheaper) {
             << name << " seed " << seed << (robot == RobotType::kMobile ? " mobile" : " stationary");
       }
     }
-  EXPECT_GE(instances, 60);
-  EXPECT_GE(fitting, 120);
+  EXPECT_GE(instances, 200);
+  EXPECT_GE(fitting, 400);
+  std::printf("%d instances proved optimal, %d plans of other planners in the model\n", instances, fitting);
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ class CoupledSet {
     for (const auto& [a, b] : p.links)
       if (local[a] >= 0) links_.emplace_back(local[a], local[b]);
     for (const auto& [a, b] : p.disjoint)
-      if (local[a] >= 0) disjoint_.emplace_back(local[a], local[b]);
+      if (local[a] >= 0 && local[b] >= 0) disjoint_.emplace_back(local[a], local[b]);
     perimeter_ = p.table.perimeter();
     mobile_ = p.robot == RobotType::kMobile;
     if (mobile_)
@@ -68,6 +68,7 @@ class CoupledSet {
   double cost(const std::vector<Vec2>& b) const;
   double lowerBound(const std::vector<Box>& boxes) const;
   bool provenInfeasible(const std::vector<Box>& boxes) const;
+  bool tighten(std::vector<Box>& boxes) const;
   bool candidate(const std::vector<Box>& boxes, std::vector<Vec2>& pts) const;
   bool placeAlongNormal(std::size_t i, std::vector<Vec2>& pts) const;
   // The longer side, except that a mobile box on one side of the table is split along that
@@ -315,6 +316,47 @@ double CoupledSet::lowerBound(const std::vector<Box>& boxes) const {
   return std::max(bound, linear);
 }
 
+// Shrinks each box to exclude what an obstacle covers of it along a whole side: where both
+// corners of a side lie inside an obstacle's reach, so does the side (a disk is convex), and
+// the strip between it and the nearer of the rim's two crossings of the adjacent sides is
+// covered too (the rim is concave seen from outside). False when a box is covered.
+bool CoupledSet::tighten(std::vector<Box>& boxes) const {
+  for (std::size_t i = 0; i < members_.size(); ++i) {
+    Box& b = boxes[i];
+    const double r = buf(i).radius;
+    for (const Circle& o : buf(i).obstacles) {
+      const double reach = r + o.radius - kContactTolerance;
+      if (reach <= 0) continue;
+      const double R2 = reach * reach;
+      auto inside = [&](double x, double y) {
+        const double dx = x - o.centre.x(), dy = y - o.centre.y();
+        return dx * dx + dy * dy < R2;
+      };
+      // half the chord at offset d from the centre
+      auto half = [&](double d) { return std::sqrt(std::max(0.0, R2 - d * d)); };
+      for (int axis = 0; axis < 2; ++axis) {
+        const int other = 1 - axis;
+        const double c = o.centre[axis], co = o.centre[other];
+        auto corner = [&](double along, double across) {
+          return axis == 0 ? inside(along, across) : inside(across, along);
+        };
+        // the low side along `axis`
+        if (corner(b.lo[axis], b.lo[other]) && corner(b.lo[axis], b.hi[other])) {
+          const double moved = c + std::min(half(b.lo[other] - co), half(b.hi[other] - co));
+          b.lo[axis] = std::max(b.lo[axis], moved);
+        }
+        if (b.lo[axis] > b.hi[axis]) return false;
+        if (corner(b.hi[axis], b.lo[other]) && corner(b.hi[axis], b.hi[other])) {
+          const double moved = c - std::min(half(b.lo[other] - co), half(b.hi[other] - co));
+          b.hi[axis] = std::min(b.hi[axis], moved);
+        }
+        if (b.lo[axis] > b.hi[axis]) return false;
+      }
+    }
+  }
+  return true;
+}
+
 bool CoupledSet::provenInfeasible(const std::vector<Box>& boxes) const {
   auto farthest2 = [](const Box& b, const Vec2& c) {
     const double dx = std::max(std::fabs(b.lo[0] - c.x()), std::fabs(b.hi[0] - c.x()));
@@ -449,7 +491,7 @@ AllocationResult CoupledSet::solve(std::vector<Vec2>& out) {
   bool unresolved = false;
   auto consider = [&](std::vector<Box>&& boxes) {
     ++res.nodes;
-    if (provenInfeasible(boxes)) return;
+    if (!tighten(boxes) || provenInfeasible(boxes)) return;
     const double lb = lowerBound(boxes);
     if (candidate(boxes, pts)) {
       const double c = cost(pts);
@@ -458,7 +500,7 @@ AllocationResult CoupledSet::solve(std::vector<Vec2>& out) {
         best_pts = pts;
       }
     }
-    if (lb >= best - params_.gap) {
+    if (lb >= best - params_.gap || lb >= params_.cutoff) {
       floor = std::min(floor, lb);
       return;
     }
@@ -468,7 +510,7 @@ AllocationResult CoupledSet::solve(std::vector<Vec2>& out) {
   consider(std::move(root));
   while (!open.empty()) {
     const Node top = open.top();
-    if (top.bound >= best - params_.gap) break;
+    if (top.bound >= best - params_.gap || top.bound >= params_.cutoff) break;
     if (res.nodes >= params_.max_nodes) break;
     open.pop();
     std::vector<Box> boxes = std::move(store[top.index]);
@@ -490,7 +532,10 @@ AllocationResult CoupledSet::solve(std::vector<Vec2>& out) {
     consider(std::move(other));
   }
   if (!open.empty()) floor = std::min(floor, open.top().bound);
-  if (best < kInf) {
+  if (best >= params_.cutoff && floor >= params_.cutoff && !(floor == kInf && best == kInf && !unresolved)) {
+    res.lower_bound = floor;
+    res.status = AllocationStatus::kAboveCutoff;
+  } else if (best < kInf) {
     res.cost = best;
     res.lower_bound = std::min(floor, best);
     res.status = best - res.lower_bound <= params_.gap ? AllocationStatus::kOptimal : AllocationStatus::kFeasible;
@@ -506,38 +551,70 @@ AllocationResult CoupledSet::solve(std::vector<Vec2>& out) {
 
 AllocationResult allocateBuffers(const AllocationProblem& problem, const AllocationParams& params) {
   const std::size_t m = problem.buffers.size();
-  // coupled sets: union-find over links and overlapping occupancy
+  // Sets of buffers solved jointly. Links couple the travel, so they always join; buffers
+  // occupied at the same time only constrain each other, so they start apart and are joined
+  // only when their separate optima overlap: dropping a constraint relaxes the problem, and a
+  // relaxed optimum that satisfies it is the optimum (a joint branch and bound over separable
+  // travel would refine the product of the boxes instead of each box).
   std::vector<int> parent(m);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int v) {
     while (parent[v] != v) v = parent[v] = parent[parent[v]];
     return v;
   };
-  for (const auto* pairs : {&problem.links, &problem.disjoint})
-    for (const auto& [a, b] : *pairs) parent[find(a)] = find(b);
-  std::vector<std::vector<int>> sets(m);
-  for (std::size_t k = 0; k < m; ++k) sets[find(static_cast<int>(k))].push_back(static_cast<int>(k));
+  for (const auto& [a, b] : problem.links) parent[find(a)] = find(b);
 
-  AllocationResult total;
-  total.status = AllocationStatus::kOptimal;
-  total.poses.assign(m, Vec2::Zero());
-  // each set gets its share of the gap, so the sum stays within it
+  // every set gets the same share of the gap, so the sum stays within it however sets join
   AllocationParams share = params;
-  const auto count = std::count_if(sets.begin(), sets.end(), [](const auto& s) { return !s.empty(); });
-  if (count > 1) share.gap = params.gap / static_cast<double>(count);
-  for (auto& members : sets) {
-    if (members.empty()) continue;
-    CoupledSet set(problem, std::move(members), share);
-    const AllocationResult r = set.solve(total.poses);
-    total.nodes += r.nodes;
-    total.cost += r.cost;
-    total.lower_bound += r.lower_bound;
-    if (r.status == AllocationStatus::kInfeasible || r.status == AllocationStatus::kUnresolved) {
-      total.status = r.status;
-      total.poses.clear();
-      return total;
+  if (m > 1) share.gap = params.gap / static_cast<double>(m);
+  AllocationResult total;
+  total.poses.assign(m, Vec2::Zero());
+  std::vector<AllocationResult> solved(m);  // by set root
+  std::vector<bool> fresh(m, true);         // the set must be solved (again)
+  for (;;) {
+    for (std::size_t k = 0; k < m; ++k) {
+      const int root = find(static_cast<int>(k));
+      if (root != static_cast<int>(k) || !fresh[k]) continue;
+      // the sets already solved take their bounds out of the cutoff
+      double others = 0;
+      for (std::size_t j = 0; j < m; ++j)
+        if (j != k && find(static_cast<int>(j)) == static_cast<int>(j) && !fresh[j]) others += solved[j].lower_bound;
+      share.cutoff = params.cutoff - others;
+      std::vector<int> members;
+      for (std::size_t j = 0; j < m; ++j)
+        if (find(static_cast<int>(j)) == root) members.push_back(static_cast<int>(j));
+      CoupledSet set(problem, std::move(members), share);
+      const AllocationResult r = set.solve(total.poses);
+      total.nodes += r.nodes;
+      solved[k] = r;
+      fresh[k] = false;
+      if (r.status == AllocationStatus::kInfeasible || r.status == AllocationStatus::kUnresolved ||
+          r.status == AllocationStatus::kAboveCutoff) {
+        // a relaxation with no allocation (or none found, or none below the cutoff) says the
+        // same of the whole problem
+        total.status = r.status;
+        total.lower_bound = r.lower_bound + others;
+        total.poses.clear();
+        return total;
+      }
     }
-    if (r.status == AllocationStatus::kFeasible) total.status = AllocationStatus::kFeasible;
+    std::vector<int> joined;
+    for (const auto& [a, b] : problem.disjoint) {
+      const int ra = find(a), rb = find(b);
+      if (ra == rb || !disksCollide(total.poses[a], problem.buffers[a].radius, total.poses[b], problem.buffers[b].radius))
+        continue;
+      parent[ra] = rb;
+      joined.push_back(rb);
+    }
+    if (joined.empty()) break;
+    for (int r : joined) fresh[find(r)] = true;
+  }
+  total.status = AllocationStatus::kOptimal;
+  for (std::size_t k = 0; k < m; ++k) {
+    if (find(static_cast<int>(k)) != static_cast<int>(k)) continue;
+    total.cost += solved[k].cost;
+    total.lower_bound += solved[k].lower_bound;
+    if (solved[k].status == AllocationStatus::kFeasible) total.status = AllocationStatus::kFeasible;
   }
   return total;
 }

@@ -16,6 +16,7 @@
 // reported lower bound certifies the result; an allocation whose every box is proven covered is
 // infeasible, and one the node budget cut short says so with its bound.
 #include <cstddef>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -43,6 +44,9 @@ struct AllocationProblem {
 struct AllocationParams {
   double gap = 1e-6;                // absolute optimality gap, instance units
   std::size_t max_nodes = 200000;   // boxes per coupled set of buffers
+  // No allocation costing this or more is wanted (the caller prunes it): boxes whose bound
+  // reaches it are set aside, and when every one is, the result is kAboveCutoff.
+  double cutoff = std::numeric_limits<double>::infinity();
 };
 
 enum class AllocationStatus {
@@ -50,6 +54,7 @@ enum class AllocationStatus {
   kFeasible,    // a feasible allocation; the node budget ended the proof (lower_bound holds)
   kInfeasible,  // proven: no allocation exists
   kUnresolved,  // none found and none proven impossible within the budget (lower_bound holds)
+  kAboveCutoff,  // proven: every allocation costs at least params.cutoff (lower_bound holds)
 };
 
 struct AllocationResult {

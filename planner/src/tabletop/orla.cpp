@@ -45,6 +45,7 @@ struct Node {
   double g = 0;     // DS: the cost of the path with its buffers allocated; NDS: a lower bound
   double g_lo = 0;  // certified lower bound on the cost of any allocation of the path (<= g)
   double h = 0;
+  double h_carry = 0;  // h without the empty legs: MC per move left, each start's carry to goal
   Vec2 last_known{0, 0};  // robot's last known waypoint, for the NDS lower bound
   std::uint64_t status_key = 0;  // hash of every object's status
   std::uint64_t key = 0;         // duplicate index: DS the statuses and the robot's place
@@ -82,6 +83,7 @@ std::vector<SegmentBuffer> segmentBuffers(const std::vector<SegMove>& seg, std::
 
 class OrlaPlanner : public Planner {
  public:
+  static constexpr std::uint64_t kIncumbentExpansions = 100000;
   explicit OrlaPlanner(OrlaOptions o) : opt_(o) {}
   std::string name() const override { return "orla"; }
 
@@ -98,8 +100,10 @@ class OrlaPlanner : public Planner {
   void loadPath(std::uint32_t id);
   // fixes the buffers of the segment that ends with `last` applied on top of the loaded path;
   std::uint32_t loadSegment(const SegMove& last);
-  AllocationStatus fixSegment(const SegMove& last, Node& child);
+  AllocationStatus fixSegment(const SegMove& last, double travel_bound, double cutoff, Node& child);
   bool fixSegmentSampled(const SegMove& last, Node& child);
+  double segmentTravelBound(const SegMove& last, std::uint32_t& ds);
+  double emptyLegBound(int moved, Status moved_to);
   void buildActions(std::uint32_t id, std::vector<Action>& out) const;
   Vec2 robotAt(std::uint32_t id) const {
     const Node& nd = nodes_[id];
@@ -129,6 +133,15 @@ class OrlaPlanner : public Planner {
     Vec2 at;     // else this location
   };
   std::vector<Waypoint> waypoints_;
+  // segmentTravelBound's legs between waypoints (a buffer index, or -1 and a location)
+  struct Leg {
+    Waypoint u, v;
+  };
+  std::vector<Leg> legs_;
+  std::vector<std::vector<Leg>> level_legs_;  // segmentTravelBound: the legs left at each depth
+  std::vector<double> goal_to_start_;  // exact: TC(goal_j, start_k) at j * n + k
+  std::vector<std::size_t> picks_, places_;  // emptyLegBound's scratch
+  std::vector<double> assignment_cost_;
   std::vector<Status> scratch_status_;
   std::vector<Action> actions_;
 };
@@ -164,7 +177,7 @@ std::uint32_t OrlaPlanner::loadSegment(const SegMove& last) {
 // The segment's buffers are allocated jointly and exactly (buffer_allocation.h): the robot's
 // waypoints run from the DS the segment starts at through every pick and place; a pair of
 // waypoints with one buffer is an anchor of it, a pair with two is a link.
-AllocationStatus OrlaPlanner::fixSegment(const SegMove& last, Node& child) {
+AllocationStatus OrlaPlanner::fixSegment(const SegMove& last, double travel_bound, double cutoff, Node& child) {
   const Instance& in = *inst_;
   const std::size_t n = in.size();
   const std::uint32_t ds = loadSegment(last);
@@ -227,12 +240,17 @@ AllocationStatus OrlaPlanner::fixSegment(const SegMove& last, Node& child) {
     for (const auto& [object, pose] : sampled.segment) prob.incumbent[buf_of[object]] = pose;
   }
   loadSegment(last);
-  const AllocationResult r = allocateBuffers(prob, alloc_params_);
-  allocation_nodes_ += static_cast<double>(r.nodes);
   const double fixed = static_cast<double>(L) * in.manipulationCost() + fixed_travel;
   const Node& start_ds = nodes_[ds];
-  child.g_lo = start_ds.g_lo + fixed + r.lower_bound;
-  if (r.status == AllocationStatus::kInfeasible || r.status == AllocationStatus::kUnresolved) return r.status;
+  // an allocation that would put the state at or above the cutoff is not wanted
+  AllocationParams params = alloc_params_;
+  params.cutoff = cutoff - start_ds.g_lo - fixed;
+  const AllocationResult r = allocateBuffers(prob, params);
+  allocation_nodes_ += static_cast<double>(r.nodes);
+  // the pairing bound (segmentTravelBound) holds too, and is the stronger one on a box bound
+  // the node budget cut short
+  child.g_lo = start_ds.g_lo + std::max(fixed + r.lower_bound, static_cast<double>(L) * in.manipulationCost() + travel_bound);
+  if (r.status != AllocationStatus::kOptimal && r.status != AllocationStatus::kFeasible) return r.status;
   child.g = start_ds.g + fixed + r.cost;
   child.segment.clear();
   for (std::size_t b = 0; b < bufs.size(); ++b) child.segment.emplace_back(bufs[b].object, r.poses[b]);
@@ -315,6 +333,211 @@ bool OrlaPlanner::fixSegmentSampled(const SegMove& last, Node& child) {
   return true;
 }
 
+// A lower bound on the robot's travel in the segment that ends with `last`, whatever its buffers
+// are: the legs through its waypoints, plus, for every buffer still occupied after `last`, the
+// carry from it to the object's goal that every completion must make (h counts no travel for
+// a buffered object). Each buffer b is eliminated by pairing the legs that meet at it, since
+// TC(u, b) + TC(b, v) >= TC(u, v) (both travel models are metrics); the best pairing of every
+// buffer is taken jointly (exhaustively up to 5 buffers, greedily beyond). This is what makes
+// deep non-deterministic states cost what their buffers imply: the bound of the legs through
+// known waypoints alone lets a state with four objects in buffers look as cheap as one with one.
+double OrlaPlanner::segmentTravelBound(const SegMove& last, std::uint32_t& ds) {
+  const Instance& in = *inst_;
+  ds = loadSegment(last);
+  std::vector<int> buf_of;
+  const std::vector<SegmentBuffer> bufs = segmentBuffers(seg_, in.size(), buf_of);
+  std::vector<Waypoint>& wp = waypoints_;
+  wp.clear();
+  wp.push_back({-1, robotAt(ds)});
+  for (const SegMove& m : seg_) {
+    wp.push_back(m.from == kBuffer ? Waypoint{buf_of[m.object], Vec2::Zero()} : Waypoint{-1, in.disk(m.object).start});
+    wp.push_back(m.to == kBuffer ? Waypoint{buf_of[m.object], Vec2::Zero()} : Waypoint{-1, in.disk(m.object).goal});
+  }
+  const TravelModel& tc = *tc_;
+  double fixed = 0;
+  legs_.clear();
+  for (std::size_t w = 1; w < wp.size(); ++w) {
+    if (wp[w - 1].buffer < 0 && wp[w].buffer < 0) fixed += tc(wp[w - 1].at, wp[w].at);
+    else if (wp[w - 1].buffer != wp[w].buffer) legs_.push_back({wp[w - 1], wp[w]});
+  }
+  for (std::size_t b = 0; b < bufs.size(); ++b)
+    if (bufs[b].i == seg_.size()) legs_.push_back({{static_cast<int>(b), Vec2::Zero()}, {-1, in.disk(bufs[b].object).goal}});
+  const int nb = static_cast<int>(bufs.size());
+  // the pairings of the legs at a buffer, by its degree (at most 4: it is entered and left
+  // twice, and a pairing elsewhere keeps the degrees); an odd leg out is dropped
+  struct Pairing {
+    int pairs;
+    int leg[2][2];
+  };
+  static constexpr Pairing kPairings[5][3] = {
+      {{0, {}}}, {{0, {}}}, {{1, {{0, 1}}}},
+      {{1, {{0, 1}}}, {1, {{0, 2}}}, {1, {{1, 2}}}},
+      {{2, {{0, 1}, {2, 3}}}, {2, {{0, 2}, {1, 3}}}, {2, {{0, 3}, {1, 2}}}}};
+  static constexpr int kCount[5] = {1, 1, 1, 3, 3};
+  // Legs with both ends known are summed at once; the others go to the next depth's list.
+  if (level_legs_.size() < static_cast<std::size_t>(nb) + 1) level_legs_.resize(static_cast<std::size_t>(nb) + 1);
+  level_legs_[0] = legs_;
+  auto eliminate = [&](int b, const Pairing& pairing, const int* at, double& sum) {
+    const std::vector<Leg>& legs = level_legs_[b];
+    std::vector<Leg>& out = level_legs_[b + 1];
+    out.clear();
+    for (std::size_t l = 0; l < legs.size(); ++l)
+      if (legs[l].u.buffer != b && legs[l].v.buffer != b) out.push_back(legs[l]);
+    auto far = [&](const Leg& l) { return l.u.buffer == b ? l.v : l.u; };
+    for (int q = 0; q < pairing.pairs; ++q) {
+      const Waypoint u = far(legs[at[pairing.leg[q][0]]]), v = far(legs[at[pairing.leg[q][1]]]);
+      if (u.buffer < 0 && v.buffer < 0) sum += tc(u.at, v.at);
+      else if (u.buffer != v.buffer) out.push_back({u, v});
+    }
+  };
+  auto incident = [&](int b, int* at) {
+    int d = 0;
+    const std::vector<Leg>& legs = level_legs_[b];
+    for (std::size_t l = 0; l < legs.size(); ++l)
+      if (legs[l].u.buffer == b || legs[l].v.buffer == b) {
+        if (d < 4) at[d] = static_cast<int>(l);
+        ++d;
+      }
+    return d;
+  };
+  double best = 0;
+  if (nb <= 5) {
+    auto search = [&](auto&& self, int b, double sum) -> void {
+      if (b == nb) {
+        best = std::max(best, sum);
+        return;
+      }
+      int at[4];
+      const int degree = incident(b, at);
+      if (degree > 4) {  // not expected; dropping every leg at b stays a bound
+        eliminate(b, kPairings[0][0], at, sum);
+        self(self, b + 1, sum);
+        return;
+      }
+      for (int c = 0; c < kCount[degree]; ++c) {
+        double with = sum;
+        eliminate(b, kPairings[degree][c], at, with);
+        self(self, b + 1, with);
+      }
+    };
+    search(search, 0, 0.0);
+  } else {
+    // greedily: at each buffer the pairing whose known legs sum most
+    std::vector<Leg> chosen;
+    for (int b = 0; b < nb; ++b) {
+      int at[4];
+      const int degree = std::min(incident(b, at), 5);
+      const int options = degree > 4 ? 1 : kCount[degree];
+      double pick = -1, pick_sum = 0;
+      for (int c = 0; c < options; ++c) {
+        double with = 0;
+        eliminate(b, degree > 4 ? kPairings[0][0] : kPairings[degree][c], at, with);
+        if (with > pick) {
+          pick = with;
+          pick_sum = with;
+          chosen = level_legs_[b + 1];
+        }
+      }
+      best += pick_sum;
+      level_legs_[b + 1] = chosen;
+    }
+  }
+  return fixed + best;
+}
+
+// The least total of an assignment of every row to its own column (rows <= columns), by the
+// Hungarian method with potentials; cost is rows x columns, row-major.
+double leastAssignment(const std::vector<double>& cost, std::size_t rows, std::size_t cols) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> u(rows + 1, 0), v(cols + 1, 0), least(cols + 1);
+  std::vector<std::size_t> match(cols + 1, 0), way(cols + 1, 0);
+  std::vector<bool> used(cols + 1);
+  for (std::size_t i = 1; i <= rows; ++i) {
+    match[0] = i;
+    std::size_t j0 = 0;
+    std::fill(least.begin(), least.end(), kInf);
+    std::fill(used.begin(), used.end(), false);
+    do {
+      used[j0] = true;
+      const std::size_t i0 = match[j0];
+      double delta = kInf;
+      std::size_t j1 = 0;
+      for (std::size_t j = 1; j <= cols; ++j) {
+        if (used[j]) continue;
+        const double c = cost[(i0 - 1) * cols + (j - 1)] - u[i0] - v[j];
+        if (c < least[j]) {
+          least[j] = c;
+          way[j] = j0;
+        }
+        if (least[j] < delta) {
+          delta = least[j];
+          j1 = j;
+        }
+      }
+      for (std::size_t j = 0; j <= cols; ++j) {
+        if (used[j]) {
+          u[match[j]] += delta;
+          v[j] -= delta;
+        } else {
+          least[j] -= delta;
+        }
+      }
+      j0 = j1;
+    } while (match[j0] != 0);
+    do {
+      const std::size_t j1 = way[j0];
+      match[j0] = match[j1];
+      j0 = j1;
+    } while (j0 != 0);
+  }
+  double total = 0;
+  for (std::size_t j = 1; j <= cols; ++j)
+    if (match[j] != 0) total += cost[(match[j] - 1) * cols + (j - 1)];
+  return total;
+}
+
+// A lower bound on the empty legs still to come (exact allocation only), after `moved` went to
+// `moved_to` on the loaded statuses: the robot reaches every object at its start from the place
+// before it, and each place precedes one pick at most. The places are where the robot stands
+// now, the goals still to be filled (not a pick's own), and the buffers still to be used, which
+// may lie anywhere: one per start whose goal is covered, one more for the robot standing at a
+// buffer, each free. The least assignment of picks to places bounds the empty legs.
+double OrlaPlanner::emptyLegBound(int moved, Status moved_to) {
+  const Instance& in = *inst_;
+  const std::size_t n = in.size();
+  if (goal_to_start_.size() != n * n) return 0;
+  auto st = [&](std::size_t j) { return static_cast<int>(j) == moved ? moved_to : status_[j]; };
+  std::size_t free_places = moved_to == kBuffer ? 1 : 0;
+  picks_.clear();
+  places_.clear();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (st(k) == kGoal) continue;
+    places_.push_back(k);
+    if (st(k) != kStart) continue;
+    picks_.push_back(k);
+    for (int j : start_blockers_[k])
+      if (st(static_cast<std::size_t>(j)) == kStart) {
+        ++free_places;
+        break;
+      }
+  }
+  if (free_places >= picks_.size()) return 0;
+  const bool robot_known = moved_to == kGoal;
+  const std::size_t rows = picks_.size(), cols = places_.size() + (robot_known ? 1 : 0) + free_places;
+  // a pick's own goal cannot come before it: a cost above any assignment that avoids it
+  const double forbidden = 4 * (in.table().width + in.table().height) * static_cast<double>(n + 1);
+  assignment_cost_.assign(rows * cols, 0.0);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::size_t k = picks_[r];
+    double* row = &assignment_cost_[r * cols];
+    for (std::size_t c = 0; c < places_.size(); ++c)
+      row[c] = places_[c] == k ? forbidden : goal_to_start_[places_[c] * n + k];
+    if (robot_known) row[places_.size()] = goal_to_start_[static_cast<std::size_t>(moved) * n + k];
+  }
+  const double least = leastAssignment(assignment_cost_, rows, cols);
+  return least >= forbidden ? 0.0 : least;
+}
+
 void OrlaPlanner::buildActions(std::uint32_t id, std::vector<Action>& out) const {
   const Instance& in = *inst_;
   out.clear();
@@ -366,6 +589,13 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   index_.clear();
   status_.assign(n, kStart);
   start_blockers_.assign(n, {});
+  // exact: the empty-leg bound's distances (beyond a few hundred objects it is left out)
+  goal_to_start_.clear();
+  if (opt_.exact && n <= 256) {
+    goal_to_start_.resize(n * n);
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t k = 0; k < n; ++k) goal_to_start_[j * n + k] = tc(in.disk(j).goal, in.disk(k).start);
+  }
   // O(n^2): on tens of thousands of objects this alone takes seconds, so it polls the stop
   for (std::size_t k = 0; k < n; ++k) {
     if ((k & 63) == 63 && ctx.shouldStopNow()) return SolveStatus::kTimedOut;
@@ -379,7 +609,7 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   {
     Node& r = nodes_[root];
     r.last_known = in.robot().start;
-    r.h = lowerBound(in);
+    r.h = r.h_carry = lowerBound(in);
   }
   root_status_.assign(n, kStart);
   for (std::size_t k = 0; k < n; ++k) {
@@ -390,6 +620,18 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   if (nodes_[root].away == 0) {
     ctx.offer({});
     return SolveStatus::kSolved;
+  }
+  // Exact: the sampled search's plan (milliseconds, and in the model) is the first incumbent,
+  // so that the allocations of segments that cannot beat it stop at its cost (the cutoff).
+  if (opt_.exact) {
+    OrlaOptions sampled = opt_;
+    sampled.exact = false;
+    sampled.goal_attempt = false;
+    OrlaPlanner first(sampled);
+    Termination t = ctx.termination().withIterations(kIncumbentExpansions);
+    if (t.hasTimeLimit()) t = t.withTimeLimit(0.1 * std::max(0.0, t.remainingSeconds()));
+    const Plan p = first.solve(in, t, *rng_);
+    if (p.status == SolveStatus::kSolved && ctx.offer(p.actions)) ctx.setCounter("incumbent_from_sampled", p.cost.total);
   }
   nodes_[root].key = nodes_[root].status_key ^ (opt_.exact ? robotKey(-1) : 0);
   index_[nodes_[root].key] = root;
@@ -499,7 +741,8 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
       // h: MC + distance for an object at its start, MC for an undecided buffer
       const double h_from = mc + (from == kStart ? tc(in.disk(k).start, in.disk(k).goal) : 0.0);
       const double h_to = to == kGoal ? 0.0 : mc;
-      child.h = child.away == 0 ? 0.0 : std::max(0.0, parent.h - h_from + h_to);
+      child.h_carry = child.away == 0 ? 0.0 : std::max(0.0, parent.h_carry - h_from + h_to);
+      child.h = child.h_carry + (opt_.exact && child.away > 0 ? emptyLegBound(k, to) : 0.0);
       if (child.buffers == 0 && !opt_.exact) {
         if (!fixSegmentSampled({k, from, to}, child)) {
           ++unresolved;
@@ -508,7 +751,18 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
         child.last_known = in.disk(k).goal;
         child.key = child.status_key;
       } else if (child.buffers == 0) {
-        const AllocationStatus a = fixSegment({k, from, to}, child);
+        // the pairing bound first: most segments it prunes never need their allocation
+        std::uint32_t ds = 0;
+        const double travel = segmentTravelBound({k, from, to}, ds);
+        if (nodes_[ds].g_lo + static_cast<double>(seg_.size()) * mc + travel + child.h >= ctx.bestCost()) {
+          ++pruned_cost;
+          continue;
+        }
+        const AllocationStatus a = fixSegment({k, from, to}, travel, ctx.bestCost() - child.h, child);
+        if (a == AllocationStatus::kAboveCutoff) {
+          ++pruned_cost;
+          continue;
+        }
         if (a == AllocationStatus::kInfeasible) {
           ++infeasible;
           continue;
@@ -520,6 +774,12 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
         }
         child.last_known = in.disk(k).goal;
         child.key = child.status_key ^ robotKey(k);
+      } else if (opt_.exact) {
+        std::uint32_t ds = 0;
+        const double travel = segmentTravelBound({k, from, to}, ds);
+        child.g = child.g_lo = nodes_[ds].g_lo + static_cast<double>(seg_.size()) * mc + travel;
+        child.last_known = to == kGoal ? in.disk(k).goal : (from == kStart ? in.disk(k).start : parent.last_known);
+        child.key = child.status_key;
       } else {
         // lower bound: travel through the known waypoints only
         double g = parent.g_lo + mc;
