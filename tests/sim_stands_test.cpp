@@ -6,7 +6,8 @@
 // those corners' quarter circles (and, less its own corner arcs, within 10% of the travel). A stand
 // out of reach is "unreachable" before anything moves; a plan without stands on an instance without
 // reach runs as before (stop at the closest boundary point, world_scale 0.4, no stand fields).
-// About 10 s in Release.
+// A large disk at world scale 0.6 is placed from its stand and carried clear of the base. About
+// 12 s in Release.
 #include <cmath>
 #include <string>
 
@@ -112,6 +113,32 @@ TEST(StandsExecution, AStandOutOfReachIsUnreachableBeforeAnythingMoves) {
   EXPECT_EQ(r.failures[0].kind, FailureKind::kUnreachable);
   EXPECT_EQ(r.failures[0].action, 0);
   EXPECT_LT(r.base_path, 1e-6);
+}
+
+// #16's drop at real scale: reach 0.5 runs at world_scale 0.6, where the 0.146-unit disk of
+// `rearrange generate --objects 9 --density 0.3 --robot mobile --table 2,1 --reach 0.5 --seed 3`
+// (object 7) is 8.8 cm in radius. Its mobile-reach plan's first action picks and places it
+// from one stand: the executor used to fold the arm back to the carry posture between them
+// (the grasp left the base a few micrometres off its stop), where the disk's near edge reached
+// 2.8 cm into the base box and was pushed out of the cup (object_dropped). The second action
+// drives with it held, carried clear of the base. Both execute within the regression's bound.
+TEST(StandsExecution, ALargeDiskIsPlacedFromItsStandAndCarriedClearOfTheBase) {
+  tt::InstanceDef def;
+  def.table = tt::Table{2.0, 1.0};
+  def.robot = tt::Robot(tt::RobotType::kMobile, tt::Vec2(1.0, 0.0), 0.5);
+  def.disks.push_back(tt::Disk{7, 0.146, tt::Vec2(0.6010, 0.2331), tt::Vec2(1.5, 0.25)});
+  const tt::Instance inst = tt::Instance::create(def);
+  const tt::Vec2 stand(1.0, 0.0), middle(0.6257, 0.1613);
+  tt::Plan plan;
+  plan.actions.push_back(tt::Action{7, inst.disk(0).start, middle, stand, stand});
+  plan.actions.push_back(tt::Action{7, middle, inst.disk(0).goal, stand, tt::Vec2(1.5, 0.0)});
+  ASSERT_TRUE(tt::validatePlan(inst, plan.actions).valid);
+  const SimReport r = simulatePlan(inst, plan);
+  EXPECT_DOUBLE_EQ(r.world_scale, 0.6);
+  rearrange::testing::expectExecutedAccurately(r);
+  ASSERT_EQ(r.actions.size(), 2u);
+  EXPECT_LT(r.actions[0].base_path, 1e-3);  // no drive between a pick and a place from one stand
+  EXPECT_NEAR(r.actions[1].base_path, 0.5, 0.05);
 }
 
 TEST(StandsExecution, WorldScaleFollowsReachUnlessGiven) {

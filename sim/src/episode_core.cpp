@@ -89,8 +89,19 @@ JointTrajectory EpisodeCore::straightLine(const IkChain& chain, const Vector3d& 
     const Vector3d p = from + (to - from) * (static_cast<double>(k) / n);
     FailureKind kind;
     std::string message;
-    if (!solve(chain, p, arm, arm, kind, message)) {
+    const VectorXd last = arm;
+    if (!solve(chain, p, last, arm, kind, message)) {
       if (fatal_on_failure) fail(kind, message, true);
+      return {};
+    }
+    Eigen::Index joint = 0;
+    const double step = (arm - last).cwiseAbs().maxCoeff(&joint);
+    if (step > kMaxWaypointJointStep) {
+      if (fatal_on_failure)
+        fail(FailureKind::kIkFailed,
+             chain.name(p) + ": IK left the arm's branch on the straight path (joint " +
+                 chain.model->joints[static_cast<std::size_t>(joint)].name + " would jump " + fmt(step, 3) + " rad)",
+             true);
       return {};
     }
     VectorXd q = q_cmd;
@@ -211,6 +222,21 @@ void EpisodeCore::monitor() {
                          world_->definition().disk_height / 2 + kLiftedHeight)
       h.lifted = true;
   for (const Contact& c : world_->contacts(-def_.contact_depth)) {
+    if (watch_held_against_robot && c.a_kind != c.b_kind &&
+        (c.a_kind == Contact::kRobot || c.b_kind == Contact::kRobot) &&
+        (c.a_kind == Contact::kDisk || c.b_kind == Contact::kDisk)) {
+      const int disk = c.a_kind == Contact::kDisk ? c.a : c.b, link = c.a_kind == Contact::kRobot ? c.a : c.b;
+      if (holds(disk)) {
+        const bool holder =
+            std::any_of(held_.begin(), held_.end(), [&](const Held& h) { return h.disk == disk && h.link == link; });
+        if (!holder && touched_.insert({action, kRobotId - link}).second)
+          fail(FailureKind::kCollision,
+               "held " + object_name(disk) + " touched the robot (" +
+                   rig_.model.links[static_cast<std::size_t>(link)].name + ")",
+               false);
+        continue;
+      }
+    }
     bool found = false;
     int other = 0;  // a disk, or kTableId
     std::string who;

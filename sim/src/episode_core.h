@@ -58,10 +58,15 @@ class EpisodeCore {
   bool solve(const IkChain& chain, const Eigen::Vector3d& p, const Eigen::VectorXd& seed, Eigen::VectorXd& q,
              FailureKind& kind, std::string& message) const;
   // A straight path of the chain's tool point from where q_cmd puts it to `to` (waypoints
-  // waypoint_spacing apart), timed at `speed`. The chain's joints are q_cmd's first ones. An IK
-  // failure on the way is fatal, or gives an empty trajectory when fatal_on_failure is false.
+  // waypoint_spacing apart), timed at `speed`. The chain's joints are q_cmd's first ones, each
+  // waypoint solved from the last. An IK failure on the way, or a waypoint whose solution is
+  // more than kMaxWaypointJointStep from the last in some joint (IK left the arm's branch: a
+  // restart found another posture, and the arm would swing between them), is fatal
+  // (ik_failed), or gives an empty trajectory when fatal_on_failure is false.
   JointTrajectory straightLine(const IkChain& chain, const Eigen::Vector3d& to, double speed,
                                bool fatal_on_failure = true);
+
+  static constexpr double kMaxWaypointJointStep = 0.5;  // [rad] between waypoints of a straight path
 
   // --- stepping ---
   // Runs a trajectory; `stop` (checked after each step) ends it early: true then.
@@ -83,6 +88,10 @@ class EpisodeCore {
   void releasedAll();
   bool holds(int disk) const;
   bool touches(int link, int disk) const;  // the link touches the disk now (distance <= 0)
+  // Also log a held object touching the robot beyond the link holding it (a collision: the
+  // robot pushes it out of the cup). Off by default: the holder's own contact aside, reports of
+  // episodes that do not ask for it stay as they were.
+  bool watch_held_against_robot = false;
   // Per monitored step, after the divergence checks of the joints: the executor's bookkeeping.
   std::function<void(const Eigen::VectorXd& q)> on_step;
   std::function<std::string(int disk)> object_name;   // "object 7"
@@ -114,6 +123,7 @@ class EpisodeCore {
   };
   bool lifted(int disk) const;
   static constexpr int kTableId = -2;           // the table (and walls) in touched_
+  static constexpr int kRobotId = -3;           // kRobotId - link: a robot link touched by a held disk
   static constexpr double kLiftedHeight = 0.001;  // [m] above its resting height
   std::vector<Held> held_;
   std::set<std::pair<int, int>> touched_;  // (action, disk or kTableId) collisions already logged

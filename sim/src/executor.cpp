@@ -68,6 +68,8 @@ class Episode {
       report_.model_base_path =
           report_.model_travel + report_.model_corners * cfg.mobile.clearance * M_PI / 2 / s_;
     }
+    reach_ = mobile_ && inst.robot().reach.has_value();
+    core_.watch_held_against_robot = reach_;
     table_ = tt::Table{inst.table().width * s_, inst.table().height * s_};
     h_ = cfg.disk_height * s_;
     safe_z_ = (2 * cfg.disk_height + cfg.clearance) * s_;
@@ -158,6 +160,11 @@ class Episode {
   bool& diverged_ = core_.diverged;
   detail::IkChain chain_;
   bool mobile_ = false;
+  // a mobile instance with reach (executed at real scale, world_scale = stand_reach / reach):
+  // the base stays where it is between a pick and a place from the same stand, a held disk is
+  // carried clear of the base, and a held disk touching the robot is a collision. Episodes of
+  // other instances run as before, byte for byte.
+  bool reach_ = false;
   tt::Table table_;
   double h_ = 0, safe_z_ = 0, clearance_ = 0;
   TrajectoryLimits base_limits_;
@@ -295,10 +302,18 @@ class Episode {
   }
 
   // Tool point the mobile arm carries things at while the base drives: ahead of the base, over
-  // the table's edge, at the safe height.
+  // the table's edge, at the safe height. With reach, a held disk's near edge stays
+  // kCarryGap in front of the base's front face: at real scale (world_scale = stand_reach /
+  // reach, up to 0.6 at reach 0.5) a large disk carried 4 cm over the edge reached into the base
+  // box, which pushed it out of the cup (#16: object_dropped while driving).
+  static constexpr double kCarryGap = 0.01;  // [m]
   Vector3d carryPoint(const VectorXd& q) const {
     const double yaw = q[2];
-    const double ahead = clearance_ + 0.04;
+    double ahead = clearance_ + 0.04;
+    const int held = world_ ? world_->held() : -1;
+    if (reach_ && held >= 0)
+      ahead = std::max(ahead, cfg_.mobile.half_width + inst_.radius(static_cast<std::size_t>(held)) * s_ +
+                                  heldOffset(q).norm() + kCarryGap);
     return Vector3d(q[0] + ahead * std::cos(yaw), q[1] + ahead * std::sin(yaw), safe_z_);
   }
 
@@ -342,13 +357,16 @@ class Episode {
     return baseStop(table_, (stand ? *stand : location) * s_, clearance_);
   }
 
+  static constexpr double kSameStop = 1e-4;  // [m], [rad]: the base is at its stop
   void driveTo(const tt::Vec2& location, const std::optional<tt::Vec2>& stand) {
     if (!mobile_) return;
     const BasePose stop = stopFor(location, stand);
     // where the base believes it is (perturbed: the real base is base_error_ off)
     const Vector2d here = Vector2d(q_cmd_[0], q_cmd_[1]) - (perturb_ ? Vector2d(base_error_.head<2>()) : Vector2d::Zero());
-    if ((Vector2d(stop.x, stop.y) - here).norm() < 1e-9 &&
-        std::abs(std::remainder(stop.yaw - q_cmd_[2], 2 * M_PI)) < 1e-9)
+    // the grasp holds the measured posture, the base's joints a few micrometres off their stop:
+    // with reach, a place from the pick's stand does not drive (nor fold the arm to carry)
+    const double same = reach_ ? kSameStop : 1e-9;
+    if ((Vector2d(stop.x, stop.y) - here).norm() < same && std::abs(std::remainder(stop.yaw - q_cmd_[2], 2 * M_PI)) < same)
       return;
     // arm to its carry posture, then the base along the perimeter path with the arm still
     follow(cartesian(carryPoint(q_cmd_), cfg_.tool_speed));
