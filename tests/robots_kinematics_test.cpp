@@ -195,6 +195,45 @@ TEST(StandReach, MobileKr5ReachesTheStatedRadiusFromAStand) {
   EXPECT_THROW(measureStandReach(stationaryKr5Rig(0.4)), std::invalid_argument);
 }
 
+// The executor solves a straight tool path waypoint by waypoint (5 mm apart), each from the
+// last, and refuses a waypoint that moves a joint more than 0.5 rad (an IK branch change; sim/
+// episode_core.h). Within the verified reach the probe's points are joined that way: straight
+// lines between points of the half disc of radius kMobileKr5StandReach, at the lowest, middle
+// and highest probe heights, stay on one branch with steps far below that limit (#16: the
+// reach figure holds for paths, not only for points).
+TEST(StandReach, StraightPathsWithinTheStatedRadiusStayOnOneIkBranch) {
+  const sim::SimConfig cfg;
+  const Rig rig = mobileKr5Rig(cfg.mobile, cfg.cup);
+  const StandReachProbe probe;
+  VectorXd seed = rig.home;
+  seed[0] = 0;
+  seed[1] = -probe.clearance;
+  seed[2] = M_PI / 2;
+  const auto point = [&](int k, double z) {
+    const double r = kMobileKr5StandReach * std::sqrt(((k * 7) % 15 + 0.5) / 15.0);
+    const double t = M_PI * ((k * 11) % 13 + 0.5) / 13.0;
+    return Vector3d(r * std::cos(t), r * std::sin(t), z);
+  };
+  double largest = 0;
+  for (double z : {probe.z_low, (probe.z_low + probe.z_high) / 2, probe.z_high})
+    for (int i = 0; i < 15; ++i)
+      for (int j = 0; j < 15; ++j) {
+        const Vector3d a = point(i, z), b = point(j + 15, z);
+        const IkResult start = solveToolDown(rig, rig.model, a, seed);
+        ASSERT_TRUE(start.ok) << a.transpose();
+        VectorXd q = start.q;
+        const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.005)));
+        for (int k = 1; k <= n; ++k) {
+          const IkResult r = solveToolDown(rig, rig.model, a + (b - a) * (static_cast<double>(k) / n), q);
+          ASSERT_TRUE(r.ok) << a.transpose() << " to " << b.transpose() << " at " << k << " of " << n;
+          largest = std::max(largest, (r.q - q).cwiseAbs().maxCoeff());
+          q = r.q;
+        }
+      }
+  RecordProperty("largest_waypoint_step_rad", std::to_string(largest));
+  EXPECT_LT(largest, 0.1);
+}
+
 TEST(MobileModel, BaseJointsThenTheArm) {
   const RobotModel m = mobileManipulator();
   ASSERT_EQ(m.dof(), 9);
