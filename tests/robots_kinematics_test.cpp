@@ -224,8 +224,10 @@ TEST(StandReach, StraightPathsWithinTheStatedRadiusStayOnOneIkBranch) {
         VectorXd q = start.q;
         const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.005)));
         for (int k = 1; k <= n; ++k) {
-          const IkResult r = solveToolDown(rig, rig.model, a + (b - a) * (static_cast<double>(k) / n), q);
-          ASSERT_TRUE(r.ok) << a.transpose() << " to " << b.transpose() << " at " << k << " of " << n;
+          const IkResult r =
+              solveToolDown(rig, rig.model, a + (b - a) * (static_cast<double>(k) / n), q);
+          ASSERT_TRUE(r.ok) << a.transpose() << " to " << b.transpose() << " at " << k << " of "
+                            << n;
           largest = std::max(largest, (r.q - q).cwiseAbs().maxCoeff());
           q = r.q;
         }

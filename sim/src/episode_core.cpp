@@ -100,7 +100,8 @@ JointTrajectory EpisodeCore::straightLine(const IkChain& chain, const Vector3d& 
       if (fatal_on_failure)
         fail(FailureKind::kIkFailed,
              chain.name(p) + ": IK left the arm's branch on the straight path (joint " +
-                 chain.model->joints[static_cast<std::size_t>(joint)].name + " would jump " + fmt(step, 3) + " rad)",
+                 chain.model->joints[static_cast<std::size_t>(joint)].name + " would jump " +
+                 fmt(step, 3) + " rad)",
              true);
       return {};
     }
@@ -225,10 +226,12 @@ void EpisodeCore::monitor() {
     if (watch_held_against_robot && c.a_kind != c.b_kind &&
         (c.a_kind == Contact::kRobot || c.b_kind == Contact::kRobot) &&
         (c.a_kind == Contact::kDisk || c.b_kind == Contact::kDisk)) {
-      const int disk = c.a_kind == Contact::kDisk ? c.a : c.b, link = c.a_kind == Contact::kRobot ? c.a : c.b;
+      const int disk = c.a_kind == Contact::kDisk ? c.a : c.b,
+                link = c.a_kind == Contact::kRobot ? c.a : c.b;
       if (holds(disk)) {
-        const bool holder =
-            std::any_of(held_.begin(), held_.end(), [&](const Held& h) { return h.disk == disk && h.link == link; });
+        const bool holder = std::any_of(held_.begin(), held_.end(), [&](const Held& h) {
+          return h.disk == disk && h.link == link;
+        });
         if (!holder && touched_.insert({action, kRobotId - link}).second)
           fail(FailureKind::kCollision,
                "held " + object_name(disk) + " touched the robot (" +

@@ -66,7 +66,8 @@ class EpisodeCore {
   JointTrajectory straightLine(const IkChain& chain, const Eigen::Vector3d& to, double speed,
                                bool fatal_on_failure = true);
 
-  static constexpr double kMaxWaypointJointStep = 0.5;  // [rad] between waypoints of a straight path
+  // [rad] the most a joint may move between waypoints of a straight path
+  static constexpr double kMaxWaypointJointStep = 0.5;
 
   // --- stepping ---
   // Runs a trajectory; `stop` (checked after each step) ends it early: true then.
@@ -123,7 +124,7 @@ class EpisodeCore {
   };
   bool lifted(int disk) const;
   static constexpr int kTableId = -2;           // the table (and walls) in touched_
-  static constexpr int kRobotId = -3;           // kRobotId - link: a robot link touched by a held disk
+  static constexpr int kRobotId = -3;  // kRobotId - link: a robot link touched by a held disk
   static constexpr double kLiftedHeight = 0.001;  // [m] above its resting height
   std::vector<Held> held_;
   std::set<std::pair<int, int>> touched_;  // (action, disk or kTableId) collisions already logged

@@ -312,7 +312,8 @@ class Episode {
     double ahead = clearance_ + 0.04;
     const int held = world_ ? world_->held() : -1;
     if (reach_ && held >= 0)
-      ahead = std::max(ahead, cfg_.mobile.half_width + inst_.radius(static_cast<std::size_t>(held)) * s_ +
+      ahead = std::max(ahead, cfg_.mobile.half_width +
+                                  inst_.radius(static_cast<std::size_t>(held)) * s_ +
                                   heldOffset(q).norm() + kCarryGap);
     return Vector3d(q[0] + ahead * std::cos(yaw), q[1] + ahead * std::sin(yaw), safe_z_);
   }
@@ -366,7 +367,8 @@ class Episode {
     // the grasp holds the measured posture, the base's joints a few micrometres off their stop:
     // with reach, a place from the pick's stand does not drive (nor fold the arm to carry)
     const double same = reach_ ? kSameStop : 1e-9;
-    if ((Vector2d(stop.x, stop.y) - here).norm() < same && std::abs(std::remainder(stop.yaw - q_cmd_[2], 2 * M_PI)) < same)
+    if ((Vector2d(stop.x, stop.y) - here).norm() < same &&
+        std::abs(std::remainder(stop.yaw - q_cmd_[2], 2 * M_PI)) < same)
       return;
     // arm to its carry posture, then the base along the perimeter path with the arm still
     follow(cartesian(carryPoint(q_cmd_), cfg_.tool_speed));
