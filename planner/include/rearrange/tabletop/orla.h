@@ -14,8 +14,15 @@
 // at the least travel to and from the locations around it (which may be other buffers). An
 // allocation proven infeasible drops the state; one left unresolved by `allocation_nodes` drops
 // it with its bound kept in the certificate. g is the allocated cost at a DS and a lower bound
-// at an NDS (the certified bound of the last DS plus travel through the known waypoints);
-// h = sum over objects not at goal of (MC + TC(pose, goal)), with TC = 0 for an undecided buffer.
+// at an NDS: the certified bound of the last DS plus the segment's travel with every buffer
+// eliminated by pairing the legs that meet at it (TC(u, b) + TC(b, v) >= TC(u, v)), counting
+// the carry each occupied buffer still owes its goal. h = sum over objects not at goal of
+// (MC + TC(pose, goal)), with TC = 0 for an undecided buffer, plus the least assignment of the
+// picks still to come to distinct places before them (the robot's place, goals to be filled,
+// free buffers). The same pairing bound prunes a DS before its allocation, an allocation stops
+// once it cannot beat the best plan (a cutoff), and the sampled search's plan is the first
+// incumbent. allocation=sampled (the default) is the earlier stand-in: one buffer at a time by
+// sampling, the travel through known waypoints as the NDS bound, no certificate.
 // Duplicates: a DS is its statuses and where the robot stands (the goal of the object moved
 // last), since its future depends on nothing else, and the cheaper path is kept; an NDS's future
 // depends on its segment's unallocated buffers, so NDSs are never merged.
