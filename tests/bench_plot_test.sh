@@ -20,7 +20,7 @@ done
 # paper profile's MCTS-MBLR and the improved one) = 12 cells of 1 run
 rows=$(grep -c "^| 1D | 6 |" "$tmp/out/lattice-fig9-smoke.md")
 [ "$rows" -eq 12 ] || { echo "FAIL: lattice-fig9 table has $rows rows, expected 12"; exit 1; }
-# strap-fig6 smoke: a ratio row per robot and non-reference planner (3 paper, 3 improved)
+# strap-fig6 smoke: a ratio row per robot and non-reference planner (the sampled ORLA*, 3 paper, 3 improved)
 rows=$(grep -c "^| \(stationary\|mobile\) | 4 |" "$tmp/out/strap-fig6-smoke.md")
-[ "$rows" -eq 12 ] || { echo "FAIL: strap-fig6 table has $rows rows, expected 12"; exit 1; }
+[ "$rows" -eq 14 ] || { echo "FAIL: strap-fig6 table has $rows rows, expected 14"; exit 1; }
 echo PASS
