@@ -508,10 +508,12 @@ AllocationResult CoupledSet::solve(std::vector<Vec2>& out) {
     open.push({lb, store.size() - 1});
   };
   consider(std::move(root));
+  std::size_t splits = 0;
   while (!open.empty()) {
     const Node top = open.top();
     if (top.bound >= best - params_.gap || top.bound >= params_.cutoff) break;
     if (res.nodes >= params_.max_nodes) break;
+    if ((++splits & 127) == 0 && params_.termination && params_.termination->shouldStopNow()) break;
     open.pop();
     std::vector<Box> boxes = std::move(store[top.index]);
     // split the largest box across its longer side

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "rearrange/common/termination.h"
 #include "rearrange/tabletop/instance.h"
 #include "rearrange/tabletop/sampling.h"
 
@@ -47,6 +48,8 @@ struct AllocationParams {
   // No allocation costing this or more is wanted (the caller prunes it): boxes whose bound
   // reaches it are set aside, and when every one is, the result is kAboveCutoff.
   double cutoff = std::numeric_limits<double>::infinity();
+  // Polled every few hundred boxes: once it says stop, the search ends as the node budget ends it.
+  const Termination* termination = nullptr;
 };
 
 enum class AllocationStatus {

@@ -581,6 +581,7 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   const TravelModel& tc = *tc_;
   alloc_params_.gap = opt_.allocation_gap * (in.table().width + in.table().height);
   alloc_params_.max_nodes = opt_.allocation_nodes;
+  alloc_params_.termination = &ctx.termination();
   allocation_nodes_ = 0;
   const std::size_t n = in.size();
   const double mc = in.manipulationCost();
