@@ -623,14 +623,16 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
     return SolveStatus::kSolved;
   }
   // Exact: the sampled search's plan (milliseconds, and in the model) is the first incumbent,
-  // so that the allocations of segments that cannot beat it stop at its cost (the cutoff).
+  // so that the allocations of segments that cannot beat it stop at its cost (the cutoff). It
+  // may take half the time: it ends by itself in well under a second up to n = 13, and an
+  // exact search without an incumbent rarely has a plan before its own end.
   if (opt_.exact) {
     OrlaOptions sampled = opt_;
     sampled.exact = false;
     sampled.goal_attempt = false;
     OrlaPlanner first(sampled);
     Termination t = ctx.termination().withIterations(kIncumbentExpansions);
-    if (t.hasTimeLimit()) t = t.withTimeLimit(0.1 * std::max(0.0, t.remainingSeconds()));
+    if (t.hasTimeLimit()) t = t.withTimeLimit(0.5 * std::max(0.0, t.remainingSeconds()));
     const Plan p = first.solve(in, t, *rng_);
     if (p.status == SolveStatus::kSolved && ctx.offer(p.actions)) ctx.setCounter("incumbent_from_sampled", p.cost.total);
   }
