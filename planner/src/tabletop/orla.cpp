@@ -83,7 +83,6 @@ std::vector<SegmentBuffer> segmentBuffers(const std::vector<SegMove>& seg, std::
 
 class OrlaPlanner : public Planner {
  public:
-  static constexpr std::uint64_t kIncumbentExpansions = 100000;
   explicit OrlaPlanner(OrlaOptions o) : opt_(o) {}
   std::string name() const override { return "orla"; }
 
@@ -631,7 +630,8 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
     sampled.exact = false;
     sampled.goal_attempt = false;
     OrlaPlanner first(sampled);
-    Termination t = ctx.termination().withIterations(kIncumbentExpansions);
+    // its own expansions do not count against this search's (it ends by itself, within max_closed)
+    Termination t = ctx.termination().withIterations(std::numeric_limits<std::uint64_t>::max());
     if (t.hasTimeLimit()) t = t.withTimeLimit(0.5 * std::max(0.0, t.remainingSeconds()));
     const Plan p = first.solve(in, t, *rng_);
     if (p.status == SolveStatus::kSolved && ctx.offer(p.actions)) ctx.setCounter("incumbent_from_sampled", p.cost.total);
