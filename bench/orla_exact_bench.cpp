@@ -53,36 +53,46 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--n") n = std::atoi(next().c_str());
-    else if (a == "--instances") instances = std::atoi(next().c_str());
-    else if (a == "--density") density = std::atof(next().c_str());
-    else if (a == "--time-limit") time_limit = std::atof(next().c_str());
-    else if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--option") options.push_back(next());
+    if (a == "--n")
+      n = std::atoi(next().c_str());
+    else if (a == "--instances")
+      instances = std::atoi(next().c_str());
+    else if (a == "--density")
+      density = std::atof(next().c_str());
+    else if (a == "--time-limit")
+      time_limit = std::atof(next().c_str());
+    else if (a == "--seed")
+      seed = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--option")
+      options.push_back(next());
     else if (a == "--robots") {
       robots.clear();
       std::stringstream ss(next());
       try {
-        for (std::string r; std::getline(ss, r, ',');) robots.push_back(parseRobotType(r, "--robots"));
+        for (std::string r; std::getline(ss, r, ',');)
+          robots.push_back(parseRobotType(r, "--robots"));
       } catch (const std::exception& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 2;
       }
     } else {
-      std::fprintf(stderr, "usage: orla_exact_bench [--n N] [--density D] [--instances K] [--time-limit S] "
-                           "[--seed S] [--robots stationary,mobile] [--option key=value]...\n");
+      std::fprintf(stderr,
+                   "usage: orla_exact_bench [--n N] [--density D] [--instances K] [--time-limit S] "
+                   "[--seed S] [--robots stationary,mobile] [--option key=value]...\n");
       return a == "--help" ? 0 : 2;
     }
   }
   if (n < 1 || instances < 1 || !(density > 0) || !(time_limit > 0)) {
-    std::fprintf(stderr, "orla_exact_bench: --n, --instances, --density and --time-limit must be positive\n");
+    std::fprintf(
+        stderr,
+        "orla_exact_bench: --n, --instances, --density and --time-limit must be positive\n");
     return 2;
   }
-  std::printf("# orla_exact_bench: n=%d D=%.2f, %d instances, time limit %.1f s, base seed %llu\n", n, density,
-              instances, time_limit, static_cast<unsigned long long>(seed));
+  std::printf("# orla_exact_bench: n=%d D=%.2f, %d instances, time limit %.1f s, base seed %llu\n",
+              n, density, instances, time_limit, static_cast<unsigned long long>(seed));
   std::printf("# cost in m on a 1 m table with MC = 0.001 = thousands of the papers' units\n");
-  std::printf("%-10s %4s %9s %7s %10s %9s %9s %9s %10s\n", "robot", "inst", "time_s", "proved", "gap", "cost",
-              "sampled", "ratio", "expanded");
+  std::printf("%-10s %4s %9s %7s %10s %9s %9s %9s %10s\n", "robot", "inst", "time_s", "proved",
+              "gap", "cost", "sampled", "ratio", "expanded");
   for (RobotType robot : robots) {
     std::vector<double> times, gaps, ratios;
     int proved = 0, solved = 0;
@@ -95,7 +105,9 @@ int main(int argc, char** argv) {
       const Instance inst = generateInstance(def, gen);
       auto run = [&](const std::vector<std::string>& opts, double limit) {
         Rng rng(deriveSeed(seed + 1, static_cast<std::uint64_t>(n * 1000 + k)));
-        const Plan p = tabletopPlanners().create("orla", opts)->solve(inst, Termination::timeLimit(limit), rng);
+        const Plan p = tabletopPlanners()
+                           .create("orla", opts)
+                           ->solve(inst, Termination::timeLimit(limit), rng);
         if (p.status == SolveStatus::kSolved) {
           const ValidationResult v = validatePlan(inst, p.actions);
           if (!v.valid || v.cost.total != p.cost.total) {
@@ -113,18 +125,23 @@ int main(int argc, char** argv) {
       solved += ok;
       proved += opt;
       const double gap = counter(exact, "optimality_gap");
-      const double ratio = ok && sampled.status == SolveStatus::kSolved ? exact.cost.total / sampled.cost.total : 0;
+      const double ratio =
+          ok && sampled.status == SolveStatus::kSolved ? exact.cost.total / sampled.cost.total : 0;
       if (ok) gaps.push_back(gap);
       if (ratio > 0) ratios.push_back(ratio);
       std::printf("%-10s %4d %9.2f %7s %10.5f %9.4f %9.4f %9.4f %10.0f\n", robotTypeName(robot), k,
-                  exact.stats.planning_time_s, opt ? "yes" : (ok ? "no" : "noplan"), gap, ok ? exact.cost.total : 0,
-                  sampled.status == SolveStatus::kSolved ? sampled.cost.total : 0, ratio, counter(exact, "expanded"));
+                  exact.stats.planning_time_s, opt ? "yes" : (ok ? "no" : "noplan"), gap,
+                  ok ? exact.cost.total : 0,
+                  sampled.status == SolveStatus::kSolved ? sampled.cost.total : 0, ratio,
+                  counter(exact, "expanded"));
       std::fflush(stdout);
     }
-    std::printf("# %s: time median %.2f s, max %.2f s; proved optimal %d/%d, solved %d/%d; median gap %.5f; "
-                "median exact/sampled cost %.4f\n",
-                robotTypeName(robot), median(times), *std::max_element(times.begin(), times.end()), proved,
-                instances, solved, instances, median(gaps), median(ratios));
+    std::printf(
+        "# %s: time median %.2f s, max %.2f s; proved optimal %d/%d, solved %d/%d; median gap "
+        "%.5f; "
+        "median exact/sampled cost %.4f\n",
+        robotTypeName(robot), median(times), *std::max_element(times.begin(), times.end()), proved,
+        instances, solved, instances, median(gaps), median(ratios));
     std::fflush(stdout);
   }
   return 0;

@@ -1,8 +1,8 @@
 // ORLA* optimal within its model: the exact buffer allocation against brute force, ORLA*
 // against an exhaustive search of the same model, and against every other planner's plans that
 // fit the model.
-#include <cstdio>
 #include <gtest/gtest.h>
+#include <cstdio>
 
 #include <cmath>
 #include <functional>
@@ -375,7 +375,8 @@ TEST(OrlaOptimal, NoPlanOfAnotherPlannerInTheModelIsCheaper) {
     }
   EXPECT_GE(instances, 200);
   EXPECT_GE(fitting, 400);
-  std::printf("%d instances proved optimal, %d plans of other planners in the model\n", instances, fitting);
+  std::printf("%d instances proved optimal, %d plans of other planners in the model\n", instances,
+              fitting);
 }
 
 }  // namespace

@@ -534,7 +534,8 @@ AllocationResult CoupledSet::solve(std::vector<Vec2>& out) {
     consider(std::move(other));
   }
   if (!open.empty()) floor = std::min(floor, open.top().bound);
-  if (best >= params_.cutoff && floor >= params_.cutoff && !(floor == kInf && best == kInf && !unresolved)) {
+  if (best >= params_.cutoff && floor >= params_.cutoff &&
+      !(floor == kInf && best == kInf && !unresolved)) {
     res.lower_bound = floor;
     res.status = AllocationStatus::kAboveCutoff;
   } else if (best < kInf) {
@@ -580,7 +581,8 @@ AllocationResult allocateBuffers(const AllocationProblem& problem, const Allocat
       // the sets already solved take their bounds out of the cutoff
       double others = 0;
       for (std::size_t j = 0; j < m; ++j)
-        if (j != k && find(static_cast<int>(j)) == static_cast<int>(j) && !fresh[j]) others += solved[j].lower_bound;
+        if (j != k && find(static_cast<int>(j)) == static_cast<int>(j) && !fresh[j])
+          others += solved[j].lower_bound;
       share.cutoff = params.cutoff - others;
       std::vector<int> members;
       for (std::size_t j = 0; j < m; ++j)
@@ -603,7 +605,8 @@ AllocationResult allocateBuffers(const AllocationProblem& problem, const Allocat
     std::vector<int> joined;
     for (const auto& [a, b] : problem.disjoint) {
       const int ra = find(a), rb = find(b);
-      if (ra == rb || !disksCollide(total.poses[a], problem.buffers[a].radius, total.poses[b], problem.buffers[b].radius))
+      if (ra == rb || !disksCollide(total.poses[a], problem.buffers[a].radius, total.poses[b],
+                                    problem.buffers[b].radius))
         continue;
       parent[ra] = rb;
       joined.push_back(rb);

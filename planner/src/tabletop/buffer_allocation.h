@@ -53,10 +53,10 @@ struct AllocationParams {
 };
 
 enum class AllocationStatus {
-  kOptimal,     // cost - lower_bound <= gap
-  kFeasible,    // a feasible allocation; the node budget ended the proof (lower_bound holds)
-  kInfeasible,  // proven: no allocation exists
-  kUnresolved,  // none found and none proven impossible within the budget (lower_bound holds)
+  kOptimal,      // cost - lower_bound <= gap
+  kFeasible,     // a feasible allocation; the node budget ended the proof (lower_bound holds)
+  kInfeasible,   // proven: no allocation exists
+  kUnresolved,   // none found and none proven impossible within the budget (lower_bound holds)
   kAboveCutoff,  // proven: every allocation costs at least params.cutoff (lower_bound holds)
 };
 

@@ -45,7 +45,7 @@ struct Node {
   double g = 0;     // DS: the cost of the path with its buffers allocated; NDS: a lower bound
   double g_lo = 0;  // certified lower bound on the cost of any allocation of the path (<= g)
   double h = 0;
-  double h_carry = 0;  // h without the empty legs: MC per move left, each start's carry to goal
+  double h_carry = 0;     // h without the empty legs: MC per move left, each start's carry to goal
   Vec2 last_known{0, 0};  // robot's last known waypoint, for the NDS lower bound
   std::uint64_t status_key = 0;  // hash of every object's status
   std::uint64_t key = 0;         // duplicate index: DS the statuses and the robot's place
@@ -138,8 +138,8 @@ class OrlaPlanner : public Planner {
   };
   std::vector<Leg> legs_;
   std::vector<std::vector<Leg>> level_legs_;  // segmentTravelBound: the legs left at each depth
-  std::vector<double> goal_to_start_;  // exact: TC(goal_j, start_k) at j * n + k
-  std::vector<std::size_t> picks_, places_;  // emptyLegBound's scratch
+  std::vector<double> goal_to_start_;         // exact: TC(goal_j, start_k) at j * n + k
+  std::vector<std::size_t> picks_, places_;   // emptyLegBound's scratch
   std::vector<double> assignment_cost_;
   std::vector<Status> scratch_status_;
   std::vector<Action> actions_;
@@ -176,7 +176,8 @@ std::uint32_t OrlaPlanner::loadSegment(const SegMove& last) {
 // The segment's buffers are allocated jointly and exactly (buffer_allocation.h): the robot's
 // waypoints run from the DS the segment starts at through every pick and place; a pair of
 // waypoints with one buffer is an anchor of it, a pair with two is a link.
-AllocationStatus OrlaPlanner::fixSegment(const SegMove& last, double travel_bound, double cutoff, Node& child) {
+AllocationStatus OrlaPlanner::fixSegment(const SegMove& last, double travel_bound, double cutoff,
+                                         Node& child) {
   const Instance& in = *inst_;
   const std::size_t n = in.size();
   const std::uint32_t ds = loadSegment(last);
@@ -248,8 +249,11 @@ AllocationStatus OrlaPlanner::fixSegment(const SegMove& last, double travel_boun
   allocation_nodes_ += static_cast<double>(r.nodes);
   // the pairing bound (segmentTravelBound) holds too, and is the stronger one on a box bound
   // the node budget cut short
-  child.g_lo = start_ds.g_lo + std::max(fixed + r.lower_bound, static_cast<double>(L) * in.manipulationCost() + travel_bound);
-  if (r.status != AllocationStatus::kOptimal && r.status != AllocationStatus::kFeasible) return r.status;
+  child.g_lo =
+      start_ds.g_lo + std::max(fixed + r.lower_bound,
+                               static_cast<double>(L) * in.manipulationCost() + travel_bound);
+  if (r.status != AllocationStatus::kOptimal && r.status != AllocationStatus::kFeasible)
+    return r.status;
   child.g = start_ds.g + fixed + r.cost;
   child.segment.clear();
   for (std::size_t b = 0; b < bufs.size(); ++b) child.segment.emplace_back(bufs[b].object, r.poses[b]);
@@ -349,18 +353,23 @@ double OrlaPlanner::segmentTravelBound(const SegMove& last, std::uint32_t& ds) {
   wp.clear();
   wp.push_back({-1, robotAt(ds)});
   for (const SegMove& m : seg_) {
-    wp.push_back(m.from == kBuffer ? Waypoint{buf_of[m.object], Vec2::Zero()} : Waypoint{-1, in.disk(m.object).start});
-    wp.push_back(m.to == kBuffer ? Waypoint{buf_of[m.object], Vec2::Zero()} : Waypoint{-1, in.disk(m.object).goal});
+    wp.push_back(m.from == kBuffer ? Waypoint{buf_of[m.object], Vec2::Zero()}
+                                   : Waypoint{-1, in.disk(m.object).start});
+    wp.push_back(m.to == kBuffer ? Waypoint{buf_of[m.object], Vec2::Zero()}
+                                 : Waypoint{-1, in.disk(m.object).goal});
   }
   const TravelModel& tc = *tc_;
   double fixed = 0;
   legs_.clear();
   for (std::size_t w = 1; w < wp.size(); ++w) {
-    if (wp[w - 1].buffer < 0 && wp[w].buffer < 0) fixed += tc(wp[w - 1].at, wp[w].at);
-    else if (wp[w - 1].buffer != wp[w].buffer) legs_.push_back({wp[w - 1], wp[w]});
+    if (wp[w - 1].buffer < 0 && wp[w].buffer < 0)
+      fixed += tc(wp[w - 1].at, wp[w].at);
+    else if (wp[w - 1].buffer != wp[w].buffer)
+      legs_.push_back({wp[w - 1], wp[w]});
   }
   for (std::size_t b = 0; b < bufs.size(); ++b)
-    if (bufs[b].i == seg_.size()) legs_.push_back({{static_cast<int>(b), Vec2::Zero()}, {-1, in.disk(bufs[b].object).goal}});
+    if (bufs[b].i == seg_.size())
+      legs_.push_back({{static_cast<int>(b), Vec2::Zero()}, {-1, in.disk(bufs[b].object).goal}});
   const int nb = static_cast<int>(bufs.size());
   // the pairings of the legs at a buffer, by its degree (at most 4: it is entered and left
   // twice, and a pairing elsewhere keeps the degrees); an odd leg out is dropped
@@ -369,12 +378,15 @@ double OrlaPlanner::segmentTravelBound(const SegMove& last, std::uint32_t& ds) {
     int leg[2][2];
   };
   static constexpr Pairing kPairings[5][3] = {
-      {{0, {}}}, {{0, {}}}, {{1, {{0, 1}}}},
+      {{0, {}}},
+      {{0, {}}},
+      {{1, {{0, 1}}}},
       {{1, {{0, 1}}}, {1, {{0, 2}}}, {1, {{1, 2}}}},
       {{2, {{0, 1}, {2, 3}}}, {2, {{0, 2}, {1, 3}}}, {2, {{0, 3}, {1, 2}}}}};
   static constexpr int kCount[5] = {1, 1, 1, 3, 3};
   // Legs with both ends known are summed at once; the others go to the next depth's list.
-  if (level_legs_.size() < static_cast<std::size_t>(nb) + 1) level_legs_.resize(static_cast<std::size_t>(nb) + 1);
+  if (level_legs_.size() < static_cast<std::size_t>(nb) + 1)
+    level_legs_.resize(static_cast<std::size_t>(nb) + 1);
   level_legs_[0] = legs_;
   auto eliminate = [&](int b, const Pairing& pairing, const int* at, double& sum) {
     const std::vector<Leg>& legs = level_legs_[b];
@@ -385,8 +397,10 @@ double OrlaPlanner::segmentTravelBound(const SegMove& last, std::uint32_t& ds) {
     auto far = [&](const Leg& l) { return l.u.buffer == b ? l.v : l.u; };
     for (int q = 0; q < pairing.pairs; ++q) {
       const Waypoint u = far(legs[at[pairing.leg[q][0]]]), v = far(legs[at[pairing.leg[q][1]]]);
-      if (u.buffer < 0 && v.buffer < 0) sum += tc(u.at, v.at);
-      else if (u.buffer != v.buffer) out.push_back({u, v});
+      if (u.buffer < 0 && v.buffer < 0)
+        sum += tc(u.at, v.at);
+      else if (u.buffer != v.buffer)
+        out.push_back({u, v});
     }
   };
   auto incident = [&](int b, int* at) {
@@ -522,7 +536,8 @@ double OrlaPlanner::emptyLegBound(int moved, Status moved_to) {
   }
   if (free_places >= picks_.size()) return 0;
   const bool robot_known = moved_to == kGoal;
-  const std::size_t rows = picks_.size(), cols = places_.size() + (robot_known ? 1 : 0) + free_places;
+  const std::size_t rows = picks_.size(),
+                    cols = places_.size() + (robot_known ? 1 : 0) + free_places;
   // a pick's own goal cannot come before it: a cost above any assignment that avoids it
   const double forbidden = 4 * (in.table().width + in.table().height) * static_cast<double>(n + 1);
   assignment_cost_.assign(rows * cols, 0.0);
@@ -594,7 +609,8 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   if (opt_.exact && n <= 256) {
     goal_to_start_.resize(n * n);
     for (std::size_t j = 0; j < n; ++j)
-      for (std::size_t k = 0; k < n; ++k) goal_to_start_[j * n + k] = tc(in.disk(j).goal, in.disk(k).start);
+      for (std::size_t k = 0; k < n; ++k)
+        goal_to_start_[j * n + k] = tc(in.disk(j).goal, in.disk(k).start);
   }
   // O(n^2): on tens of thousands of objects this alone takes seconds, so it polls the stop
   for (std::size_t k = 0; k < n; ++k) {
@@ -634,7 +650,8 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
     Termination t = ctx.termination().withIterations(std::numeric_limits<std::uint64_t>::max());
     if (t.hasTimeLimit()) t = t.withTimeLimit(0.5 * std::max(0.0, t.remainingSeconds()));
     const Plan p = first.solve(in, t, *rng_);
-    if (p.status == SolveStatus::kSolved && ctx.offer(p.actions)) ctx.setCounter("incumbent_from_sampled", p.cost.total);
+    if (p.status == SolveStatus::kSolved && ctx.offer(p.actions))
+      ctx.setCounter("incumbent_from_sampled", p.cost.total);
   }
   nodes_[root].key = nodes_[root].status_key ^ (opt_.exact ? robotKey(-1) : 0);
   index_[nodes_[root].key] = root;
@@ -757,11 +774,13 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
         // the pairing bound first: most segments it prunes never need their allocation
         std::uint32_t ds = 0;
         const double travel = segmentTravelBound({k, from, to}, ds);
-        if (nodes_[ds].g_lo + static_cast<double>(seg_.size()) * mc + travel + child.h >= ctx.bestCost()) {
+        if (nodes_[ds].g_lo + static_cast<double>(seg_.size()) * mc + travel + child.h >=
+            ctx.bestCost()) {
           ++pruned_cost;
           continue;
         }
-        const AllocationStatus a = fixSegment({k, from, to}, travel, ctx.bestCost() - child.h, child);
+        const AllocationStatus a =
+            fixSegment({k, from, to}, travel, ctx.bestCost() - child.h, child);
         if (a == AllocationStatus::kAboveCutoff) {
           ++pruned_cost;
           continue;
@@ -781,7 +800,8 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
         std::uint32_t ds = 0;
         const double travel = segmentTravelBound({k, from, to}, ds);
         child.g = child.g_lo = nodes_[ds].g_lo + static_cast<double>(seg_.size()) * mc + travel;
-        child.last_known = to == kGoal ? in.disk(k).goal : (from == kStart ? in.disk(k).start : parent.last_known);
+        child.last_known =
+            to == kGoal ? in.disk(k).goal : (from == kStart ? in.disk(k).start : parent.last_known);
         child.key = child.status_key;
       } else {
         // lower bound: travel through the known waypoints only
