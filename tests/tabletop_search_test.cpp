@@ -243,6 +243,24 @@ TEST(SearchTest, BufferSamplesFactorIsThatManyTimesN) {
   EXPECT_NE(factor.stats.counters, plain.stats.counters);
 }
 
+// The default profile gives a blocked object max(buffer_samples_min = 10, n) samples, the paper
+// profile n: at n = 5 the default plans as buffer_samples = 10 does and paper as 5; at n = 13
+// the floor is below n and the profiles' searches agree.
+TEST(SearchTest, BufferSamplesHaveAFloorOfTenInTheDefaultProfileOnly) {
+  const Termination budget = Termination::iterations(60);
+  const Instance small = randomInstance(5, 0.3, RobotType::kMobile, 4);
+  const Plan deflt = runPlanner("strap", small, budget, 5);
+  expectSound(small, deflt, "default n = 5");
+  EXPECT_EQ(deflt.stats.counters, runPlanner("strap", small, budget, 5, {"buffer_samples=10"}).stats.counters);
+  const Plan paper = runPlanner("strap", small, budget, 5, {"profile=paper", "goal_attempt_improved=true"});
+  EXPECT_EQ(paper.stats.counters, runPlanner("strap", small, budget, 5, {"buffer_samples=5"}).stats.counters);
+  EXPECT_NE(paper.stats.counters, deflt.stats.counters);
+
+  const Instance large = randomInstance(13, 0.3, RobotType::kMobile, 4);
+  EXPECT_EQ(runPlanner("strap", large, budget, 5).stats.counters,
+            runPlanner("strap", large, budget, 5, {"buffer_samples_min=0"}).stats.counters);
+}
+
 TEST(SearchTest, IterationBudgetIsHonoured) {
   const Instance inst = randomInstance(9, 0.3, RobotType::kStationary, 8);
   for (const char* name : {"orla", "mcts", "strap"}) {

@@ -378,9 +378,7 @@ bool MobileReachPlanner::setUp(SolveContext& ctx) {
   reach_ = *in.robot().reach;
   cell_ = p_.strap.duplicate_tolerance * std::max(table.width, table.height);
   if (!(cell_ > 0)) cell_ = kPoseTolerance;
-  samples_ = p_.strap.buffer_samples > 0
-                 ? p_.strap.buffer_samples
-                 : p_.strap.buffer_samples_factor * static_cast<int>(std::max<std::size_t>(n, 1));
+  samples_ = p_.strap.samplesPerBlockedObject(n);
   near_samples_ = static_cast<int>(std::lround(p_.reachable_buffer_share * samples_));
   nodes_.clear();
   free_.clear();
@@ -626,6 +624,7 @@ std::unique_ptr<Planner> makeMobileReachPlanner(const PlannerOptions& o) {
   s.goal_attempt_iterations = whole("goal_attempt_iterations", 1, 1000000000);
   s.buffer_samples = static_cast<int>(whole("buffer_samples", 0, 100000));
   s.buffer_samples_factor = static_cast<int>(whole("buffer_samples_factor", 1, 1000));
+  s.buffer_samples_min = static_cast<int>(whole("buffer_samples_min", 0, 100000));
   s.refine_samples = static_cast<int>(whole("refine_samples", 1, 1000000));
   s.refine_passes = static_cast<int>(whole("refine_passes", 0, 1000));
   s.max_open = static_cast<std::size_t>(whole("max_open", 2, 1000000000));

@@ -170,9 +170,7 @@ SolveStatus StrapPlanner::doSolve(SolveContext& ctx) {
   const Table& table = in.table();
   cell_ = p_.duplicate_tolerance * std::max(table.width, table.height);
   if (!(cell_ > 0)) cell_ = kPoseTolerance;
-  const int samples = p_.buffer_samples > 0
-                          ? p_.buffer_samples
-                          : p_.buffer_samples_factor * static_cast<int>(std::max<std::size_t>(n, 1));
+  const int samples = p_.samplesPerBlockedObject(n);
   nodes_.clear();
   free_.clear();
   index_.clear();
@@ -338,6 +336,11 @@ SolveStatus StrapPlanner::doSolve(SolveContext& ctx) {
 
 }  // namespace
 
+int StrapParams::samplesPerBlockedObject(std::size_t n) const {
+  if (buffer_samples > 0) return buffer_samples;
+  return std::max(buffer_samples_min, buffer_samples_factor * static_cast<int>(std::max<std::size_t>(n, 1)));
+}
+
 std::vector<OptionSpec> strapOptionSpecs() {
   const StrapParams d;
   return {
@@ -350,6 +353,10 @@ std::vector<OptionSpec> strapOptionSpecs() {
       {"refine", OptionType::kBool, "true", "plan refinement (Algorithm 1) after termination"},
       {"buffer_samples", OptionType::kInt, "0", "buffer samples per blocked object (0: buffer_samples_factor * n)"},
       {"buffer_samples_factor", OptionType::kInt, "1", "with buffer_samples 0: samples per blocked object, per object of the instance"},
+      {"buffer_samples_min", OptionType::kInt, std::to_string(d.buffer_samples_min),
+       "ours, with buffer_samples 0: at least this many samples per blocked object (0: none, as "
+       "its paper)",
+       "0"},
       {"duplicate_tolerance", OptionType::kDouble, "0.001",
        "buffer poses in one grid cell of this side (fraction of the longer table side) are equal"},
       {"refine_samples", OptionType::kInt, "64", "candidates per buffer pose in the refinement"},
@@ -380,6 +387,7 @@ std::unique_ptr<Planner> makeStrapPlanner(const PlannerOptions& o) {
   p.refine = o.getBool("refine");
   p.buffer_samples = static_cast<int>(intIn("buffer_samples", 0, 100000));
   p.buffer_samples_factor = static_cast<int>(intIn("buffer_samples_factor", 1, 1000));
+  p.buffer_samples_min = static_cast<int>(intIn("buffer_samples_min", 0, 100000));
   p.duplicate_tolerance = o.getDouble("duplicate_tolerance");
   if (!(p.duplicate_tolerance > 0 && p.duplicate_tolerance < 1))
     throw InputError("--option duplicate_tolerance: must be in (0, 1) for strap, got " + std::to_string(p.duplicate_tolerance));

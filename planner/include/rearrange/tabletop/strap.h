@@ -7,8 +7,10 @@
 // of TC(pose, goal), under the instance's robot model (consistent for both, by the triangle
 // inequality of the Euclidean and the perimeter metric). Decision policy per object not at its
 // goal: to the goal when it is free in the current arrangement, else to each of `buffer_samples`
-// uniform samples on the table that is collision-free (n samples by default, as the paper's
-// example; buffer_samples_factor k makes it k n). Redundancy rules: (1) the object moved last is not moved again; (2) an object
+// uniform samples on the table that is collision-free (n samples as the paper's example,
+// profile=paper; buffer_samples_factor k makes it k n; ours, the default profile: at least
+// buffer_samples_min = 10, since with n samples at n = 5 the open list empties within
+// milliseconds and the plan is 10% dearer on the mobile robot, docs/results.md). Redundancy rules: (1) the object moved last is not moved again; (2) an object
 // already in a buffer is re-buffered only to samples where it would have collided with the
 // other objects of the ancestor state from which it was moved into its current buffer.
 // Duplicate states: the same object moved last and every object in the same condition, where
@@ -39,6 +41,7 @@ struct StrapParams {
   bool refine = true;                        // Algorithm 1 after termination
   int buffer_samples = 0;                    // per blocked object and expansion; 0: factor * n
   int buffer_samples_factor = 1;             // with buffer_samples 0: this many samples per object
+  int buffer_samples_min = 10;               // ours, with buffer_samples 0: at least this many
   double duplicate_tolerance = 1e-3;         // buffer-pose grid, fraction of max(W, H)
   int refine_samples = 64;                   // candidates per buffer pose in the refinement
   int refine_passes = 10;                    // passes of Algorithm 1 at most
@@ -48,6 +51,9 @@ struct StrapParams {
   // For tests: when non-empty, buffer poses are drawn from this finite set (every candidate is
   // tried, in order) instead of uniform samples, so exhaustive search is well defined.
   std::vector<Vec2> candidate_buffers;
+
+  // Buffer samples per blocked object and expansion on an instance of n objects.
+  int samplesPerBlockedObject(std::size_t n) const;
 };
 
 std::vector<OptionSpec> strapOptionSpecs();
