@@ -429,6 +429,28 @@ TEST(BenchSpec, ReachAxisAndOptimalStands) {
   }
 }
 
+// A row's `optimal` is the plan's stats.optimal: true where the exact ORLA* proved its plan
+// optimal (n = 4 takes milliseconds), null for a planner that does not say.
+TEST(BenchLog, OptimalIsThePlansProof) {
+  ScratchDir dir;
+  const Json spec = Json::parse(R"({"name": "optimal", "family": "tabletop", "base_seed": 4,
+    "planners": [{"planner": "orla", "options": {"allocation": "exact"}}, {"planner": "trlb"}],
+    "robots": ["stationary", "mobile"], "n": [4], "density": [0.2], "instances": 2,
+    "time_limit_s": [10]})");
+  const std::string log = dir.file("log.jsonl");
+  const CliResult run = runCli("bench " + writeSpec(dir, "spec.json", spec) + " -o " + log);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<Json> rows = rowsOf(log);
+  ASSERT_EQ(rows.size(), 8u);
+  for (const Json& row : rows) {
+    ASSERT_TRUE(row.contains("optimal")) << row.dump();
+    if (row["planner_name"] == "orla")
+      EXPECT_EQ(row["optimal"], true) << row.dump();
+    else
+      EXPECT_TRUE(row["optimal"].is_null()) << row.dump();
+  }
+}
+
 // Relative limits (Fig. 6 by reruns): the reference runs first; every other planner runs once per
 // multiple with the multiple times the reference's mean planning time in its cell; a log cut
 // after the reference's runs resumes to the same limits; relative specs refuse shards.

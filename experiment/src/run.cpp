@@ -76,6 +76,7 @@ void markFailed(Json& row, const std::string& status, const std::string& message
   row["valid"] = false;
   row["verdict"] = "no plan";
   row["message"] = message;
+  row["optimal"] = nullptr;
   row["profile"] = nullptr;
   row["peak_rss_mib"] = nullptr;
 }
@@ -92,6 +93,8 @@ void addOutcome(Json& row, SolveStatus status, const PlanStats& stats, std::size
   row["planning_time_s"] = stats.planning_time_s;
   row["iterations_done"] = stats.iterations;
   row["lower_bound"] = stats.lower_bound;
+  // the planner's proof that its plan is optimal within its model; null: it does not say
+  row["optimal"] = stats.optimal ? Json(*stats.optimal) : Json(nullptr);
   row["valid"] = valid;
   row["verdict"] = verdict;
   row["message"] = stats.message;
