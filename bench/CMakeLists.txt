@@ -1,7 +1,9 @@
-# Benchmark programs: they print their figures; none of them is a test.
+# Benchmark programs: they print their figures; none of them is a test. Their arguments are
+# parsed by CLI11, as the CLI's are.
+find_package(CLI11 CONFIG REQUIRED)
 function(rearrange_add_benchmark name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE rearrange::planner benchmark::benchmark Threads::Threads)
+  target_link_libraries(${name} PRIVATE rearrange::planner benchmark::benchmark Threads::Threads CLI11::CLI11)
   target_compile_definitions(${name} PRIVATE REARRANGE_SHARED_DATA="${REARRANGE_SHARED_DATA}")
 endfunction()
 

@@ -10,10 +10,11 @@
 // A planner may carry options after a colon, separated by '+': strap:goal_attempt=false,
 // orla:goal_attempt=true (the paper's ablations), strap:buffer_samples=20+refine=false.
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "rearrange/tabletop/cost.h"
 #include "rearrange/tabletop/generator.h"
@@ -23,18 +24,6 @@
 using namespace rearrange;
 using namespace rearrange::tabletop;
 
-namespace {
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   double time_limit = 1.0;
   int instances = 5;
@@ -42,28 +31,17 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::vector<int> sizes = {5, 7, 9};
   std::vector<std::string> planners = {"orla", "strap", "mcts", "trlb", "itrlb"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s: missing value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--time-limit") time_limit = std::atof(next().c_str());
-    else if (a == "--instances") instances = std::atoi(next().c_str());
-    else if (a == "--density") density = std::atof(next().c_str());
-    else if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--n") {
-      sizes.clear();
-      for (const std::string& s : split(next())) sizes.push_back(std::atoi(s.c_str()));
-    } else if (a == "--planners") planners = split(next());
-    else {
-      std::fprintf(stderr, "usage: search_bench [--time-limit S] [--instances K] [--density D] "
-                           "[--n 5,7,9] [--seed S] [--planners a,b]\n");
-      return a == "--help" ? 0 : 2;
-    }
+  CLI::App app{"search_bench: the search planners after the STRAP paper's Fig. 5"};
+  app.add_option("--time-limit", time_limit, "seconds per run")->check(CLI::PositiveNumber);
+  app.add_option("--instances", instances, "instances per row")->check(CLI::Range(1, 1000000));
+  app.add_option("--density", density, "density D")->check(CLI::Range(0.01, 0.9));
+  app.add_option("--n", sizes, "object counts, comma-separated")->delimiter(',')->check(CLI::Range(1, 100000));
+  app.add_option("--seed", seed, "base seed");
+  app.add_option("--planners", planners, "planners, comma-separated, each NAME[:OPT=V+OPT=V]")->delimiter(',');
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
   }
   std::printf("# search_bench: D=%.2f, %d instances per row, time limit %.3f s, base seed %llu\n",
               density, instances, time_limit, static_cast<unsigned long long>(seed));

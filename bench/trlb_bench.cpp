@@ -31,9 +31,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "rearrange/common/json_reader.h"
 #include "rearrange/tabletop/planner.h"
@@ -44,14 +45,6 @@ namespace tt = rearrange::tabletop;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -196,60 +189,29 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;  // planner options NAME=VALUE
   std::string python;                  // Python TRLB times (default: beside the data)
   bool python_pairs = false;           // only the pairs Python was timed on
-  tt::RobotType robot = tt::RobotType::kStationary;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s: needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--data")
-      data = value();
-    else if (a == "--densities")
-      densities = split(value());
-    else if (a == "--objects")
-      objects = split(value());
-    else if (a == "--pairs")
-      pairs = std::atoi(value().c_str());
-    else if (a == "--pair") {
-      const std::string v = value();
-      char* end = nullptr;
-      const long id = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || id < 0 || id > 1000000) {
-        std::fprintf(stderr, "trlb_bench: --pair: needs a start id in [0, 1000000], got '%s'\n", v.c_str());
-        return 2;
-      }
-      only = static_cast<int>(id);
-      pairs = std::max(pairs, only + 1);
-    } else if (a == "--cap")
-      cap = std::atof(value().c_str());
-    else if (a == "--seed")
-      seed = std::strtoull(value().c_str(), nullptr, 10);
-    else if (a == "--robot")
-      robot = tt::parseRobotType(value(), "--robot");
-    else if (a == "--itrlb")
-      itrlb = true;
-    else if (a == "--per-pair")
-      per_pair = true;
-    else if (a == "--repeat")
-      repeat = std::max(1, std::atoi(value().c_str()));
-    else if (a == "--option")
-      overrides.push_back(value());
-    else if (a == "--python")
-      python = value();
-    else if (a == "--python-pairs")
-      python_pairs = true;
-    else {
-      std::fprintf(stderr,
-                   "usage: trlb_bench [--data DIR] [--densities L] [--objects L] [--pairs K] "
-                   "[--pair A] [--cap SEC] [--robot R] [--seed S] [--itrlb] [--per-pair] [--repeat R] "
-                   "[--python FILE] [--python-pairs] [--option NAME=VALUE]...\n");
-      return a == "--help" ? 0 : 2;
-    }
+  std::string robot_name = "stationary";
+  CLI::App app{"trlb_bench: TRLB on the public disk suite against the public Python TRLB"};
+  app.add_option("--data", data, "the suite's folder (trlb-disks)");
+  app.add_option("--densities", densities, "densities, comma-separated (the suite's folder names)")->delimiter(',');
+  app.add_option("--objects", objects, "object counts, comma-separated")->delimiter(',');
+  app.add_option("--pairs", pairs, "pairs per (density, n)")->check(CLI::Range(1, 1000000));
+  app.add_option("--pair", only, "the pair (A, A+1) alone, a profile of one pair")->check(CLI::Range(0, 1000000));
+  app.add_option("--cap", cap, "seconds per run")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "planner seed");
+  app.add_option("--robot", robot_name, "stationary or mobile")->check(CLI::IsMember({"stationary", "mobile"}));
+  app.add_flag("--itrlb", itrlb, "Iterative TRLB instead of TRLB");
+  app.add_flag("--per-pair", per_pair, "one line per pair too: time, actions, counters");
+  app.add_option("--repeat", repeat, "runs per pair, same seed; the fastest is its time")->check(CLI::Range(1, 1000000));
+  app.add_option("--option", overrides, "planner option NAME=VALUE (repeatable)");
+  app.add_option("--python", python, "the Python TRLB's times (default: beside the data)");
+  app.add_flag("--python-pairs", python_pairs, "only the pairs Python was timed on");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
   }
+  const tt::RobotType robot = tt::parseRobotType(robot_name, "--robot");
+  if (only >= 0) pairs = std::max(pairs, only + 1);
   if (!python.empty() && !fs::is_regular_file(python)) {
     std::fprintf(stderr, "trlb_bench: --python: %s is not a file\n", python.c_str());
     return 2;
