@@ -31,19 +31,20 @@ target_include_directories(rearrange_planner PRIVATE ${GLPK_INCLUDE_DIR})
 target_link_libraries(rearrange_planner PRIVATE ${GLPK_LIBRARY})
 target_compile_features(rearrange_planner PUBLIC cxx_std_17)
 
-# The build says which commit it was configured from (at configure time; "-dirty" when the tree
-# had changes then): `rearrange --version` and experiment log headers.
-execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE REARRANGE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git diff --quiet HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                RESULT_VARIABLE REARRANGE_GIT_DIRTY ERROR_QUIET)
-if(NOT REARRANGE_GIT_COMMIT)
-  set(REARRANGE_GIT_COMMIT unknown)
-elseif(REARRANGE_GIT_DIRTY)
-  string(APPEND REARRANGE_GIT_COMMIT "-dirty")
-endif()
-set_property(SOURCE src/common/build_info.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             REARRANGE_GIT_COMMIT="${REARRANGE_GIT_COMMIT}")
+# The build says which commit it was built from (at build time, not configure time; "-dirty"
+# when tracked files had changes): `rearrange --version` and experiment log headers.
+set(REARRANGE_GIT_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/rearrange_git_commit.h)
+add_custom_target(rearrange_git_commit
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                          -DOUTPUT=${REARRANGE_GIT_COMMIT_HEADER}
+                          -P ${CMAKE_CURRENT_LIST_DIR}/../cmake/git_commit.cmake
+                  BYPRODUCTS ${REARRANGE_GIT_COMMIT_HEADER}
+                  COMMENT "" VERBATIM)
+add_dependencies(rearrange_planner rearrange_git_commit)
+set_property(SOURCE src/common/build_info.cpp APPEND PROPERTY INCLUDE_DIRECTORIES
+             ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set_property(SOURCE src/common/build_info.cpp APPEND PROPERTY OBJECT_DEPENDS
+             ${REARRANGE_GIT_COMMIT_HEADER})
 if(rearrange_VERSION)  # unset when a side project (fuzz/) builds this folder
   set_property(SOURCE src/common/build_info.cpp APPEND PROPERTY COMPILE_DEFINITIONS
                REARRANGE_VERSION="${rearrange_VERSION}")

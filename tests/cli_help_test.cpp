@@ -120,6 +120,21 @@ TEST(CliHelp, RootHelpListsEverySubcommandAndVersionExitsZero) {
   EXPECT_EQ(v.out.rfind("rearrange ", 0), 0u) << v.out;
 }
 
+// --version names the commit the build was made from at build time, not at configure time: in a
+// checkout it starts with HEAD's hash (the suite runs on what was just built).
+TEST(CliHelp, VersionNamesTheCommitBuilt) {
+  const fs::path root = fs::path(REARRANGE_SCENES).parent_path();
+  ScratchDir dir;
+  const std::string head_file = dir.file("head");
+  if (std::system(("git -C '" + root.string() + "' rev-parse HEAD > '" + head_file + "' 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "not a git checkout: " << root;
+  std::string head = readText(head_file);
+  head.erase(head.find_last_not_of("\n") + 1);
+  ASSERT_EQ(head.size(), 40u) << head;
+  const CliResult v = runCli("--version");
+  EXPECT_NE(v.out.find("(commit " + head), std::string::npos) << v.out << " HEAD " << head;
+}
+
 // Every "rearrange SUBCOMMAND ... --flag" in the README and the docs names a declared flag.
 TEST(CliHelp, DocsMentionOnlyDeclaredFlags) {
   Tree tree;

@@ -1,8 +1,6 @@
 #include "rearrange/common/build_info.h"
 
-#ifndef REARRANGE_GIT_COMMIT
-#define REARRANGE_GIT_COMMIT "unknown"
-#endif
+#include "rearrange_git_commit.h"  // written at every build (cmake/git_commit.cmake)
 #ifndef REARRANGE_VERSION
 #define REARRANGE_VERSION "unknown"
 #endif
