@@ -15,6 +15,7 @@
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/validator.h"
 #include "tabletop/buffer_allocation.h"
+#include "tabletop/tour_bound.h"
 #include "support/tabletop_scenes.h"
 
 namespace rearrange::tabletop {
@@ -329,6 +330,54 @@ TEST(OrlaOptimal, AgreesWithExhaustiveSearchOfItsModel) {
   EXPECT_GE(compared, 12);
   EXPECT_GE(with_buffers, 4);
   EXPECT_GE(proved, compared - 1);
+}
+
+// The walk bound of the exact ORLA*'s heuristic (tour_bound.h) at the root: MC per object plus
+// the least shortcut walk never exceeds the optimum of the model, and equals it when no goal is
+// covered by a start (no buffers, so the walk is the plan's travel).
+TEST(OrlaOptimal, TheWalkBoundIsBelowTheExhaustiveOptimumAndExactWithoutBuffers) {
+  int below = 0, exact = 0;
+  double tightness = 1;
+  for (RobotType robot : {RobotType::kStationary, RobotType::kMobile})
+    for (int n = 3; n <= 4; ++n)
+      for (std::uint64_t seed = 1; seed <= 8; ++seed)
+        for (double density : {0.02, 0.35}) {
+          if (density > 0.1 && seed > 5) continue;
+          const Instance inst = randomInstance(n, density, robot, 900 + 50 * n + seed);
+          const double reference = ExhaustiveOrla(inst).solve();
+          if (!std::isfinite(reference)) continue;
+          const TravelModel tc(inst);
+          ShortcutTourBound walk(inst, tc);
+          std::uint32_t away = 0;
+          bool covered = false;
+          for (std::size_t k = 0; k < inst.size(); ++k) {
+            if (samePose(inst.disk(k).start, inst.disk(k).goal)) continue;
+            away |= 1u << k;
+          }
+          for (std::size_t k = 0; k < inst.size(); ++k)
+            for (std::size_t j = 0; j < inst.size(); ++j)
+              if (j != k && (away >> k & 1) && (away >> j & 1) &&
+                  disksCollide(inst.disk(k).goal, inst.radius(k), inst.disk(j).start, inst.radius(j)))
+                covered = true;
+          const double bound = inst.manipulationCost() * __builtin_popcount(away) +
+                               walk(walk.robotStart(), away, 0);
+          const std::string what = "n=" + std::to_string(n) + " seed=" + std::to_string(seed) +
+                                   " D=" + std::to_string(density) +
+                                   (robot == RobotType::kMobile ? " mobile" : " stationary");
+          EXPECT_LE(bound, reference + 1e-9) << what;
+          ++below;
+          if (!covered) {
+            EXPECT_NEAR(bound, reference, 1e-9) << what;
+            ++exact;
+          } else {
+            tightness = std::min(tightness, bound / reference);
+          }
+        }
+  EXPECT_GE(below, 40);
+  EXPECT_GE(exact, 8);
+  EXPECT_LT(below - exact, below);
+  std::printf("%d instances, %d without buffers; with buffers the bound is >= %.3f of the optimum\n",
+              below, exact, tightness);
 }
 
 // A plan fits ORLA*'s model when every object goes start -> goal, or start -> buffer -> goal

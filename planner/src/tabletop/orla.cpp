@@ -14,6 +14,7 @@
 #include "tabletop/strap_open_list.h"
 #include "tabletop/buffer_allocation.h"
 #include "tabletop/strap_refine.h"
+#include "tabletop/tour_bound.h"
 #include "rearrange/tabletop/trlb.h"
 
 namespace rearrange::tabletop {
@@ -103,6 +104,14 @@ class OrlaPlanner : public Planner {
   bool fixSegmentSampled(const SegMove& last, Node& child);
   double segmentTravelBound(const SegMove& last, std::uint32_t& ds);
   double emptyLegBound(int moved, Status moved_to);
+  double segmentWalkBound(std::uint32_t ds);
+  // exact: the segment that ends with `last` and its completions by segmentWalkBound into
+  // `walk`; true when they cannot beat `best`
+  bool walkPrunes(const SegMove& last, double best, double& walk) {
+    const std::uint32_t ds = loadSegment(last);
+    walk = segmentWalkBound(ds);
+    return walk > 0 && nodes_[ds].g_lo + walk >= best;
+  }
   void buildActions(std::uint32_t id, std::vector<Action>& out) const;
   Vec2 robotAt(std::uint32_t id) const {
     const Node& nd = nodes_[id];
@@ -141,6 +150,12 @@ class OrlaPlanner : public Planner {
   std::vector<double> goal_to_start_;         // exact: TC(goal_j, start_k) at j * n + k
   std::vector<std::size_t> picks_, places_;   // emptyLegBound's scratch
   std::vector<double> assignment_cost_;
+  // exact, n <= ShortcutTourBound::kMaxObjects: emptyLegBound's walk bound, for states with at
+  // most kTourObjects objects away from their goal, until it holds kTourStates states
+  static constexpr int kTourObjects = 9;
+  static constexpr std::size_t kTourStates = 2000000;
+  std::unique_ptr<ShortcutTourBound> tour_;
+  double goalCarry(std::size_t k) const { return (*tc_)(inst_->disk(k).start, inst_->disk(k).goal); }
   std::vector<Status> scratch_status_;
   std::vector<Action> actions_;
 };
@@ -458,63 +473,14 @@ double OrlaPlanner::segmentTravelBound(const SegMove& last, std::uint32_t& ds) {
   return fixed + best;
 }
 
-// The least total of an assignment of every row to its own column (rows <= columns), by the
-// Hungarian method with potentials; cost is rows x columns, row-major.
-double leastAssignment(const std::vector<double>& cost, std::size_t rows, std::size_t cols) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> u(rows + 1, 0), v(cols + 1, 0), least(cols + 1);
-  std::vector<std::size_t> match(cols + 1, 0), way(cols + 1, 0);
-  std::vector<bool> used(cols + 1);
-  for (std::size_t i = 1; i <= rows; ++i) {
-    match[0] = i;
-    std::size_t j0 = 0;
-    std::fill(least.begin(), least.end(), kInf);
-    std::fill(used.begin(), used.end(), false);
-    do {
-      used[j0] = true;
-      const std::size_t i0 = match[j0];
-      double delta = kInf;
-      std::size_t j1 = 0;
-      for (std::size_t j = 1; j <= cols; ++j) {
-        if (used[j]) continue;
-        const double c = cost[(i0 - 1) * cols + (j - 1)] - u[i0] - v[j];
-        if (c < least[j]) {
-          least[j] = c;
-          way[j] = j0;
-        }
-        if (least[j] < delta) {
-          delta = least[j];
-          j1 = j;
-        }
-      }
-      for (std::size_t j = 0; j <= cols; ++j) {
-        if (used[j]) {
-          u[match[j]] += delta;
-          v[j] -= delta;
-        } else {
-          least[j] -= delta;
-        }
-      }
-      j0 = j1;
-    } while (match[j0] != 0);
-    do {
-      const std::size_t j1 = way[j0];
-      match[j0] = match[j1];
-      j0 = j1;
-    } while (j0 != 0);
-  }
-  double total = 0;
-  for (std::size_t j = 1; j <= cols; ++j)
-    if (match[j] != 0) total += cost[(match[j] - 1) * cols + (j - 1)];
-  return total;
-}
-
 // A lower bound on the empty legs still to come (exact allocation only), after `moved` went to
 // `moved_to` on the loaded statuses: the robot reaches every object at its start from the place
 // before it, and each place precedes one pick at most. The places are where the robot stands
 // now, the goals still to be filled (not a pick's own), and the buffers still to be used, which
 // may lie anywhere: one per start whose goal is covered, one more for the robot standing at a
-// buffer, each free. The least assignment of picks to places bounds the empty legs.
+// buffer, each free. The least assignment of picks to places bounds the empty legs. The walk
+// bound (ShortcutTourBound, less the carries h counts) is another bound on them with the
+// carries; the larger one is taken.
 double OrlaPlanner::emptyLegBound(int moved, Status moved_to) {
   const Instance& in = *inst_;
   const std::size_t n = in.size();
@@ -534,8 +500,27 @@ double OrlaPlanner::emptyLegBound(int moved, Status moved_to) {
         break;
       }
   }
-  if (free_places >= picks_.size()) return 0;
   const bool robot_known = moved_to == kGoal;
+  // the least shortcut walk over the model's move orders (tour_bound.cpp), less the carries h
+  // counts; memoised over the solve, for states with few objects left
+  double tour = 0;
+  if (tour_) {
+    std::uint32_t at_start = 0, buffered = 0;
+    double carries = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (st(k) == kStart) {
+        at_start |= 1u << k;
+        carries += goalCarry(k);
+      } else if (st(k) == kBuffer) {
+        buffered |= 1u << k;
+      }
+    }
+    if (__builtin_popcount(at_start | buffered) <= kTourObjects && tour_->states() < kTourStates) {
+      const std::size_t robot = moved_to == kGoal ? static_cast<std::size_t>(moved) : tour_->atBuffer();
+      tour = (*tour_)(robot, at_start, buffered) - carries;
+    }
+  }
+  if (free_places >= picks_.size()) return std::max(0.0, tour);
   const std::size_t rows = picks_.size(),
                     cols = places_.size() + (robot_known ? 1 : 0) + free_places;
   // a pick's own goal cannot come before it: a cost above any assignment that avoids it
@@ -549,7 +534,46 @@ double OrlaPlanner::emptyLegBound(int moved, Status moved_to) {
     if (robot_known) row[places_.size()] = goal_to_start_[static_cast<std::size_t>(moved) * n + k];
   }
   const double least = leastAssignment(assignment_cost_, rows, cols);
-  return least >= forbidden ? 0.0 : least;
+  return std::max({least >= forbidden ? 0.0 : least, tour, 0.0});
+}
+
+// After loadSegment loaded the segment from `ds`: the segment's moves and every completion
+// from `ds`, by ShortcutTourBound with the segment's moves in their order first, plus MC per
+// move (each object in a buffer has one move left, each at its start at least one); 0 when the
+// walk bound is not used.
+double OrlaPlanner::segmentWalkBound(std::uint32_t ds) {
+  if (!tour_) return 0;
+  const Instance& in = *inst_;
+  const TravelModel& tc = *tc_;
+  std::uint32_t at_start = 0, started = 0;
+  for (std::size_t k = 0; k < in.size(); ++k)
+    if (status_[k] == kStart) at_start |= 1u << k;
+  for (const SegMove& m : seg_) at_start |= 1u << m.object;
+  // the segment, shortcut at its buffers as the walk bound does
+  std::size_t robot = nodes_[ds].object < 0 ? tour_->robotStart() : static_cast<std::size_t>(nodes_[ds].object);
+  const std::size_t n = in.size();
+  double walk = 0;
+  for (const SegMove& m : seg_) {
+    const std::size_t k = static_cast<std::size_t>(m.object);
+    if (m.from == kStart) {
+      walk += tc(tour_->location(robot), in.disk(k).start);
+      at_start &= ~(1u << k);
+      if (m.to == kBuffer) {
+        started |= 1u << k;
+        robot = n + k;
+      } else {
+        walk += tc(in.disk(k).start, in.disk(k).goal);
+        robot = k;
+      }
+    } else {
+      walk += tc(tour_->location(robot), in.disk(k).goal);
+      started &= ~(1u << k);
+      robot = k;
+    }
+  }
+  if (__builtin_popcount(at_start | started) > kTourObjects || tour_->states() >= kTourStates) return 0;
+  const double moves = static_cast<double>(seg_.size() + __builtin_popcount(at_start | started));
+  return moves * in.manipulationCost() + walk + tour_->afterStarted(robot, at_start, started);
 }
 
 void OrlaPlanner::buildActions(std::uint32_t id, std::vector<Action>& out) const {
@@ -606,6 +630,8 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   start_blockers_.assign(n, {});
   // exact: the empty-leg bound's distances (beyond a few hundred objects it is left out)
   goal_to_start_.clear();
+  tour_.reset();
+  if (opt_.exact && n <= ShortcutTourBound::kMaxObjects) tour_ = std::make_unique<ShortcutTourBound>(in, tc);
   if (opt_.exact && n <= 256) {
     goal_to_start_.resize(n * n);
     for (std::size_t j = 0; j < n; ++j)
@@ -761,6 +787,7 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
       // h: MC + distance for an object at its start, MC for an undecided buffer
       const double h_from = mc + (from == kStart ? tc(in.disk(k).start, in.disk(k).goal) : 0.0);
       const double h_to = to == kGoal ? 0.0 : mc;
+      double walk = 0;  // exact: segmentWalkBound from the segment's DS
       child.h_carry = child.away == 0 ? 0.0 : std::max(0.0, parent.h_carry - h_from + h_to);
       child.h = child.h_carry + (opt_.exact && child.away > 0 ? emptyLegBound(k, to) : 0.0);
       if (child.buffers == 0 && !opt_.exact) {
@@ -771,7 +798,12 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
         child.last_known = in.disk(k).goal;
         child.key = child.status_key;
       } else if (child.buffers == 0) {
-        // the pairing bound first: most segments it prunes never need their allocation
+        // the walk bound, then the pairing bound: most segments they prune never need their
+        // allocation
+        if (walkPrunes({k, from, to}, ctx.bestCost(), walk)) {
+          ++pruned_cost;
+          continue;
+        }
         std::uint32_t ds = 0;
         const double travel = segmentTravelBound({k, from, to}, ds);
         if (nodes_[ds].g_lo + static_cast<double>(seg_.size()) * mc + travel + child.h >=
@@ -797,9 +829,17 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
         child.last_known = in.disk(k).goal;
         child.key = child.status_key ^ robotKey(k);
       } else if (opt_.exact) {
+        if (walkPrunes({k, from, to}, ctx.bestCost(), walk)) {
+          ++pruned_cost;
+          continue;
+        }
         std::uint32_t ds = 0;
         const double travel = segmentTravelBound({k, from, to}, ds);
         child.g = child.g_lo = nodes_[ds].g_lo + static_cast<double>(seg_.size()) * mc + travel;
+        // the shortcut walk from the DS, through the segment in its order and then every order
+        // the model allows (tour_bound.cpp), bounds the segment and its completions jointly: it
+        // charges the way to a buffered object's goal, which the pairing bound and h leave free
+        if (walk > 0) child.h = std::max(child.h, nodes_[ds].g_lo + walk - child.g_lo);
         child.last_known =
             to == kGoal ? in.disk(k).goal : (from == kStart ? in.disk(k).start : parent.last_known);
         child.key = child.status_key;

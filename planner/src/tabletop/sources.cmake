@@ -2,6 +2,7 @@
 set(REARRANGE_TABLETOP_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/boundary_arcs.cpp
   ${CMAKE_CURRENT_LIST_DIR}/buffer_allocation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/tour_bound.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cost.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dependency_graph.cpp
   ${CMAKE_CURRENT_LIST_DIR}/generator.cpp

@@ -1,0 +1,127 @@
+// Lower bounds on the travel still to come in ORLA*'s model; see tour_bound.h.
+#include "tabletop/tour_bound.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "rearrange/tabletop/geometry.h"
+
+namespace rearrange::tabletop {
+
+double leastAssignment(const std::vector<double>& cost, std::size_t rows, std::size_t cols) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> u(rows + 1, 0), v(cols + 1, 0), least(cols + 1);
+  std::vector<std::size_t> match(cols + 1, 0), way(cols + 1, 0);
+  std::vector<bool> used(cols + 1);
+  for (std::size_t i = 1; i <= rows; ++i) {
+    match[0] = i;
+    std::size_t j0 = 0;
+    std::fill(least.begin(), least.end(), kInf);
+    std::fill(used.begin(), used.end(), false);
+    do {
+      used[j0] = true;
+      const std::size_t i0 = match[j0];
+      double delta = kInf;
+      std::size_t j1 = 0;
+      for (std::size_t j = 1; j <= cols; ++j) {
+        if (used[j]) continue;
+        const double c = cost[(i0 - 1) * cols + (j - 1)] - u[i0] - v[j];
+        if (c < least[j]) {
+          least[j] = c;
+          way[j] = j0;
+        }
+        if (least[j] < delta) {
+          delta = least[j];
+          j1 = j;
+        }
+      }
+      for (std::size_t j = 0; j <= cols; ++j) {
+        if (used[j]) {
+          u[match[j]] += delta;
+          v[j] -= delta;
+        } else {
+          least[j] -= delta;
+        }
+      }
+      j0 = j1;
+    } while (match[j0] != 0);
+    do {
+      const std::size_t j1 = way[j0];
+      match[j0] = match[j1];
+      j0 = j1;
+    } while (j0 != 0);
+  }
+  double total = 0;
+  for (std::size_t j = 1; j <= cols; ++j)
+    if (match[j] != 0) total += cost[(match[j] - 1) * cols + (j - 1)];
+  return total;
+}
+
+// Why it holds. Every completion is one walk of the robot from where it stands through the pick
+// and place of every move left, in an order the model allows: an object at its start goes to its
+// goal when no object at its start covers the goal, and to a buffer otherwise; an object in a
+// buffer goes to its goal once no object at its start covers it. The order alone fixes which
+// objects are buffered. Take a buffer b_k of an object at its start now: it is entered after s_k
+// and left before the next pick p (s_k -> b_k -> p), and entered again after some place x and
+// left for g_k (x -> b_k -> g_k). TC is a metric (Euclidean, or the way around the table's edge),
+// so these four legs cost at least TC(s_k, p) + TC(x, g_k): the robot may as well stand at s_k
+// after the first visit and go from x to g_k at the second. For an object in a buffer now, the
+// carry b_j -> g_j is the caller's and x -> b_j is dropped (>= 0), so reaching g_j costs nothing
+// here. A robot standing at a buffer (unknown) reaches the first pick for nothing for the same
+// reason. Each completion thus costs at least the shortcut walk of its own order, and the least
+// shortcut walk over every order the model allows is a lower bound; the recursion below is that
+// least walk, over the same rules, by the objects left.
+ShortcutTourBound::ShortcutTourBound(const Instance& instance, const TravelModel& tc)
+    : inst_(instance), tc_(tc), n_(instance.size()), blockers_(instance.size(), 0) {
+  for (std::size_t k = 0; k < n_ && n_ <= kMaxObjects; ++k)
+    for (std::size_t j = 0; j < n_; ++j)
+      if (j != k && disksCollide(inst_.disk(k).goal, inst_.radius(k), inst_.disk(j).start, inst_.radius(j)))
+        blockers_[k] |= 1u << j;
+}
+
+Vec2 ShortcutTourBound::location(std::size_t at) const {
+  if (at < n_) return inst_.disk(at).goal;
+  if (at < 2 * n_) return inst_.disk(at - n_).start;
+  return inst_.robot().start;
+}
+
+double ShortcutTourBound::operator()(std::size_t robot, std::uint32_t at_start, std::uint32_t buffered) {
+  return solve(robot, at_start, 0, buffered);
+}
+
+// started: objects whose start the walk has left for a buffer (their goal is still to come);
+// buffered: objects in a buffer at the queried state (their goal is reached for nothing)
+double ShortcutTourBound::solve(std::size_t robot, std::uint32_t at_start, std::uint32_t started,
+                                std::uint32_t buffered) {
+  if ((at_start | started | buffered) == 0) return 0;
+  const std::uint64_t key = static_cast<std::uint64_t>(robot) |
+                            static_cast<std::uint64_t>(at_start) << 6 |
+                            static_cast<std::uint64_t>(started) << (6 + n_) |
+                            static_cast<std::uint64_t>(buffered) << (6 + 2 * n_);
+  if (const auto it = memo_.find(key); it != memo_.end()) return it->second;
+  const bool anywhere = robot == atBuffer();
+  const Vec2 here = anywhere ? Vec2::Zero() : location(robot);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < n_; ++k) {
+    const std::uint32_t bit = 1u << k;
+    const bool covered = (at_start & blockers_[k]) != 0;
+    if (at_start & bit) {
+      const Vec2 s = inst_.disk(k).start;
+      const double reach = anywhere ? 0.0 : tc_(here, s);
+      if (reach >= best) continue;
+      const double rest =
+          covered ? solve(n_ + k, at_start & ~bit, started | bit, buffered)
+                  : tc_(s, inst_.disk(k).goal) + solve(k, at_start & ~bit, started, buffered);
+      best = std::min(best, reach + rest);
+    } else if ((started | buffered) & bit) {
+      if (covered) continue;  // its goal is not free yet
+      const double reach = (buffered & bit) || anywhere ? 0.0 : tc_(here, inst_.disk(k).goal);
+      if (reach >= best) continue;
+      best = std::min(best, reach + solve(k, at_start, started & ~bit, buffered & ~bit));
+    }
+  }
+  memo_.emplace(key, best);
+  return best;
+}
+
+}  // namespace rearrange::tabletop
