@@ -332,6 +332,36 @@ TEST(OrlaOptimal, AgreesWithExhaustiveSearchOfItsModel) {
   EXPECT_GE(proved, compared - 1);
 }
 
+// fourLegBound: never above the least sum of travel from any point of a fine grid to the four
+// points, never below the largest pairing, and on the stationary robot within the grid's
+// resolution of the grid's least sum (it is the exact geometric median's sum).
+TEST(OrlaOptimal, TheFourLegBoundIsTheLeastSumOfTravelToFourPoints) {
+  Rng rng(41);
+  for (RobotType robot : {RobotType::kStationary, RobotType::kMobile}) {
+    Table table;
+    const TravelModel tc(robot, table);
+    for (int trial = 0; trial < 40; ++trial) {
+      Vec2 p[4];
+      for (Vec2& q : p) q = Vec2(uniformReal(rng, 0, 1), uniformReal(rng, 0, 1));
+      double grid = kInf;
+      constexpr int kSteps = 100;
+      for (int i = 0; i <= kSteps; ++i)
+        for (int j = 0; j <= kSteps; ++j) {
+          const Vec2 b(static_cast<double>(i) / kSteps, static_cast<double>(j) / kSteps);
+          grid = std::min(grid, tc(b, p[0]) + tc(b, p[1]) + tc(b, p[2]) + tc(b, p[3]));
+        }
+      const double bound = fourLegBound(tc, p[0], p[1], p[2], p[3]);
+      const double pairing = std::max({tc(p[0], p[1]) + tc(p[2], p[3]), tc(p[0], p[2]) + tc(p[1], p[3]),
+                                       tc(p[0], p[3]) + tc(p[1], p[2])});
+      EXPECT_LE(bound, grid + 1e-12) << trial;
+      EXPECT_GE(bound, pairing - 1e-12) << trial;
+      if (robot == RobotType::kStationary) {
+        EXPECT_GE(bound, grid - 4 * 0.5 * std::sqrt(2.0) / kSteps) << trial;
+      }
+    }
+  }
+}
+
 // The walk bound of the exact ORLA*'s heuristic (tour_bound.h) at the root: MC per object plus
 // the least shortcut walk never exceeds the optimum of the model, and equals it when no goal is
 // covered by a start (no buffers, so the walk is the plan's travel).

@@ -104,12 +104,12 @@ class OrlaPlanner : public Planner {
   bool fixSegmentSampled(const SegMove& last, Node& child);
   double segmentTravelBound(const SegMove& last, std::uint32_t& ds);
   double emptyLegBound(int moved, Status moved_to);
-  double segmentWalkBound(std::uint32_t ds);
+  double segmentWalkBound(std::uint32_t ds, bool four_legs);
   // exact: the segment that ends with `last` and its completions by segmentWalkBound into
   // `walk`; true when they cannot beat `best`
-  bool walkPrunes(const SegMove& last, double best, double& walk) {
+  bool walkPrunes(const SegMove& last, double best, bool four_legs, double& walk) {
     const std::uint32_t ds = loadSegment(last);
-    walk = segmentWalkBound(ds);
+    walk = segmentWalkBound(ds, four_legs);
     return walk > 0 && nodes_[ds].g_lo + walk >= best;
   }
   void buildActions(std::uint32_t id, std::vector<Action>& out) const;
@@ -155,6 +155,7 @@ class OrlaPlanner : public Planner {
   static constexpr int kTourObjects = 9;
   static constexpr std::size_t kTourStates = 2000000;
   std::unique_ptr<ShortcutTourBound> tour_;
+  std::vector<int> walk_next_pick_;  // segmentWalkBound's scratch
   double goalCarry(std::size_t k) const { return (*tc_)(inst_->disk(k).start, inst_->disk(k).goal); }
   std::vector<Status> scratch_status_;
   std::vector<Action> actions_;
@@ -541,7 +542,7 @@ double OrlaPlanner::emptyLegBound(int moved, Status moved_to) {
 // from `ds`, by ShortcutTourBound with the segment's moves in their order first, plus MC per
 // move (each object in a buffer has one move left, each at its start at least one); 0 when the
 // walk bound is not used.
-double OrlaPlanner::segmentWalkBound(std::uint32_t ds) {
+double OrlaPlanner::segmentWalkBound(std::uint32_t ds, bool four_legs) {
   if (!tour_) return 0;
   const Instance& in = *inst_;
   const TravelModel& tc = *tc_;
@@ -553,8 +554,19 @@ double OrlaPlanner::segmentWalkBound(std::uint32_t ds) {
   std::size_t robot = nodes_[ds].object < 0 ? tour_->robotStart() : static_cast<std::size_t>(nodes_[ds].object);
   const std::size_t n = in.size();
   double walk = 0;
+  // With four_legs: a buffer entered and left within the segment whose four neighbours are
+  // fixed points (the move after its entry picks from a start, the move before its exit placed
+  // at a goal or is the DS's) is charged TC(s_k, p) + TC(x, g_k) by the walk; its four legs cost
+  // at least fourLegBound of them, so the difference is added. (The caller asks for it at a DS
+  // child, before its allocation. At an NDS it raised f but the search then allocated more
+  // segments and ran slower on the bench's stationary tasks.)
+  std::vector<int>& next_pick = walk_next_pick_;  // k -> the start picked right after k's entry
+  next_pick.assign(n, -1);
+  int entered = -1;  // the object entered into a buffer by the previous move
   for (const SegMove& m : seg_) {
     const std::size_t k = static_cast<std::size_t>(m.object);
+    if (entered >= 0 && m.from == kStart) next_pick[static_cast<std::size_t>(entered)] = m.object;
+    entered = m.to == kBuffer ? m.object : -1;
     if (m.from == kStart) {
       walk += tc(tour_->location(robot), in.disk(k).start);
       at_start &= ~(1u << k);
@@ -566,7 +578,13 @@ double OrlaPlanner::segmentWalkBound(std::uint32_t ds) {
         robot = k;
       }
     } else {
-      walk += tc(tour_->location(robot), in.disk(k).goal);
+      const Vec2 x = tour_->location(robot);
+      const double charged = tc(x, in.disk(k).goal);
+      walk += charged;
+      if (four_legs && next_pick[k] >= 0 && (robot < n || robot == tour_->robotStart())) {
+        const Vec2 s = in.disk(k).start, p = in.disk(static_cast<std::size_t>(next_pick[k])).start;
+        walk += std::max(0.0, fourLegBound(tc, s, p, x, in.disk(k).goal) - tc(s, p) - charged);
+      }
       started &= ~(1u << k);
       robot = k;
     }
@@ -800,7 +818,7 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
       } else if (child.buffers == 0) {
         // the walk bound, then the pairing bound: most segments they prune never need their
         // allocation
-        if (walkPrunes({k, from, to}, ctx.bestCost(), walk)) {
+        if (walkPrunes({k, from, to}, ctx.bestCost(), true, walk)) {
           ++pruned_cost;
           continue;
         }
@@ -829,7 +847,7 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
         child.last_known = in.disk(k).goal;
         child.key = child.status_key ^ robotKey(k);
       } else if (opt_.exact) {
-        if (walkPrunes({k, from, to}, ctx.bestCost(), walk)) {
+        if (walkPrunes({k, from, to}, ctx.bestCost(), false, walk)) {
           ++pruned_cost;
           continue;
         }

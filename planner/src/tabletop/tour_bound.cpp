@@ -2,6 +2,7 @@
 #include "tabletop/tour_bound.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "rearrange/tabletop/geometry.h"
@@ -55,6 +56,35 @@ double leastAssignment(const std::vector<double>& cost, std::size_t rows, std::s
   for (std::size_t j = 1; j <= cols; ++j)
     if (match[j] != 0) total += cost[(match[j] - 1) * cols + (j - 1)];
   return total;
+}
+
+double fourLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const Vec2& d, const Vec2& e) {
+  const Vec2 p[4] = {a, c, d, e};
+  auto sum = [&](const Vec2& b) {
+    double t = 0;
+    for (const Vec2& q : p) t += tc(b, q);
+    return t;
+  };
+  if (tc.type() != RobotType::kStationary)
+    return std::max({tc(a, c) + tc(d, e), tc(a, d) + tc(c, e), tc(a, e) + tc(c, d)});
+  // the sum of distances is convex, and its minimiser is a point (a vertex of the four points'
+  // hull when one lies inside the triangle of the others) or the crossing of the diagonals of
+  // their convex quadrilateral; every candidate is a point, so the least candidate is the least
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec2& q : p) best = std::min(best, sum(q));
+  auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
+  const int pairs[3][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}};
+  for (const auto& q : pairs) {
+    const Vec2 r = p[q[1]] - p[q[0]], s = p[q[3]] - p[q[2]];
+    const double den = cross(r, s);
+    if (std::abs(den) < 1e-15) continue;
+    const double t = cross(p[q[2]] - p[q[0]], s) / den, u = cross(p[q[2]] - p[q[0]], r) / den;
+    if (t >= 0 && t <= 1 && u >= 0 && u <= 1) best = std::min(best, sum(p[q[0]] + t * r));
+  }
+  // the crossing is computed in floating point: never above the largest pairing, which bounds
+  // the least sum from below exactly
+  const double pairing = std::max({tc(a, c) + tc(d, e), tc(a, d) + tc(c, e), tc(a, e) + tc(c, d)});
+  return std::max(pairing, best - 1e-12 * (1 + best));
 }
 
 // Why it holds. Every completion is one walk of the robot from where it stands through the pick

@@ -16,6 +16,12 @@ namespace rearrange::tabletop {
 // Hungarian method with potentials; cost is rows x columns, row-major.
 double leastAssignment(const std::vector<double>& cost, std::size_t rows, std::size_t cols);
 
+// A lower bound on min over b of TC(b, a) + TC(b, c) + TC(b, d) + TC(b, e): stationary, the
+// exact least sum (the geometric median of four points is one of them or where two of the
+// segments between them cross); mobile, the largest of the three pairings (TC(a, c) + TC(d, e)
+// and the two others), which any b exceeds by the triangle inequality.
+double fourLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const Vec2& d, const Vec2& e);
+
 // The least travel over every move order of the model with each buffer's legs shortcut
 // (tour_bound.cpp says why it is a lower bound), by dynamic programming over the objects left,
 // memoised over one instance. States are (where the robot stands, the objects at their start,
