@@ -14,9 +14,9 @@
 #include "rearrange/tabletop/generator.h"
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/validator.h"
+#include "support/tabletop_scenes.h"
 #include "tabletop/buffer_allocation.h"
 #include "tabletop/tour_bound.h"
-#include "support/tabletop_scenes.h"
 
 namespace rearrange::tabletop {
 namespace {
@@ -351,8 +351,9 @@ TEST(OrlaOptimal, TheFourLegBoundIsTheLeastSumOfTravelToFourPoints) {
           grid = std::min(grid, tc(b, p[0]) + tc(b, p[1]) + tc(b, p[2]) + tc(b, p[3]));
         }
       const double bound = fourLegBound(tc, p[0], p[1], p[2], p[3]);
-      const double pairing = std::max({tc(p[0], p[1]) + tc(p[2], p[3]), tc(p[0], p[2]) + tc(p[1], p[3]),
-                                       tc(p[0], p[3]) + tc(p[1], p[2])});
+      const double pairing =
+          std::max({tc(p[0], p[1]) + tc(p[2], p[3]), tc(p[0], p[2]) + tc(p[1], p[3]),
+                    tc(p[0], p[3]) + tc(p[1], p[2])});
       EXPECT_LE(bound, grid + 1e-12) << trial;
       EXPECT_GE(bound, pairing - 1e-12) << trial;
       if (robot == RobotType::kStationary) {
@@ -387,10 +388,11 @@ TEST(OrlaOptimal, TheWalkBoundIsBelowTheExhaustiveOptimumAndExactWithoutBuffers)
           for (std::size_t k = 0; k < inst.size(); ++k)
             for (std::size_t j = 0; j < inst.size(); ++j)
               if (j != k && (away >> k & 1) && (away >> j & 1) &&
-                  disksCollide(inst.disk(k).goal, inst.radius(k), inst.disk(j).start, inst.radius(j)))
+                  disksCollide(inst.disk(k).goal, inst.radius(k), inst.disk(j).start,
+                               inst.radius(j)))
                 covered = true;
-          const double bound = inst.manipulationCost() * __builtin_popcount(away) +
-                               walk(walk.robotStart(), away, 0);
+          const double bound =
+              inst.manipulationCost() * __builtin_popcount(away) + walk(walk.robotStart(), away, 0);
           const std::string what = "n=" + std::to_string(n) + " seed=" + std::to_string(seed) +
                                    " D=" + std::to_string(density) +
                                    (robot == RobotType::kMobile ? " mobile" : " stationary");
@@ -406,8 +408,9 @@ TEST(OrlaOptimal, TheWalkBoundIsBelowTheExhaustiveOptimumAndExactWithoutBuffers)
   EXPECT_GE(below, 40);
   EXPECT_GE(exact, 8);
   EXPECT_LT(below - exact, below);
-  std::printf("%d instances, %d without buffers; with buffers the bound is >= %.3f of the optimum\n",
-              below, exact, tightness);
+  std::printf(
+      "%d instances, %d without buffers; with buffers the bound is >= %.3f of the optimum\n", below,
+      exact, tightness);
 }
 
 // A plan fits ORLA*'s model when every object goes start -> goal, or start -> buffer -> goal

@@ -11,11 +11,11 @@
 
 #include "rearrange/common/input_error.h"
 #include "rearrange/tabletop/cost.h"
-#include "tabletop/strap_open_list.h"
+#include "rearrange/tabletop/trlb.h"
 #include "tabletop/buffer_allocation.h"
+#include "tabletop/strap_open_list.h"
 #include "tabletop/strap_refine.h"
 #include "tabletop/tour_bound.h"
-#include "rearrange/tabletop/trlb.h"
 
 namespace rearrange::tabletop {
 namespace {
@@ -156,7 +156,9 @@ class OrlaPlanner : public Planner {
   static constexpr std::size_t kTourStates = 2000000;
   std::unique_ptr<ShortcutTourBound> tour_;
   std::vector<int> walk_next_pick_;  // segmentWalkBound's scratch
-  double goalCarry(std::size_t k) const { return (*tc_)(inst_->disk(k).start, inst_->disk(k).goal); }
+  double goalCarry(std::size_t k) const {
+    return (*tc_)(inst_->disk(k).start, inst_->disk(k).goal);
+  }
   std::vector<Status> scratch_status_;
   std::vector<Action> actions_;
 };
@@ -517,7 +519,8 @@ double OrlaPlanner::emptyLegBound(int moved, Status moved_to) {
       }
     }
     if (__builtin_popcount(at_start | buffered) <= kTourObjects && tour_->states() < kTourStates) {
-      const std::size_t robot = moved_to == kGoal ? static_cast<std::size_t>(moved) : tour_->atBuffer();
+      const std::size_t robot =
+          moved_to == kGoal ? static_cast<std::size_t>(moved) : tour_->atBuffer();
       tour = (*tour_)(robot, at_start, buffered) - carries;
     }
   }
@@ -551,7 +554,8 @@ double OrlaPlanner::segmentWalkBound(std::uint32_t ds, bool four_legs) {
     if (status_[k] == kStart) at_start |= 1u << k;
   for (const SegMove& m : seg_) at_start |= 1u << m.object;
   // the segment, shortcut at its buffers as the walk bound does
-  std::size_t robot = nodes_[ds].object < 0 ? tour_->robotStart() : static_cast<std::size_t>(nodes_[ds].object);
+  std::size_t robot =
+      nodes_[ds].object < 0 ? tour_->robotStart() : static_cast<std::size_t>(nodes_[ds].object);
   const std::size_t n = in.size();
   double walk = 0;
   // With four_legs: a buffer entered and left within the segment whose four neighbours are
@@ -589,7 +593,8 @@ double OrlaPlanner::segmentWalkBound(std::uint32_t ds, bool four_legs) {
       robot = k;
     }
   }
-  if (__builtin_popcount(at_start | started) > kTourObjects || tour_->states() >= kTourStates) return 0;
+  if (__builtin_popcount(at_start | started) > kTourObjects || tour_->states() >= kTourStates)
+    return 0;
   const double moves = static_cast<double>(seg_.size() + __builtin_popcount(at_start | started));
   return moves * in.manipulationCost() + walk + tour_->afterStarted(robot, at_start, started);
 }
@@ -649,7 +654,8 @@ SolveStatus OrlaPlanner::doSolve(SolveContext& ctx) {
   // exact: the empty-leg bound's distances (beyond a few hundred objects it is left out)
   goal_to_start_.clear();
   tour_.reset();
-  if (opt_.exact && n <= ShortcutTourBound::kMaxObjects) tour_ = std::make_unique<ShortcutTourBound>(in, tc);
+  if (opt_.exact && n <= ShortcutTourBound::kMaxObjects)
+    tour_ = std::make_unique<ShortcutTourBound>(in, tc);
   if (opt_.exact && n <= 256) {
     goal_to_start_.resize(n * n);
     for (std::size_t j = 0; j < n; ++j)

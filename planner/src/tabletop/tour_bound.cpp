@@ -58,7 +58,8 @@ double leastAssignment(const std::vector<double>& cost, std::size_t rows, std::s
   return total;
 }
 
-double fourLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const Vec2& d, const Vec2& e) {
+double fourLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const Vec2& d,
+                    const Vec2& e) {
   const Vec2 p[4] = {a, c, d, e};
   auto sum = [&](const Vec2& b) {
     double t = 0;
@@ -105,7 +106,8 @@ ShortcutTourBound::ShortcutTourBound(const Instance& instance, const TravelModel
     : inst_(instance), tc_(tc), n_(instance.size()), blockers_(instance.size(), 0) {
   for (std::size_t k = 0; k < n_ && n_ <= kMaxObjects; ++k)
     for (std::size_t j = 0; j < n_; ++j)
-      if (j != k && disksCollide(inst_.disk(k).goal, inst_.radius(k), inst_.disk(j).start, inst_.radius(j)))
+      if (j != k &&
+          disksCollide(inst_.disk(k).goal, inst_.radius(k), inst_.disk(j).start, inst_.radius(j)))
         blockers_[k] |= 1u << j;
 }
 
@@ -115,7 +117,8 @@ Vec2 ShortcutTourBound::location(std::size_t at) const {
   return inst_.robot().start;
 }
 
-double ShortcutTourBound::operator()(std::size_t robot, std::uint32_t at_start, std::uint32_t buffered) {
+double ShortcutTourBound::operator()(std::size_t robot, std::uint32_t at_start,
+                                     std::uint32_t buffered) {
   return solve(robot, at_start, 0, buffered);
 }
 

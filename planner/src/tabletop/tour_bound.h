@@ -20,7 +20,8 @@ double leastAssignment(const std::vector<double>& cost, std::size_t rows, std::s
 // exact least sum (the geometric median of four points is one of them or where two of the
 // segments between them cross); mobile, the largest of the three pairings (TC(a, c) + TC(d, e)
 // and the two others), which any b exceeds by the triangle inequality.
-double fourLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const Vec2& d, const Vec2& e);
+double fourLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const Vec2& d,
+                    const Vec2& e);
 
 // The least travel over every move order of the model with each buffer's legs shortcut
 // (tour_bound.cpp says why it is a lower bound), by dynamic programming over the objects left,
