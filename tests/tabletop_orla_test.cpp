@@ -332,10 +332,11 @@ TEST(OrlaOptimal, AgreesWithExhaustiveSearchOfItsModel) {
   EXPECT_GE(proved, compared - 1);
 }
 
-// fourLegBound: never above the least sum of travel from any point of a fine grid to the four
-// points, never below the largest pairing, and on the stationary robot within the grid's
-// resolution of the grid's least sum (it is the exact geometric median's sum).
-TEST(OrlaOptimal, TheFourLegBoundIsTheLeastSumOfTravelToFourPoints) {
+// fourLegBound and threeLegBound: never above the least sum of travel from any point of a fine
+// grid to the four (three) points, never below the largest pairing (the largest way), and on
+// the stationary robot within the grid's resolution of the grid's least sum (they are the exact
+// geometric median's and Fermat point's sums).
+TEST(OrlaOptimal, TheFourAndThreeLegBoundsAreTheLeastSumsOfTravelToThePoints) {
   Rng rng(41);
   for (RobotType robot : {RobotType::kStationary, RobotType::kMobile}) {
     Table table;
@@ -358,6 +359,19 @@ TEST(OrlaOptimal, TheFourLegBoundIsTheLeastSumOfTravelToFourPoints) {
       EXPECT_GE(bound, pairing - 1e-12) << trial;
       if (robot == RobotType::kStationary) {
         EXPECT_GE(bound, grid - 4 * 0.5 * std::sqrt(2.0) / kSteps) << trial;
+      }
+      // the same for three of the points (threeLegBound)
+      double grid3 = kInf;
+      for (int i = 0; i <= kSteps; ++i)
+        for (int j = 0; j <= kSteps; ++j) {
+          const Vec2 b(static_cast<double>(i) / kSteps, static_cast<double>(j) / kSteps);
+          grid3 = std::min(grid3, tc(b, p[0]) + tc(b, p[1]) + tc(b, p[2]));
+        }
+      const double bound3 = threeLegBound(tc, p[0], p[1], p[2]);
+      EXPECT_LE(bound3, grid3 + 1e-12) << trial;
+      EXPECT_GE(bound3, std::max({tc(p[0], p[1]), tc(p[0], p[2]), tc(p[1], p[2])}) - 1e-12) << trial;
+      if (robot == RobotType::kStationary) {
+        EXPECT_GE(bound3, grid3 - 3 * 0.5 * std::sqrt(2.0) / kSteps) << trial;
       }
     }
   }

@@ -596,7 +596,28 @@ double OrlaPlanner::segmentWalkBound(std::uint32_t ds, bool four_legs) {
   if (__builtin_popcount(at_start | started) > kTourObjects || tour_->states() >= kTourStates)
     return 0;
   const double moves = static_cast<double>(seg_.size() + __builtin_popcount(at_start | started));
-  return moves * in.manipulationCost() + walk + tour_->afterStarted(robot, at_start, started);
+  double rest = tour_->afterStarted(robot, at_start, started);
+  // An occupied buffer whose entry was followed by a pick from a start p has three of its four
+  // legs fixed (s_k -> b -> p, b -> g_k): charged threeLegBound of them and its fourth leg
+  // (x -> b) dropped, its goal is then reached for nothing, in place of TC(s_k, p) now and
+  // TC(x, g_k) later. Either way is a bound, for each such buffer apart, so the largest over
+  // every choice is taken.
+  {
+    std::uint32_t open = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      if ((started >> k & 1) && next_pick[k] >= 0) open |= 1u << k;
+    if (__builtin_popcount(open) <= 4)
+      for (std::uint32_t sub = open; sub != 0; sub = (sub - 1) & open) {
+        double extra = 0;
+        for (std::size_t k = 0; k < n; ++k)
+          if (sub >> k & 1) {
+            const Vec2 s = in.disk(k).start, p = in.disk(static_cast<std::size_t>(next_pick[k])).start;
+            extra += threeLegBound(tc, s, p, in.disk(k).goal) - tc(s, p);
+          }
+        rest = std::max(rest, extra + tour_->afterStarted(robot, at_start, started & ~sub, sub));
+      }
+  }
+  return moves * in.manipulationCost() + walk + rest;
 }
 
 void OrlaPlanner::buildActions(std::uint32_t id, std::vector<Action>& out) const {

@@ -58,6 +58,28 @@ double leastAssignment(const std::vector<double>& cost, std::size_t rows, std::s
   return total;
 }
 
+// min over b of TC(b, a) + TC(b, c) + TC(b, d), from below: stationary, the Fermat point's sum
+// (a vertex when its angle is at least 120 degrees); mobile, half the sum of the three pairwise
+// ways and the largest one, which any b exceeds by the triangle inequality.
+double threeLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const Vec2& d) {
+  const double x = tc(c, d), y = tc(a, d), z = tc(a, c);
+  const double pairing = std::max({0.5 * (x + y + z), x, y, z});
+  if (tc.type() != RobotType::kStationary) return pairing;
+  // the Torricelli length: for any b, TC(b, a) + TC(b, c) >= TC(b, d') (Ptolemy, d' the apex of
+  // the equilateral triangle on a, c away from d), so the sum is at least |d d'|, with equality
+  // at the Fermat point when every angle is below 120 degrees; else the blunt vertex is optimal
+  const Vec2 p[3] = {a, c, d};
+  for (int v = 0; v < 3; ++v) {
+    const Vec2 u = p[(v + 1) % 3] - p[v], w = p[(v + 2) % 3] - p[v];
+    if (u.dot(w) <= -0.5 * u.norm() * w.norm())
+      return std::max(pairing, u.norm() + w.norm());
+  }
+  const double area = 0.5 * std::abs((c - a).x() * (d - a).y() - (c - a).y() * (d - a).x());
+  const double fermat =
+      std::sqrt(std::max(0.0, 0.5 * (x * x + y * y + z * z) + 2 * std::sqrt(3.0) * area));
+  return std::max(pairing, fermat - 1e-12 * (1 + fermat));
+}
+
 double fourLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const Vec2& d,
                     const Vec2& e) {
   const Vec2 p[4] = {a, c, d, e};

@@ -20,6 +20,9 @@ double leastAssignment(const std::vector<double>& cost, std::size_t rows, std::s
 // exact least sum (the geometric median of four points is one of them or where two of the
 // segments between them cross); mobile, the largest of the three pairings (TC(a, c) + TC(d, e)
 // and the two others), which any b exceeds by the triangle inequality.
+// The same for three points: stationary, the Fermat point's sum (exact); mobile, the larger of
+// half the sum of the three ways between them and the longest one.
+double threeLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const Vec2& d);
 double fourLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const Vec2& d,
                     const Vec2& e);
 
@@ -41,8 +44,9 @@ class ShortcutTourBound {
   double operator()(std::size_t robot, std::uint32_t at_start, std::uint32_t buffered);
   // the same, with the objects in `started` in a buffer whose legs are shortcut as well: the
   // walk reaches their goal from the place before it
-  double afterStarted(std::size_t robot, std::uint32_t at_start, std::uint32_t started) {
-    return solve(robot, at_start, started, 0);
+  double afterStarted(std::size_t robot, std::uint32_t at_start, std::uint32_t started,
+                      std::uint32_t buffered = 0) {
+    return solve(robot, at_start, started, buffered);
   }
   std::size_t states() const { return memo_.size(); }
   // the point of a robot place other than atBuffer()
