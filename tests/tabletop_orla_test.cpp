@@ -14,8 +14,9 @@
 #include "rearrange/tabletop/generator.h"
 #include "rearrange/tabletop/planner.h"
 #include "rearrange/tabletop/validator.h"
-#include "tabletop/buffer_allocation.h"
 #include "support/tabletop_scenes.h"
+#include "tabletop/buffer_allocation.h"
+#include "tabletop/tour_bound.h"
 
 namespace rearrange::tabletop {
 namespace {
@@ -329,6 +330,101 @@ TEST(OrlaOptimal, AgreesWithExhaustiveSearchOfItsModel) {
   EXPECT_GE(compared, 12);
   EXPECT_GE(with_buffers, 4);
   EXPECT_GE(proved, compared - 1);
+}
+
+// fourLegBound and threeLegBound: never above the least sum of travel from any point of a fine
+// grid to the four (three) points, never below the largest pairing (the largest way), and on
+// the stationary robot within the grid's resolution of the grid's least sum (they are the exact
+// geometric median's and Fermat point's sums).
+TEST(OrlaOptimal, TheFourAndThreeLegBoundsAreTheLeastSumsOfTravelToThePoints) {
+  Rng rng(41);
+  for (RobotType robot : {RobotType::kStationary, RobotType::kMobile}) {
+    Table table;
+    const TravelModel tc(robot, table);
+    for (int trial = 0; trial < 40; ++trial) {
+      Vec2 p[4];
+      for (Vec2& q : p) q = Vec2(uniformReal(rng, 0, 1), uniformReal(rng, 0, 1));
+      double grid = kInf;
+      constexpr int kSteps = 100;
+      for (int i = 0; i <= kSteps; ++i)
+        for (int j = 0; j <= kSteps; ++j) {
+          const Vec2 b(static_cast<double>(i) / kSteps, static_cast<double>(j) / kSteps);
+          grid = std::min(grid, tc(b, p[0]) + tc(b, p[1]) + tc(b, p[2]) + tc(b, p[3]));
+        }
+      const double bound = fourLegBound(tc, p[0], p[1], p[2], p[3]);
+      const double pairing =
+          std::max({tc(p[0], p[1]) + tc(p[2], p[3]), tc(p[0], p[2]) + tc(p[1], p[3]),
+                    tc(p[0], p[3]) + tc(p[1], p[2])});
+      EXPECT_LE(bound, grid + 1e-12) << trial;
+      EXPECT_GE(bound, pairing - 1e-12) << trial;
+      if (robot == RobotType::kStationary) {
+        EXPECT_GE(bound, grid - 4 * 0.5 * std::sqrt(2.0) / kSteps) << trial;
+      }
+      // the same for three of the points (threeLegBound)
+      double grid3 = kInf;
+      for (int i = 0; i <= kSteps; ++i)
+        for (int j = 0; j <= kSteps; ++j) {
+          const Vec2 b(static_cast<double>(i) / kSteps, static_cast<double>(j) / kSteps);
+          grid3 = std::min(grid3, tc(b, p[0]) + tc(b, p[1]) + tc(b, p[2]));
+        }
+      const double bound3 = threeLegBound(tc, p[0], p[1], p[2]);
+      EXPECT_LE(bound3, grid3 + 1e-12) << trial;
+      EXPECT_GE(bound3, std::max({tc(p[0], p[1]), tc(p[0], p[2]), tc(p[1], p[2])}) - 1e-12) << trial;
+      if (robot == RobotType::kStationary) {
+        EXPECT_GE(bound3, grid3 - 3 * 0.5 * std::sqrt(2.0) / kSteps) << trial;
+      }
+    }
+  }
+}
+
+// The walk bound of the exact ORLA*'s heuristic (tour_bound.h) at the root: MC per object plus
+// the least shortcut walk never exceeds the optimum of the model, and equals it when no goal is
+// covered by a start (no buffers, so the walk is the plan's travel).
+TEST(OrlaOptimal, TheWalkBoundIsBelowTheExhaustiveOptimumAndExactWithoutBuffers) {
+  int below = 0, exact = 0;
+  double tightness = 1;
+  for (RobotType robot : {RobotType::kStationary, RobotType::kMobile})
+    for (int n = 3; n <= 4; ++n)
+      for (std::uint64_t seed = 1; seed <= 8; ++seed)
+        for (double density : {0.02, 0.35}) {
+          if (density > 0.1 && seed > 5) continue;
+          const Instance inst = randomInstance(n, density, robot, 900 + 50 * n + seed);
+          const double reference = ExhaustiveOrla(inst).solve();
+          if (!std::isfinite(reference)) continue;
+          const TravelModel tc(inst);
+          ShortcutTourBound walk(inst, tc);
+          std::uint32_t away = 0;
+          bool covered = false;
+          for (std::size_t k = 0; k < inst.size(); ++k) {
+            if (samePose(inst.disk(k).start, inst.disk(k).goal)) continue;
+            away |= 1u << k;
+          }
+          for (std::size_t k = 0; k < inst.size(); ++k)
+            for (std::size_t j = 0; j < inst.size(); ++j)
+              if (j != k && (away >> k & 1) && (away >> j & 1) &&
+                  disksCollide(inst.disk(k).goal, inst.radius(k), inst.disk(j).start,
+                               inst.radius(j)))
+                covered = true;
+          const double bound =
+              inst.manipulationCost() * __builtin_popcount(away) + walk(walk.robotStart(), away, 0);
+          const std::string what = "n=" + std::to_string(n) + " seed=" + std::to_string(seed) +
+                                   " D=" + std::to_string(density) +
+                                   (robot == RobotType::kMobile ? " mobile" : " stationary");
+          EXPECT_LE(bound, reference + 1e-9) << what;
+          ++below;
+          if (!covered) {
+            EXPECT_NEAR(bound, reference, 1e-9) << what;
+            ++exact;
+          } else {
+            tightness = std::min(tightness, bound / reference);
+          }
+        }
+  EXPECT_GE(below, 40);
+  EXPECT_GE(exact, 8);
+  EXPECT_LT(below - exact, below);
+  std::printf(
+      "%d instances, %d without buffers; with buffers the bound is >= %.3f of the optimum\n", below,
+      exact, tightness);
 }
 
 // A plan fits ORLA*'s model when every object goes start -> goal, or start -> buffer -> goal
