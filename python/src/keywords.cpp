@@ -95,6 +95,16 @@ render::GlBackend glArgument(Keywords& kw) {
   throw InputError("gl: must be egl, osmesa or auto, got '" + *gl + "'");
 }
 
+void robotDynamicsKeyword(Keywords& kw, sim::WorldDef& world) {
+  const std::optional<std::string> name = kw.text("robot_dynamics");
+  if (!name) return;
+  try {
+    world.robot_dynamics = sim::robotDynamicsFromName(*name, "robot_dynamics");
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+}
+
 std::optional<render::EvidenceDef> evidenceArgument(Keywords& kw,
                                                     const std::optional<std::string>& render_dir,
                                                     const render::EvidenceDef& defaults) {

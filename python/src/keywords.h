@@ -9,6 +9,7 @@
 #include <pybind11/pybind11.h>
 
 #include "rearrange/render/evidence.h"
+#include "rearrange/sim/world.h"
 
 namespace rearrange::python {
 namespace py = pybind11;
@@ -46,6 +47,9 @@ std::optional<render::EvidenceDef> evidenceArgument(Keywords& keywords,
 // gl='egl'|'osmesa'|'auto' (default auto: EGL when it starts, else OSMesa), the GL back end of
 // whatever the call renders (render/gl_context.h); anything else is a ValueError naming gl.
 render::GlBackend glArgument(Keywords& keywords);
+// robot_dynamics='multibody'|'kinematic' (sim/world.h) into world; anything else is a ValueError
+// naming robot_dynamics.
+void robotDynamicsKeyword(Keywords& keywords, sim::WorldDef& world);
 // The camera keywords alone, over `defaults`.
 render::OrbitView orbitArgument(Keywords& keywords, render::OrbitView defaults);
 

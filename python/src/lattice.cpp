@@ -44,6 +44,7 @@ py::object simulate(const py::dict& instance, const py::dict& plan, double toler
   if (kw.has("cell_size") && !(cfg.cell_size > 0))
     throw InputError("cell_size: must be in (0, 0.2] m, got " + Json(cfg.cell_size).dump());
   cfg.time_limit_s = positiveArgument(kw.number("time_limit").value_or(600.0), "time_limit");
+  robotDynamicsKeyword(kw, cfg.world);
   const std::optional<render::EvidenceDef> evidence =
       evidenceArgument(kw, render_dir, render::latticeEvidenceDefaults());
   kw.finish();
@@ -105,7 +106,8 @@ void defineLattice(py::module_& m) {
         py::arg("render_dir") = py::none(),
         "Executes the plan in Bullet with the k-buffer cup tool and returns the report of "
         "`rearrange\n"
-        "lattice simulate`. Options: cell_size (m), time_limit (s of wall clock, default 600;\n"
+        "lattice simulate`. Options: cell_size (m), robot_dynamics ('multibody' or 'kinematic'),\n"
+        "time_limit (s of wall clock, default 600;\n"
         "TimeoutError when it runs out); with render_dir the evidence options of "
         "rearrange.simulate.");
   m.def("render", &render, py::arg("instance"), py::arg("plan") = py::none(),

@@ -62,7 +62,7 @@ py::object generate(std::int64_t objects, double density, const std::string& rob
   return toPython(tt::instanceToJson(*inst));
 }
 
-// The episode keywords of simulate and rollout: world_scale, disk_height, perturb (a dict of a
+// The episode keywords of simulate and rollout: world_scale, disk_height, robot_dynamics, perturb (a dict of a
 // perturbation file) with seed, faults (the list of a faults file), closed_loop with observe, correct_mm, max_corrections,
 // max_replans, place_adjustments, replan_planner, replan_time_limit.
 sim::SimConfig episodeConfig(Keywords& kw, double tolerance_mm, bool closed_loop) {
@@ -72,6 +72,7 @@ sim::SimConfig episodeConfig(Keywords& kw, double tolerance_mm, bool closed_loop
   if (kw.has("world_scale")) cfg.scale_to_reach = false;
   cfg.world_scale = kw.number("world_scale").value_or(cfg.world_scale);
   cfg.disk_height = kw.number("disk_height").value_or(cfg.disk_height);
+  robotDynamicsKeyword(kw, cfg.world);
   if (const auto p = kw.json("perturb"))
     cfg.perturbation = sim::perturbationFromJson(*p, "perturb", sim::PerturbationFamily::kTabletop);
   if (const auto seed = kw.integer("seed")) cfg.perturbation_seed = static_cast<std::uint64_t>(*seed);
@@ -208,6 +209,7 @@ void defineTabletop(py::module_& m) {
       py::arg("render_dir") = py::none(), py::arg("closed_loop") = false,
       "Executes the plan in Bullet and returns the report of `rearrange simulate`. Options:\n"
       "world_scale (default 0.4; an instance with robot.reach: 0.30 / reach, docs/formats.md), disk_height;\n"
+      "robot_dynamics ('multibody', the default, or 'kinematic': links at the commanded posture, faster);\n"
       "perturb (a perturbation file's dict) and seed; faults (a faults file's\n"
       "list: pushes and drops, docs/formats.md); closed_loop=True with\n"
       "observe ('pixels' or 'physics'), correct_mm, max_corrections, max_replans, place_adjustments,\n"

@@ -53,6 +53,7 @@ class Episode {
     report_.tolerance_mm = cfg.tolerance_mm;
     report_.world_scale = s_;
     report_.time_step_s = cfg.world.time_step;
+    report_.robot_dynamics = cfg.world.robot_dynamics;
     report_.model_travel = tt::planCost(inst, plan.actions).travel;
     report_.stands = mobile_ && (inst.robot().reach || std::any_of(plan.actions.begin(), plan.actions.end(), [](const tt::Action& a) {
                                    return a.pick_stand || a.place_stand;
@@ -894,6 +895,7 @@ Json reportToJson(const SimReport& r) {
               {"world_scale", r.world_scale},
               {"actions", actions},
               {"failures", failures}};
+  if (r.robot_dynamics != RobotDynamics::kMultibody) out["robot_dynamics"] = robotDynamicsName(r.robot_dynamics);
   if (r.stands) {
     out["base_travel_ratio"] = r.model_travel > 0 ? Json(r.base_path / r.model_travel) : Json(nullptr);
     out["base_corners"] = r.base_corners;

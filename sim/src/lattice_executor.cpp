@@ -45,6 +45,7 @@ class LatticeEpisode {
     report_.cups = tool_.cups;
     report_.cell_size_m = tray_.cell;
     report_.time_step_s = cfg.world.time_step;
+    report_.robot_dynamics = cfg.world.robot_dynamics;
     if (perturb_) {
       report_.perturbation = LatticePerturbationRecord{};
       report_.perturbation->definition = *perturb_;
@@ -482,6 +483,7 @@ Json latticeReportToJson(const LatticeSimReport& r) {
               {"steps", r.steps},
               {"time_step_s", r.time_step_s},
               {"failures", failures}};
+  if (r.robot_dynamics != RobotDynamics::kMultibody) out["robot_dynamics"] = robotDynamicsName(r.robot_dynamics);
   if (r.perturbation) {
     Json grasps = Json::array();
     for (const LatticePerturbationRecord::Grasp& g : r.perturbation->grasps)

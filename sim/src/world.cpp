@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <BulletCollision/CollisionShapes/btShapeHull.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -88,6 +89,16 @@ class EpisodeDynamicsWorld : public btMultiBodyDynamicsWorld {
 
 }  // namespace
 
+const char* robotDynamicsName(RobotDynamics d) {
+  return d == RobotDynamics::kKinematic ? "kinematic" : "multibody";
+}
+
+RobotDynamics robotDynamicsFromName(const std::string& name, const std::string& field) {
+  if (name == "multibody") return RobotDynamics::kMultibody;
+  if (name == "kinematic") return RobotDynamics::kKinematic;
+  throw std::invalid_argument(field + ": must be multibody or kinematic, got '" + name + "'");
+}
+
 struct World::Impl {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
@@ -103,6 +114,12 @@ struct World::Impl {
   std::unique_ptr<btMultiBody> body;
   std::vector<std::unique_ptr<btMultiBodyFixedConstraint>> grasps;  // as World::held_
   std::vector<Vector3d> link_com;  // Bullet link frames sit at the centre of mass, link axes
+  // kinematic robot: one body per model link (index = model link), each with a motion state
+  // that step() sets, and the grasps as fixed constraints (as World::held_)
+  std::vector<std::unique_ptr<btDefaultMotionState>> link_states;
+  std::vector<std::unique_ptr<btRigidBody>> links;
+  std::vector<std::unique_ptr<btFixedConstraint>> fixed_grasps;
+  Eigen::VectorXd q, qd, q_target, qd_target;  // kinematic: applied and commanded joint state
 
   explicit Impl(const WorldDef& def) {
     // the dynamic tree fattens a moved box by the library-wide gDbvtMargin (5 cm by default),
@@ -211,14 +228,49 @@ World::World(const WorldDef& def, const std::vector<DiskDef>& disk_defs, const r
     if (def.objects_start_asleep) w.disks.back()->setActivationState(ISLAND_SLEEPING);
   }
 
+  w.link_com.resize(robot.links.size());
+  for (std::size_t l = 0; l < robot.links.size(); ++l) w.link_com[l] = robot.links[l].inertial.com;
+  w.link_com[0].setZero();  // the fixed base's frame is the root link frame
+  if (def.robot_dynamics == RobotDynamics::kKinematic)
+    buildKinematicRobot(q0);
+  else
+    buildMultibodyRobot(q0);
+}
+
+void World::buildKinematicRobot(const Eigen::VectorXd& q0) {
+  Impl& w = *impl_;
+  w.q = w.q_target = q0;
+  w.qd = w.qd_target = Eigen::VectorXd::Zero(q0.size());
+  const std::vector<Isometry3d> poses = robot_.linkPoses(base_, q0);
+  // bodies in model link order, base first (fixed insertion order), each at its centre of mass
+  for (std::size_t l = 0; l < robot_.links.size(); ++l) {
+    btCollisionShape* shape = w.linkShape(robot_.links[l], w.link_com[l], def_.collision_margin);
+    const bool ghost = shape == nullptr;  // a link without geometry: a frame that holds disks
+    if (ghost) shape = w.own(new btSphereShape(1e-3));
+    Isometry3d at = poses[l];
+    at.translation() += at.linear() * w.link_com[l];
+    w.link_states.push_back(std::make_unique<btDefaultMotionState>(bt(at)));
+    // friction and restitution: Bullet's defaults, as the multibody's link colliders have
+    btRigidBody::btRigidBodyConstructionInfo info(0, w.link_states.back().get(), shape);
+    auto body = std::make_unique<btRigidBody>(info);
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    body->setActivationState(DISABLE_DEACTIVATION);
+    body->setUserIndex(Contact::kRobot);
+    body->setUserIndex2(static_cast<int>(l));
+    w.world->addRigidBody(body.get(), kGroupRobot, ghost ? 0 : kMaskRobot);
+    w.links.push_back(std::move(body));
+  }
+}
+
+void World::buildMultibodyRobot(const Eigen::VectorXd& q0) {
+  Impl& w = *impl_;
+  const robots::RobotModel& robot = robot_;
+  const WorldDef& def = def_;
   // robot: links[0] is a fixed base, every joint's child link a Bullet link at its centre of mass
   const int n = robot.dof();
   w.body = std::make_unique<btMultiBody>(n, 0.0, btVector3(0, 0, 0), true, false);
   btMultiBody& mb = *w.body;
-  mb.setBaseWorldTransform(bt(robot_base));
-  w.link_com.resize(robot.links.size());
-  for (std::size_t l = 0; l < robot.links.size(); ++l) w.link_com[l] = robot.links[l].inertial.com;
-  w.link_com[0].setZero();  // the fixed base's frame is the root link frame
+  mb.setBaseWorldTransform(bt(base_));
   for (int i = 0; i < n; ++i) {
     const robots::Joint& j = robot.joints[static_cast<std::size_t>(i)];
     const robots::Link& link = robot.links[static_cast<std::size_t>(i) + 1];
@@ -302,14 +354,21 @@ World::~World() {
   DropEveryPair drop;
   w.broadphase.getOverlappingPairCache()->processAllOverlappingPairs(&drop, &w.dispatcher);
   for (auto& g : w.grasps) w.world->removeMultiBodyConstraint(g.get());
+  for (auto& g : w.fixed_grasps) w.world->removeConstraint(g.get());
   for (auto& m : w.motors) w.world->removeMultiBodyConstraint(m.get());
   for (auto& c : w.colliders) w.world->removeCollisionObject(c.get());
-  w.world->removeMultiBody(w.body.get());
+  for (auto& l : w.links) w.world->removeRigidBody(l.get());
+  if (w.body) w.world->removeMultiBody(w.body.get());
   for (auto& d : w.disks) w.world->removeRigidBody(d.get());
   for (auto& s : w.statics) w.world->removeRigidBody(s.get());
 }
 
 void World::setJointTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  if (kinematic()) {
+    impl_->q_target = q;
+    impl_->qd_target = qd;
+    return;
+  }
   for (std::size_t i = 0; i < impl_->motors.size(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
     impl_->motors[i]->setPositionTarget(q[k], def_.motor_kp);
@@ -319,6 +378,21 @@ void World::setJointTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd)
 
 void World::step() {
   Impl& w = *impl_;
+  if (kinematic()) {
+    // the links at the commanded posture; Bullet's saveKinematicState (at the start of the
+    // step) moves each body there and gives it the velocity of the move, for the contacts
+    w.q = w.q_target;
+    w.qd = w.qd_target;
+    const std::vector<Isometry3d> poses = robot_.linkPoses(base_, w.q);
+    for (std::size_t l = 0; l < poses.size(); ++l) {
+      Isometry3d at = poses[l];
+      at.translation() += at.linear() * w.link_com[l];
+      w.link_states[l]->setWorldTransform(bt(at));
+    }
+    w.world->stepSimulation(def_.time_step, 0, def_.time_step);
+    ++steps_;
+    return;
+  }
   for (const auto& [model_link, held] : held_) {
     // the held disk's weight acts on the holding link (see attach); Bullet clears link forces
     // after every step
@@ -334,13 +408,17 @@ void World::step() {
   ++steps_;
 }
 
+bool World::kinematic() const { return def_.robot_dynamics == RobotDynamics::kKinematic; }
+
 Eigen::VectorXd World::jointPositions() const {
+  if (kinematic()) return impl_->q;
   Eigen::VectorXd q(robot_.dof());
   for (int i = 0; i < robot_.dof(); ++i) q[i] = impl_->body->getJointPos(i);
   return q;
 }
 
 Eigen::VectorXd World::jointVelocities() const {
+  if (kinematic()) return impl_->qd;
   Eigen::VectorXd qd(robot_.dof());
   for (int i = 0; i < robot_.dof(); ++i) qd[i] = impl_->body->getJointVel(i);
   return qd;
@@ -364,6 +442,10 @@ void World::attach(std::size_t i, int model_link, const Vector3d& pivot) {
   for (const auto& h : held_)
     if (h.second == static_cast<int>(i)) throw std::logic_error("attach: the disk is already held");
   Impl& w = *impl_;
+  if (kinematic()) {
+    attachKinematic(i, model_link, pivot);
+    return;
+  }
   btMultiBody& mb = *w.body;
   const int link = model_link - 1;
   btRigidBody& disk = *w.disks.at(i);
@@ -402,6 +484,31 @@ void World::attach(std::size_t i, int model_link, const Vector3d& pivot) {
   held_.emplace_back(model_link, static_cast<int>(i));
 }
 
+void World::attachKinematic(std::size_t i, int model_link, const Vector3d& pivot) {
+  Impl& w = *impl_;
+  btRigidBody& link = *w.links[static_cast<std::size_t>(model_link)];
+  btRigidBody& disk = *w.disks.at(i);
+  // the link's body is where the last step put it (the applied posture, jointPositions())
+  const btTransform link_world = link.getWorldTransform();
+  const btTransform disk_world = disk.getWorldTransform();
+  // pivot at the tool point, both frames with the disk's orientation: today's relative pose
+  btTransform frame_a(link_world.getBasis().transpose() * disk_world.getBasis(), link_world.inverse() * bt(pivot));
+  btTransform frame_b(btMatrix3x3::getIdentity(), disk_world.inverse() * bt(pivot));
+  auto grasp = std::make_unique<btFixedConstraint>(link, disk, frame_a, frame_b);
+  // as the multibody's grasp limits its impulse: past it the cup lets go (and the executor
+  // sees the object leave the cup)
+  grasp->setBreakingImpulseThreshold(50.0);
+  // the link is kinematic: no collisions to switch off between the pair, the mask does it
+  w.world->addConstraint(grasp.get(), true);
+  w.fixed_grasps.push_back(std::move(grasp));
+  disk.setActivationState(DISABLE_DEACTIVATION);
+  // no contacts between the held disk and the robot
+  btBroadphaseProxy* proxy = disk.getBroadphaseHandle();
+  proxy->m_collisionFilterMask = kGroupTable | kGroupDisk;
+  w.world->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(proxy, &w.dispatcher);
+  held_.emplace_back(model_link, static_cast<int>(i));
+}
+
 int World::held() const { return held_.empty() ? -1 : held_.front().second; }
 
 int World::heldBy(int link) const {
@@ -433,6 +540,14 @@ void World::release(std::size_t i) {
   if (g == held_.size()) return;
   Impl& w = *impl_;
   btRigidBody& disk = *w.disks.at(i);
+  if (kinematic()) {
+    w.world->removeConstraint(w.fixed_grasps[g].get());
+    w.fixed_grasps.erase(w.fixed_grasps.begin() + static_cast<std::ptrdiff_t>(g));
+    held_.erase(held_.begin() + static_cast<std::ptrdiff_t>(g));
+    disk.forceActivationState(ACTIVE_TAG);
+    disk.getBroadphaseHandle()->m_collisionFilterMask = kMaskDisk;
+    return;
+  }
   w.world->removeMultiBodyConstraint(w.grasps[g].get());
   w.grasps.erase(w.grasps.begin() + static_cast<std::ptrdiff_t>(g));
   held_.erase(held_.begin() + static_cast<std::ptrdiff_t>(g));

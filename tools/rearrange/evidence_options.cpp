@@ -80,6 +80,15 @@ void addSimulateOptions(CLI::App& c, sim::SimConfig& cfg) {
       // given, it wins over the scale an instance's reach implies
       ->each([&cfg](const std::string&) { cfg.scale_to_reach = false; });
   option(c, "--disk-height", cfg.disk_height, "H", "the disks' height")->check(halfOpenRange(0, 10, "instance units"));
+  addRobotDynamicsOption(c, cfg.world);
+}
+
+void addRobotDynamicsOption(CLI::App& c, sim::WorldDef& world) {
+  choiceOption(
+      c, "--robot-dynamics", {"multibody", "kinematic"},
+      [&world](const std::string& v) { world.robot_dynamics = sim::robotDynamicsFromName(v, "--robot-dynamics"); },
+      sim::robotDynamicsName(world.robot_dynamics),
+      "the robot as a motor-driven multibody, or kinematic links at the commanded posture (faster)");
 }
 
 void addLatticeSimulateOptions(CLI::App& c, sim::LatticeSimConfig& cfg, std::optional<double>& cell_size) {
@@ -88,6 +97,7 @@ void addLatticeSimulateOptions(CLI::App& c, sim::LatticeSimConfig& cfg, std::opt
   option(c, "--cell-size", cell_size, "M", "the side of the tray's cells")
       ->check(halfOpenRange(0, 0.2, "m"))
       ->default_str("min(0.05, 0.4 / max(R, C))");
+  addRobotDynamicsOption(c, cfg.world);
 }
 
 void addPerturbOptions(CLI::App& app, PerturbArgs& a, const std::string& seed_help) {

@@ -52,9 +52,12 @@ void addEvidenceOptions(CLI::App& app, EvidenceArgs& args);
 // Empty without --render. Checks what the options cannot check alone (the image's area).
 std::optional<render::EvidenceDef> evidenceDef(const EvidenceArgs& args);
 
-// The episode options of simulate and rollout: --tolerance, --world-scale, --disk-height.
+// The episode options of simulate and rollout: --tolerance, --world-scale, --disk-height,
+// --robot-dynamics.
 void addSimulateOptions(CLI::App& app, sim::SimConfig& cfg);
-// Those of lattice simulate and lattice rollout: --tolerance, --cell-size.
+// --robot-dynamics multibody|kinematic (WorldDef::robot_dynamics).
+void addRobotDynamicsOption(CLI::App& app, sim::WorldDef& world);
+// Those of lattice simulate and lattice rollout: --tolerance, --cell-size, --robot-dynamics.
 void addLatticeSimulateOptions(CLI::App& app, sim::LatticeSimConfig& cfg, std::optional<double>& cell_size);
 
 // --perturb FILE and --seed S (perturbation.h): what they were given.

@@ -138,6 +138,9 @@ struct SimReport {
   long steps = 0;
   double world_scale = 0.4;
   double time_step_s = 0;
+  // WorldDef::robot_dynamics; the JSON has "robot_dynamics" only when kinematic (the bytes of
+  // a default run stay as they were)
+  RobotDynamics robot_dynamics = RobotDynamics::kMultibody;
   std::vector<Failure> failures;
   std::optional<PerturbationRecord> perturbation;  // with SimConfig::perturbation
   std::vector<Fault> faults;                       // SimConfig::faults; the JSON has them when any

@@ -92,6 +92,9 @@ struct LatticeSimReport {
   SimTiming timing;  // where wall_time_s went (not in the JSON)
   long steps = 0;
   double time_step_s = 0;
+  // WorldDef::robot_dynamics; the JSON has "robot_dynamics" only when kinematic (the bytes of
+  // a default run stay as they were)
+  RobotDynamics robot_dynamics = RobotDynamics::kMultibody;
   std::vector<LatticeFailure> failures;
   bool timed_out = false;  // config.time_limit_s ran out; the report is incomplete
   std::optional<LatticePerturbationRecord> perturbation;  // with LatticeSimConfig::perturbation

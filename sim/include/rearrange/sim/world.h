@@ -1,12 +1,16 @@
 #pragma once
 // One Bullet episode world (double precision): a static table, disks as dynamic cylinders, a
-// robot as a btMultiBody whose joints are driven by motors, and a suction cup that holds one
-// disk with a fixed constraint. Build a fresh World for every episode: with a fixed insertion
+// robot and a suction cup that holds one disk with a fixed constraint. The robot is either a
+// btMultiBody whose joints are driven by motors (RobotDynamics::kMultibody, the default), or a
+// chain of kinematic bodies put at the forward kinematics of the commanded joint positions
+// every step (kKinematic: a position-controlled arm that tracks its trajectory exactly and
+// pushes what it touches with infinite mass; several times faster, see README's benchmarks). Build a fresh World for every episode: with a fixed insertion
 // order and deterministic pair handling, two episodes are bit-identical.
 //
 // Frames: the world frame is the table frame scaled to metres (x, y on the table, z up), the
 // table top at z = 0. Callers scale instances before they get here (see executor.h).
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -22,6 +26,15 @@ struct StaticBox {
   Eigen::Vector3d centre{0, 0, 0};  // [m] world frame
   Eigen::Vector3d size{0, 0, 0};    // [m] full extents along x, y, z
 };
+
+// How the robot moves in the world (WorldDef::robot_dynamics).
+enum class RobotDynamics {
+  kMultibody,  // a btMultiBody, joint motors track the targets (tracking lag, finite effort)
+  kKinematic,  // kinematic link bodies at the targets' forward kinematics, no lag, no motors
+};
+const char* robotDynamicsName(RobotDynamics d);  // "multibody" | "kinematic"
+// The mode of a name; throws std::invalid_argument naming `field` for any other name.
+RobotDynamics robotDynamicsFromName(const std::string& name, const std::string& field);
 
 struct WorldDef {
   double time_step = 1.0 / 240.0;   // [s], fixed
@@ -43,6 +56,7 @@ struct WorldDef {
   // nothing per step until something touches it and wakes its island. The lattice executor's
   // trays (up to 10^4 objects) need it; the tabletop scenes keep the settling they were tuned on.
   bool objects_start_asleep = false;
+  RobotDynamics robot_dynamics = RobotDynamics::kMultibody;
 };
 
 struct DiskDef {
@@ -68,7 +82,8 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  // One fixed step; joint motors track (q, qd) set by setJointTargets.
+  // One fixed step; joint motors track (q, qd) set by setJointTargets (kinematic: the links
+  // are put at q's forward kinematics at the start of the step, Bullet derives their velocity).
   void step();
   void setJointTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
 
@@ -78,6 +93,7 @@ class World {
   const robots::RobotModel& robot() const { return robot_; }
   const Eigen::Isometry3d& robotBase() const { return base_; }
 
+  // Measured joint state (kinematic: the commanded state the last step put the links at).
   Eigen::VectorXd jointPositions() const;
   Eigen::VectorXd jointVelocities() const;
   // Tool centre point from the measured joint positions (the model's forward kinematics).
@@ -111,6 +127,10 @@ class World {
 
  private:
   struct Impl;
+  bool kinematic() const;
+  void buildMultibodyRobot(const Eigen::VectorXd& q0);
+  void buildKinematicRobot(const Eigen::VectorXd& q0);
+  void attachKinematic(std::size_t i, int model_link, const Eigen::Vector3d& pivot);
   WorldDef def_;
   robots::RobotModel robot_;
   Eigen::Isometry3d base_;
