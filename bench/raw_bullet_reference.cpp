@@ -12,6 +12,7 @@
 #include "rearrange/sim/world.h"
 
 extern btScalar gDbvtMargin;
+extern btScalar gDeactivationTime;
 
 namespace rearrange::bench_support {
 
@@ -22,6 +23,9 @@ double rawBulletSeconds(const tabletop::Instance& instance, double world_scale, 
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
   gDbvtMargin = def.broadphase_margin;
+  // Bullet's default sleep delay (a kinematic episode's World leaves 0.5 s behind); with nothing
+  // to wake them the disks sleep after it either way
+  gDeactivationTime = 2.0;
   btMultiBodyDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
   world.setForceUpdateAllAabbs(false);
   world.getDispatchInfo().m_deterministicOverlappingPairs = true;

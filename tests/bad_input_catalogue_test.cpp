@@ -426,6 +426,11 @@ TEST(BadInputCatalogue, SimulateFlags) {
       {sim + " -o {d}/report.json --render {d}/ev --width 4", "--width: must be between 16 and 8192"},
       {sim + " -o {d}/report.json --render {d}/inst.json/ev", "--render: cannot create directory"},
       {sim + " -o {d}/inst.json/report.json", "cannot write"},
+      {sim + " -o {d}/report.json --robot-dynamics rigid", "--robot-dynamics: must be multibody or kinematic, got 'rigid'"},
+      {"rollout {d}/inst.json {d}/plan.json -o {d}/report.json --robot-dynamics Kinematic",
+       "--robot-dynamics: must be multibody or kinematic"},
+      {"lattice simulate {d}/lat.json {d}/latplan.json -o {d}/report.json --robot-dynamics none",
+       "--robot-dynamics: must be multibody or kinematic"},
   });
 }
 

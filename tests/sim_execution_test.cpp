@@ -11,12 +11,7 @@ namespace {
 
 namespace tt = rearrange::tabletop;
 
-tt::Plan planOf(std::vector<tt::Action> actions) {
-  tt::Plan p;
-  p.planner = "scripted";
-  p.actions = std::move(actions);
-  return p;
-}
+tt::Plan planOf(std::vector<tt::Action> actions) { return testing::scriptedPlan(std::move(actions)); }
 
 tt::Instance withRobot(const tt::Instance& inst, tt::RobotType type) {
   tt::InstanceDef def = inst.definition();

@@ -126,6 +126,10 @@ struct World::Impl {
     // which links islands just as the padding does (see EpisodeDynamicsWorld); every World
     // sets the same value, so episodes stay reproducible
     gDbvtMargin = def.broadphase_margin;
+    // a body at rest this long sleeps (Bullet's global, 2 s by default; set by every World like
+    // gDbvtMargin): the kinematic robot never shakes a disk it left, so its disks may sleep
+    // after 0.5 s; the multibody keeps the 2 s its reports were measured with
+    gDeactivationTime = def.robot_dynamics == RobotDynamics::kKinematic ? 0.5 : 2.0;
     world = std::make_unique<EpisodeDynamicsWorld>(&dispatcher, &broadphase, &solver, &config, def.broadphase_padding);
     // boxes of sleeping bodies stay as they are
     world->setForceUpdateAllAabbs(false);
@@ -253,8 +257,12 @@ void World::buildKinematicRobot(const Eigen::VectorXd& q0) {
     // friction and restitution: Bullet's defaults, as the multibody's link colliders have
     btRigidBody::btRigidBodyConstructionInfo info(0, w.link_states.back().get(), shape);
     auto body = std::make_unique<btRigidBody>(info);
-    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-    body->setActivationState(DISABLE_DEACTIVATION);
+    // the root link never moves: static, as the multibody's fixed base, so Bullet skips its
+    // pair with the table (the pedestal's box overlaps it); the others follow the joints
+    if (l > 0) {
+      body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+      body->setActivationState(DISABLE_DEACTIVATION);
+    }
     body->setUserIndex(Contact::kRobot);
     body->setUserIndex2(static_cast<int>(l));
     w.world->addRigidBody(body.get(), kGroupRobot, ghost ? 0 : kMaskRobot);
@@ -384,7 +392,7 @@ void World::step() {
     w.q = w.q_target;
     w.qd = w.qd_target;
     const std::vector<Isometry3d> poses = robot_.linkPoses(base_, w.q);
-    for (std::size_t l = 0; l < poses.size(); ++l) {
+    for (std::size_t l = 1; l < poses.size(); ++l) {
       Isometry3d at = poses[l];
       at.translation() += at.linear() * w.link_com[l];
       w.link_states[l]->setWorldTransform(bt(at));

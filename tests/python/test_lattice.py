@@ -90,6 +90,16 @@ def test_simulate_like_the_command(tmp_path, fig3, fig3_plan):
     same_report(report, cli_json(tmp_path, "lattice", "simulate", "{i}", "{p}", i=fig3, p=fig3_plan))
 
 
+def test_simulate_with_the_kinematic_robot_like_the_command(tmp_path, fig3, fig3_plan):
+    report = lattice.simulate(fig3, fig3_plan, robot_dynamics="kinematic")
+    assert report["success"] is True, report["failures"]
+    assert report["robot_dynamics"] == "kinematic"
+    same_report(report, cli_json(tmp_path, "lattice", "simulate", "{i}", "{p}", "--robot-dynamics", "kinematic",
+                                 i=fig3, p=fig3_plan))
+    with pytest.raises(ValueError, match=r"^robot_dynamics: must be multibody or kinematic"):
+        lattice.simulate(fig3, fig3_plan, robot_dynamics="fast")
+
+
 def test_simulate_options_and_evidence(tmp_path, fig3, fig3_plan):
     report = lattice.simulate(fig3, fig3_plan, render_dir=str(tmp_path / "ev"), width=96, height=64, fps=1,
                               id_resolution=1)

@@ -253,6 +253,15 @@ def test_simulate_scales_an_instance_with_reach_unless_world_scale_is_given(tmp_
     assert given is None or given["world_scale"] == 0.4
 
 
+def test_simulate_with_the_kinematic_robot_like_the_command(tmp_path, swap4, swap4_plan):
+    report = rearrange.simulate(swap4, swap4_plan, robot_dynamics="kinematic")
+    assert report["success"] is True, report["failures"]
+    assert report["robot_dynamics"] == "kinematic"
+    assert "robot_dynamics" not in rearrange.simulate(swap4, swap4_plan, robot_dynamics="multibody")
+    same_report(report, cli_json(tmp_path, "simulate", "{i}", "{p}", "--robot-dynamics", "kinematic",
+                                 i=swap4, p=swap4_plan))
+
+
 def test_simulate_with_evidence(tmp_path, swap4, swap4_plan):
     report = rearrange.simulate(swap4, swap4_plan, tolerance_mm=5.0, render_dir=str(tmp_path / "ev"),
                                 width=160, height=120, fps=1, view="top")
@@ -272,6 +281,7 @@ def test_simulate_bad_options_name_the_keyword(tmp_path, swap4, swap4_plan):
         (dict(tolerance_mm=0), r"^tolerance_mm: must be positive"),
         (dict(world_scale=1000), r"^world_scale: must be in"),
         (dict(disk_height=-1), r"^disk_height: must be in"),
+        (dict(robot_dynamics="rigid"), r"^robot_dynamics: must be multibody or kinematic, got 'rigid'"),
         (dict(render_dir=str(tmp_path / "e"), fps=100), r"^fps: must be in"),
         (dict(render_dir=str(tmp_path / "e"), speedup=0), r"^speedup: must be in"),
         (dict(render_dir=str(tmp_path / "e"), width=5), r"^width/height: must be between 16"),

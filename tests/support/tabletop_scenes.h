@@ -2,6 +2,7 @@
 // Small tabletop scenes shared by tests, written inline so each test shows its numbers.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rearrange/tabletop/generator.h"
@@ -44,6 +45,14 @@ inline tabletop::Instance swapScene(tabletop::RobotType type = tabletop::RobotTy
                {2, 0.06, {0.5, 0.2}, {0.5, 0.8}},
                {3, 0.06, {0.5, 0.8}, {0.2, 0.2}}};
   return tabletop::Instance::create(def);
+}
+
+// A plan of these actions, as a scripted planner would give it.
+inline tabletop::Plan scriptedPlan(std::vector<tabletop::Action> actions) {
+  tabletop::Plan p;
+  p.planner = "scripted";
+  p.actions = std::move(actions);
+  return p;
 }
 
 // A valid plan for swapScene(): 1 to a buffer, 0 home, 1 home, 3 away, 2 home.
