@@ -208,7 +208,7 @@ void EpisodeCore::monitor() {
     }
   }
   if (!held_.empty()) {
-    const std::vector<Eigen::Isometry3d> links = rig_.model.linkPoses(rig_.base, q);
+    const std::vector<Eigen::Isometry3d> links = world_->linkPoses();  // at q
     for (const Held& h : held_) {
       if (world_->heldBy(h.link) != h.disk)
         fail(FailureKind::kObjectDropped, object_name(h.disk) + ": " + holder_name(h.link) + " lost it", true);

@@ -326,8 +326,9 @@ class Episode {
   void observe(SimEvent event) { core_.observe(event); }
 
   // Per step: the executed planar paths, and objects not handled that moved (disturbed).
+  // q: the world's measured joint positions (EpisodeCore::on_step)
   void track(const VectorXd& q) {
-    const Vector2d tcp = model_.toolPose(base_, q).translation().head<2>();
+    const Vector2d tcp = world_->toolPose().translation().head<2>();
     ee_path_ += (tcp - last_tcp_).norm();
     last_tcp_ = tcp;
     if (mobile_) {

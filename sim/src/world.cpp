@@ -120,6 +120,7 @@ struct World::Impl {
   std::vector<std::unique_ptr<btRigidBody>> links;
   std::vector<std::unique_ptr<btFixedConstraint>> fixed_grasps;
   Eigen::VectorXd q, qd, q_target, qd_target;  // kinematic: applied and commanded joint state
+  std::vector<Isometry3d> poses;                // kinematic: the model's link frames at q
 
   explicit Impl(const WorldDef& def) {
     // the dynamic tree fattens a moved box by the library-wide gDbvtMargin (5 cm by default),
@@ -245,7 +246,8 @@ void World::buildKinematicRobot(const Eigen::VectorXd& q0) {
   Impl& w = *impl_;
   w.q = w.q_target = q0;
   w.qd = w.qd_target = Eigen::VectorXd::Zero(q0.size());
-  const std::vector<Isometry3d> poses = robot_.linkPoses(base_, q0);
+  w.poses = robot_.linkPoses(base_, q0);
+  const std::vector<Isometry3d>& poses = w.poses;
   // bodies in model link order, base first (fixed insertion order), each at its centre of mass
   for (std::size_t l = 0; l < robot_.links.size(); ++l) {
     btCollisionShape* shape = w.linkShape(robot_.links[l], w.link_com[l], def_.collision_margin);
@@ -391,9 +393,9 @@ void World::step() {
     // step) moves each body there and gives it the velocity of the move, for the contacts
     w.q = w.q_target;
     w.qd = w.qd_target;
-    const std::vector<Isometry3d> poses = robot_.linkPoses(base_, w.q);
-    for (std::size_t l = 1; l < poses.size(); ++l) {
-      Isometry3d at = poses[l];
+    w.poses = robot_.linkPoses(base_, w.q);
+    for (std::size_t l = 1; l < w.poses.size(); ++l) {
+      Isometry3d at = w.poses[l];
       at.translation() += at.linear() * w.link_com[l];
       w.link_states[l]->setWorldTransform(bt(at));
     }
@@ -432,7 +434,11 @@ Eigen::VectorXd World::jointVelocities() const {
   return qd;
 }
 
-Isometry3d World::toolPose() const { return robot_.toolPose(base_, jointPositions()); }
+std::vector<Isometry3d> World::linkPoses() const {
+  return kinematic() ? impl_->poses : robot_.linkPoses(base_, jointPositions());
+}
+
+Isometry3d World::toolPose() const { return linkPoses().back() * robot_.tool; }
 
 Isometry3d World::diskPose(std::size_t i) const { return eig(impl_->disks.at(i)->getWorldTransform()); }
 Vector3d World::diskLinearVelocity(std::size_t i) const { return eig(impl_->disks.at(i)->getLinearVelocity()); }

@@ -96,6 +96,9 @@ class World {
   // Measured joint state (kinematic: the commanded state the last step put the links at).
   Eigen::VectorXd jointPositions() const;
   Eigen::VectorXd jointVelocities() const;
+  // Every link's frame (RobotModel::linkPoses) at the measured joint positions; the kinematic
+  // robot's from the step that put the links there, the multibody's computed on each call.
+  std::vector<Eigen::Isometry3d> linkPoses() const;
   // Tool centre point from the measured joint positions (the model's forward kinematics).
   Eigen::Isometry3d toolPose() const;
 
