@@ -11,7 +11,9 @@ namespace {
 
 namespace tt = rearrange::tabletop;
 
-tt::Plan planOf(std::vector<tt::Action> actions) { return testing::scriptedPlan(std::move(actions)); }
+tt::Plan planOf(std::vector<tt::Action> actions) {
+  return testing::scriptedPlan(std::move(actions));
+}
 
 tt::Instance withRobot(const tt::Instance& inst, tt::RobotType type) {
   tt::InstanceDef def = inst.definition();

@@ -25,7 +25,9 @@ SimConfig kinematic() {
   return cfg;
 }
 
-tt::Plan planOf(std::vector<tt::Action> actions) { return testing::scriptedPlan(std::move(actions)); }
+tt::Plan planOf(std::vector<tt::Action> actions) {
+  return testing::scriptedPlan(std::move(actions));
+}
 
 class KinematicRobot : public ::testing::TestWithParam<tt::RobotType> {};
 
@@ -61,13 +63,15 @@ TEST_P(KinematicRobot, SecondRunGivesAByteIdenticalReportThatNamesTheDynamics) {
   EXPECT_EQ(a.value("robot_dynamics", ""), "kinematic");
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, KinematicRobot, ::testing::Values(tt::RobotType::kStationary, tt::RobotType::kMobile),
+INSTANTIATE_TEST_SUITE_P(Robots, KinematicRobot,
+                         ::testing::Values(tt::RobotType::kStationary, tt::RobotType::kMobile),
                          [](const ::testing::TestParamInfo<tt::RobotType>& info) {
                            return std::string(tt::robotTypeName(info.param));
                          });
 
 TEST(KinematicRobot, TheDefaultReportHasNoDynamicsField) {
-  const Json j = reportToJson(simulatePlan(testing::swapScene(), planOf({testing::swapScenePlan()[0]})));
+  const Json j =
+      reportToJson(simulatePlan(testing::swapScene(), planOf({testing::swapScenePlan()[0]})));
   EXPECT_FALSE(j.contains("robot_dynamics"));
 }
 
@@ -85,9 +89,9 @@ void expectFirstFailureIsACollision(const SimReport& r, const std::string& said)
 TEST(KinematicRobot, ABaseDrivenIntoTheTableIsACollision) {
   SimConfig cfg = kinematic();
   cfg.mobile.clearance = 0.06;
-  expectFirstFailureIsACollision(
-      simulatePlan(testing::swapScene(tt::RobotType::kMobile), planOf({{1, {0.7, 0.5}, {0.7, 0.8}}}), cfg),
-      "touched the table");
+  expectFirstFailureIsACollision(simulatePlan(testing::swapScene(tt::RobotType::kMobile),
+                                              planOf({{1, {0.7, 0.5}, {0.7, 0.8}}}), cfg),
+                                 "touched the table");
 }
 
 // The safe height below the disks' tops: on its way from home to object 3 the empty cup sweeps
@@ -96,22 +100,27 @@ TEST(KinematicRobot, ABaseDrivenIntoTheTableIsACollision) {
 TEST(KinematicRobot, AnArmDrivenThroughADiskIsACollisionAndDisturbsIt) {
   SimConfig cfg = kinematic();
   cfg.clearance = -1.5 * cfg.disk_height;  // tool at half a disk's height while travelling
-  const SimReport r = simulatePlan(testing::swapScene(), planOf({{3, {0.5, 0.8}, {0.2, 0.2}}}), cfg);
+  const SimReport r =
+      simulatePlan(testing::swapScene(), planOf({{3, {0.5, 0.8}, {0.2, 0.2}}}), cfg);
   expectFirstFailureIsACollision(r, "the robot (");
-  EXPECT_NE(r.failures[0].message.find("touched object 2"), std::string::npos) << r.failures[0].message;
+  EXPECT_NE(r.failures[0].message.find("touched object 2"), std::string::npos)
+      << r.failures[0].message;
   EXPECT_TRUE(r.objects[2].disturbed);
 }
 
 // object 1 put down on object 2
 TEST(KinematicRobot, PlaceOntoAnotherObjectIsACollision) {
-  const SimReport r = simulatePlan(testing::swapScene(), planOf({{1, {0.7, 0.5}, {0.52, 0.2}}}), kinematic());
+  const SimReport r =
+      simulatePlan(testing::swapScene(), planOf({{1, {0.7, 0.5}, {0.52, 0.2}}}), kinematic());
   expectFirstFailureIsACollision(r, "held object 1 touched object 2");
   EXPECT_TRUE(r.objects[2].disturbed);
 }
 
 TEST(KinematicRobot, TheLatticeExecutorRunsTheFig3PlanWithIt) {
-  const lattice::Instance inst = lattice::readInstanceFile(std::string(REARRANGE_SCENES) + "/lattice/fig3-1x8.json");
-  const lattice::Plan plan = lattice::readPlanFile(std::string(REARRANGE_SCENES) + "/lattice/fig3-1x8.plan.json");
+  const lattice::Instance inst =
+      lattice::readInstanceFile(std::string(REARRANGE_SCENES) + "/lattice/fig3-1x8.json");
+  const lattice::Plan plan =
+      lattice::readPlanFile(std::string(REARRANGE_SCENES) + "/lattice/fig3-1x8.plan.json");
   LatticeSimConfig cfg;
   cfg.world.robot_dynamics = RobotDynamics::kKinematic;
   const LatticeSimReport r = simulateLatticePlan(inst, plan, cfg);
@@ -133,7 +142,8 @@ TEST(KinematicRobot, DynamicsNamesRoundTripAndOthersAreRefusedByField) {
     robotDynamicsFromName("rigid", "robot_dynamics");
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("robot_dynamics: must be multibody or kinematic"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("robot_dynamics: must be multibody or kinematic"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -62,9 +62,10 @@ py::object generate(std::int64_t objects, double density, const std::string& rob
   return toPython(tt::instanceToJson(*inst));
 }
 
-// The episode keywords of simulate and rollout: world_scale, disk_height, robot_dynamics, perturb (a dict of a
-// perturbation file) with seed, faults (the list of a faults file), closed_loop with observe, correct_mm, max_corrections,
-// max_replans, place_adjustments, replan_planner, replan_time_limit.
+// The episode keywords of simulate and rollout: world_scale, disk_height, robot_dynamics, perturb
+// (a dict of a perturbation file) with seed, faults (the list of a faults file), closed_loop with
+// observe, correct_mm, max_corrections, max_replans, place_adjustments, replan_planner,
+// replan_time_limit.
 sim::SimConfig episodeConfig(Keywords& kw, double tolerance_mm, bool closed_loop) {
   sim::SimConfig cfg;
   cfg.tolerance_mm = tolerance_mm;
@@ -209,7 +210,7 @@ void defineTabletop(py::module_& m) {
       py::arg("render_dir") = py::none(), py::arg("closed_loop") = false,
       "Executes the plan in Bullet and returns the report of `rearrange simulate`. Options:\n"
       "world_scale (default 0.4; an instance with robot.reach: 0.30 / reach, docs/formats.md), disk_height;\n"
-      "robot_dynamics ('multibody', the default, or 'kinematic': links at the commanded posture, faster);\n"
+      "robot_dynamics ('multibody', the default, or 'kinematic': faster, docs/formats.md);\n"
       "perturb (a perturbation file's dict) and seed; faults (a faults file's\n"
       "list: pushes and drops, docs/formats.md); closed_loop=True with\n"
       "observe ('pixels' or 'physics'), correct_mm, max_corrections, max_replans, place_adjustments,\n"

@@ -896,7 +896,8 @@ Json reportToJson(const SimReport& r) {
               {"world_scale", r.world_scale},
               {"actions", actions},
               {"failures", failures}};
-  if (r.robot_dynamics != RobotDynamics::kMultibody) out["robot_dynamics"] = robotDynamicsName(r.robot_dynamics);
+  if (r.robot_dynamics != RobotDynamics::kMultibody)
+    out["robot_dynamics"] = robotDynamicsName(r.robot_dynamics);
   if (r.stands) {
     out["base_travel_ratio"] = r.model_travel > 0 ? Json(r.base_path / r.model_travel) : Json(nullptr);
     out["base_corners"] = r.base_corners;

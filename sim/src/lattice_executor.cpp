@@ -483,7 +483,8 @@ Json latticeReportToJson(const LatticeSimReport& r) {
               {"steps", r.steps},
               {"time_step_s", r.time_step_s},
               {"failures", failures}};
-  if (r.robot_dynamics != RobotDynamics::kMultibody) out["robot_dynamics"] = robotDynamicsName(r.robot_dynamics);
+  if (r.robot_dynamics != RobotDynamics::kMultibody)
+    out["robot_dynamics"] = robotDynamicsName(r.robot_dynamics);
   if (r.perturbation) {
     Json grasps = Json::array();
     for (const LatticePerturbationRecord::Grasp& g : r.perturbation->grasps)

@@ -120,7 +120,7 @@ struct World::Impl {
   std::vector<std::unique_ptr<btRigidBody>> links;
   std::vector<std::unique_ptr<btFixedConstraint>> fixed_grasps;
   Eigen::VectorXd q, qd, q_target, qd_target;  // kinematic: applied and commanded joint state
-  std::vector<Isometry3d> poses;                // kinematic: the model's link frames at q
+  std::vector<Isometry3d> poses;               // kinematic: the model's link frames at q
 
   explicit Impl(const WorldDef& def) {
     // the dynamic tree fattens a moved box by the library-wide gDbvtMargin (5 cm by default),
@@ -506,7 +506,8 @@ void World::attachKinematic(std::size_t i, int model_link, const Vector3d& pivot
   const btTransform link_world = link.getWorldTransform();
   const btTransform disk_world = disk.getWorldTransform();
   // pivot at the tool point, both frames with the disk's orientation: today's relative pose
-  btTransform frame_a(link_world.getBasis().transpose() * disk_world.getBasis(), link_world.inverse() * bt(pivot));
+  btTransform frame_a(link_world.getBasis().transpose() * disk_world.getBasis(),
+                      link_world.inverse() * bt(pivot));
   btTransform frame_b(btMatrix3x3::getIdentity(), disk_world.inverse() * bt(pivot));
   auto grasp = std::make_unique<btFixedConstraint>(link, disk, frame_a, frame_b);
   // as the multibody's grasp limits its impulse: past it the cup lets go (and the executor

@@ -393,10 +393,12 @@ CLI::Option* option(CLI::App& app, const std::string& name, std::string& target,
       [&target] { return target; });
 }
 
-CLI::Option* choiceOption(CLI::App& app, const std::string& name, const std::vector<std::string>& choices,
+CLI::Option* choiceOption(CLI::App& app, const std::string& name,
+                          const std::vector<std::string>& choices,
                           std::function<void(const std::string&)> assign, const std::string& shown,
                           const std::string& help) {
-  return valued(app, name, CLI::detail::join(choices, "|"), help, {}, std::move(assign), [shown] { return shown; })
+  return valued(app, name, CLI::detail::join(choices, "|"), help, {}, std::move(assign),
+                [shown] { return shown; })
       ->check(oneOf(choices));
 }
 

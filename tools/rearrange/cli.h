@@ -93,7 +93,8 @@ CLI::Option* option(CLI::App& app, const std::string& name, std::vector<std::str
                     const std::string& type, const std::string& help);
 // One of `choices` (a bad value is a usage error naming the option), handed to `assign`; help
 // shows `shown` as the default.
-CLI::Option* choiceOption(CLI::App& app, const std::string& name, const std::vector<std::string>& choices,
+CLI::Option* choiceOption(CLI::App& app, const std::string& name,
+                          const std::vector<std::string>& choices,
                           std::function<void(const std::string&)> assign, const std::string& shown,
                           const std::string& help);
 // Two numbers separated by `separator` ("1,1", "4x4").

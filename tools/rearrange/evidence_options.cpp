@@ -86,9 +86,12 @@ void addSimulateOptions(CLI::App& c, sim::SimConfig& cfg) {
 void addRobotDynamicsOption(CLI::App& c, sim::WorldDef& world) {
   choiceOption(
       c, "--robot-dynamics", {"multibody", "kinematic"},
-      [&world](const std::string& v) { world.robot_dynamics = sim::robotDynamicsFromName(v, "--robot-dynamics"); },
+      [&world](const std::string& v) {
+        world.robot_dynamics = sim::robotDynamicsFromName(v, "--robot-dynamics");
+      },
       sim::robotDynamicsName(world.robot_dynamics),
-      "the robot as a motor-driven multibody, or kinematic links at the commanded posture (faster)");
+      "the robot as a motor-driven multibody, or kinematic links at the commanded posture "
+      "(faster)");
 }
 
 void addLatticeSimulateOptions(CLI::App& c, sim::LatticeSimConfig& cfg, std::optional<double>& cell_size) {

@@ -4,8 +4,9 @@
 // btMultiBody whose joints are driven by motors (RobotDynamics::kMultibody, the default), or a
 // chain of kinematic bodies put at the forward kinematics of the commanded joint positions
 // every step (kKinematic: a position-controlled arm that tracks its trajectory exactly and
-// pushes what it touches with infinite mass; several times faster, see README's benchmarks). Build a fresh World for every episode: with a fixed insertion
-// order and deterministic pair handling, two episodes are bit-identical.
+// pushes what it touches with infinite mass; several times faster, see README's benchmarks). Build
+// a fresh World for every episode: with a fixed insertion order and deterministic pair handling,
+// two episodes are bit-identical.
 //
 // Frames: the world frame is the table frame scaled to metres (x, y on the table, z up), the
 // table top at z = 0. Callers scale instances before they get here (see executor.h).
