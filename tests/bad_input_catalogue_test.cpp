@@ -421,11 +421,20 @@ TEST(BadInputCatalogue, SimulateFlags) {
       {sim + " -o {d}/report.json --disk-height -0.04", "--disk-height: must be in (0, 10]"},
       {sim + " -o {d}/report.json --render {d}/ev --fps 0", "--fps: must be in (0, 60]"},
       {sim + " -o {d}/report.json --render {d}/ev --speedup 0", "--speedup: must be in (0, 1e+06]"},
-      {sim + " -o {d}/report.json --render {d}/ev --speedup inf", "--speedup: must be a finite number"},
-      {sim + " -o {d}/report.json --render {d}/ev --id-resolution 100", "--id-resolution: must be in [1, 8]"},
-      {sim + " -o {d}/report.json --render {d}/ev --width 4", "--width: must be between 16 and 8192"},
+      {sim + " -o {d}/report.json --render {d}/ev --speedup inf",
+       "--speedup: must be a finite number"},
+      {sim + " -o {d}/report.json --render {d}/ev --id-resolution 100",
+       "--id-resolution: must be in [1, 8]"},
+      {sim + " -o {d}/report.json --render {d}/ev --width 4",
+       "--width: must be between 16 and 8192"},
       {sim + " -o {d}/report.json --render {d}/inst.json/ev", "--render: cannot create directory"},
       {sim + " -o {d}/inst.json/report.json", "cannot write"},
+      {sim + " -o {d}/report.json --robot-dynamics rigid",
+       "--robot-dynamics: must be multibody or kinematic, got 'rigid'"},
+      {"rollout {d}/inst.json {d}/plan.json -o {d}/report.json --robot-dynamics Kinematic",
+       "--robot-dynamics: must be multibody or kinematic"},
+      {"lattice simulate {d}/lat.json {d}/latplan.json -o {d}/report.json --robot-dynamics none",
+       "--robot-dynamics: must be multibody or kinematic"},
   });
 }
 

@@ -12,10 +12,7 @@ namespace {
 namespace tt = rearrange::tabletop;
 
 tt::Plan planOf(std::vector<tt::Action> actions) {
-  tt::Plan p;
-  p.planner = "scripted";
-  p.actions = std::move(actions);
-  return p;
+  return testing::scriptedPlan(std::move(actions));
 }
 
 tt::Instance withRobot(const tt::Instance& inst, tt::RobotType type) {

@@ -53,6 +53,7 @@ class Episode {
     report_.tolerance_mm = cfg.tolerance_mm;
     report_.world_scale = s_;
     report_.time_step_s = cfg.world.time_step;
+    report_.robot_dynamics = cfg.world.robot_dynamics;
     report_.model_travel = tt::planCost(inst, plan.actions).travel;
     report_.stands = mobile_ && (inst.robot().reach || std::any_of(plan.actions.begin(), plan.actions.end(), [](const tt::Action& a) {
                                    return a.pick_stand || a.place_stand;
@@ -325,8 +326,9 @@ class Episode {
   void observe(SimEvent event) { core_.observe(event); }
 
   // Per step: the executed planar paths, and objects not handled that moved (disturbed).
+  // q: the world's measured joint positions (EpisodeCore::on_step)
   void track(const VectorXd& q) {
-    const Vector2d tcp = model_.toolPose(base_, q).translation().head<2>();
+    const Vector2d tcp = world_->toolPose().translation().head<2>();
     ee_path_ += (tcp - last_tcp_).norm();
     last_tcp_ = tcp;
     if (mobile_) {
@@ -894,6 +896,8 @@ Json reportToJson(const SimReport& r) {
               {"world_scale", r.world_scale},
               {"actions", actions},
               {"failures", failures}};
+  if (r.robot_dynamics != RobotDynamics::kMultibody)
+    out["robot_dynamics"] = robotDynamicsName(r.robot_dynamics);
   if (r.stands) {
     out["base_travel_ratio"] = r.model_travel > 0 ? Json(r.base_path / r.model_travel) : Json(nullptr);
     out["base_corners"] = r.base_corners;
