@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <regex>
 #include <set>
@@ -121,16 +122,26 @@ TEST(CliHelp, RootHelpListsEverySubcommandAndVersionExitsZero) {
 }
 
 // --version names the commit the build was made from at build time, not at configure time: in a
-// checkout it starts with HEAD's hash (the suite runs on what was just built).
+// checkout whose HEAD is older than the program (a build after the last commit, as in CI), it
+// starts with HEAD's hash. A program older than HEAD (a commit since the build) is skipped.
 TEST(CliHelp, VersionNamesTheCommitBuilt) {
   const fs::path root = fs::path(REARRANGE_SCENES).parent_path();
   ScratchDir dir;
   const std::string head_file = dir.file("head");
-  if (std::system(("git -C '" + root.string() + "' rev-parse HEAD > '" + head_file + "' 2>/dev/null").c_str()) != 0)
+  if (std::system(("git -C '" + root.string() + "' log -1 --format='%H %ct' > '" + head_file +
+                   "' 2>/dev/null").c_str()) != 0)
     GTEST_SKIP() << "not a git checkout: " << root;
-  std::string head = readText(head_file);
-  head.erase(head.find_last_not_of("\n") + 1);
+  std::istringstream in(readText(head_file));
+  std::string head;
+  long long committed = 0;
+  in >> head >> committed;
   ASSERT_EQ(head.size(), 40u) << head;
+  const auto built = std::chrono::duration_cast<std::chrono::seconds>(
+                         fs::last_write_time(REARRANGE_CLI).time_since_epoch() -
+                         fs::file_time_type::clock::now().time_since_epoch() +
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count();
+  if (built < committed) GTEST_SKIP() << "the program is older than HEAD " << head;
   const CliResult v = runCli("--version");
   EXPECT_NE(v.out.find("(commit " + head), std::string::npos) << v.out << " HEAD " << head;
 }
