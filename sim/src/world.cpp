@@ -62,8 +62,29 @@ btQuaternion btQuat(const Eigen::Matrix3d& r) {
 class EpisodeDynamicsWorld : public btMultiBodyDynamicsWorld {
  public:
   EpisodeDynamicsWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase,
-                       btMultiBodyConstraintSolver* solver, btCollisionConfiguration* config, double padding)
-      : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, config), padding_(padding) {}
+                       btMultiBodyConstraintSolver* solver, btCollisionConfiguration* config, double padding,
+                       bool skip_sleeping)
+      : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, config),
+        padding_(padding),
+        skip_sleeping_(skip_sleeping) {}
+
+  // Bullet predicts the motion of every dynamic body each step, asleep or not (damping and an
+  // integration of zero velocities: pow, cos and a quaternion round trip per body). A sleeping
+  // body's velocities are zero and its prediction is recomputed from its pose once it wakes, so
+  // the kinematic robot's worlds skip it; the multibody worlds keep Bullet's loop.
+  void predictUnconstraintMotion(btScalar step) override {
+    if (!skip_sleeping_) {
+      btMultiBodyDynamicsWorld::predictUnconstraintMotion(step);
+      return;
+    }
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      btRigidBody* body = m_nonStaticRigidBodies[i];
+      if (body->isStaticOrKinematicObject() || !body->isActive()) continue;
+      body->applyDamping(step);
+      body->predictIntegratedTransform(step, body->getInterpolationWorldTransform());
+    }
+    predictMultiBodyTransforms(step);
+  }
 
   void updateAabbs() override {
     const btVector3 pad(padding_, padding_, padding_);
@@ -85,6 +106,7 @@ class EpisodeDynamicsWorld : public btMultiBodyDynamicsWorld {
 
  private:
   double padding_;
+  bool skip_sleeping_;
 };
 
 }  // namespace
@@ -131,7 +153,8 @@ struct World::Impl {
     // gDbvtMargin): the kinematic robot never shakes a disk it left, so its disks may sleep
     // after 0.5 s; the multibody keeps the 2 s its reports were measured with
     gDeactivationTime = def.robot_dynamics == RobotDynamics::kKinematic ? 0.5 : 2.0;
-    world = std::make_unique<EpisodeDynamicsWorld>(&dispatcher, &broadphase, &solver, &config, def.broadphase_padding);
+    world = std::make_unique<EpisodeDynamicsWorld>(&dispatcher, &broadphase, &solver, &config, def.broadphase_padding,
+                                                   def.robot_dynamics == RobotDynamics::kKinematic);
     // boxes of sleeping bodies stay as they are
     world->setForceUpdateAllAabbs(false);
     world->getDispatchInfo().m_deterministicOverlappingPairs = true;
