@@ -11,9 +11,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "rearrange/tabletop/generator.h"
 #include "rearrange/tabletop/planner.h"
@@ -42,52 +43,25 @@ int main(int argc, char** argv) {
   int n = 9, instances = 10;
   double density = 0.2, time_limit = 60;
   std::uint64_t seed = 1;
-  std::vector<RobotType> robots = {RobotType::kStationary, RobotType::kMobile};
+  std::vector<std::string> robot_names = {"stationary", "mobile"};
   std::vector<std::string> options = {"allocation=exact"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s: missing value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--n")
-      n = std::atoi(next().c_str());
-    else if (a == "--instances")
-      instances = std::atoi(next().c_str());
-    else if (a == "--density")
-      density = std::atof(next().c_str());
-    else if (a == "--time-limit")
-      time_limit = std::atof(next().c_str());
-    else if (a == "--seed")
-      seed = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--option")
-      options.push_back(next());
-    else if (a == "--robots") {
-      robots.clear();
-      std::stringstream ss(next());
-      try {
-        for (std::string r; std::getline(ss, r, ',');)
-          robots.push_back(parseRobotType(r, "--robots"));
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 2;
-      }
-    } else {
-      std::fprintf(stderr,
-                   "usage: orla_exact_bench [--n N] [--density D] [--instances K] [--time-limit S] "
-                   "[--seed S] [--robots stationary,mobile] [--option key=value]...\n");
-      return a == "--help" ? 0 : 2;
-    }
+  CLI::App app{"orla_exact_bench: the exact ORLA*'s time to a proved optimum"};
+  app.add_option("--n", n, "objects")->check(CLI::Range(1, 100000));
+  app.add_option("--density", density, "density D")->check(CLI::Range(0.01, 0.9));
+  app.add_option("--instances", instances, "instances per robot")->check(CLI::Range(1, 1000000));
+  app.add_option("--time-limit", time_limit, "seconds per run")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "base seed");
+  app.add_option("--robots", robot_names, "robots, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"stationary", "mobile"}));
+  app.add_option("--option", options, "a further ORLA* option key=value (repeatable)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
   }
-  if (n < 1 || instances < 1 || !(density > 0) || !(time_limit > 0)) {
-    std::fprintf(
-        stderr,
-        "orla_exact_bench: --n, --instances, --density and --time-limit must be positive\n");
-    return 2;
-  }
+  std::vector<RobotType> robots;
+  for (const std::string& r : robot_names) robots.push_back(parseRobotType(r, "--robots"));
   std::printf("# orla_exact_bench: n=%d D=%.2f, %d instances, time limit %.1f s, base seed %llu\n",
               n, density, instances, time_limit, static_cast<unsigned long long>(seed));
   std::printf("# cost in m on a 1 m table with MC = 0.001 = thousands of the papers' units\n");
