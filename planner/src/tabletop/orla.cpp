@@ -459,17 +459,16 @@ double OrlaPlanner::segmentTravelBound(const SegMove& last, std::uint32_t& ds) {
       int at[4];
       const int degree = std::min(incident(b, at), 5);
       const int options = degree > 4 ? 1 : kCount[degree];
-      double pick = -1, pick_sum = 0;
+      double pick = -1;  // every sum is >= 0, so the first pairing is always taken
       for (int c = 0; c < options; ++c) {
         double with = 0;
         eliminate(b, degree > 4 ? kPairings[0][0] : kPairings[degree][c], at, with);
         if (with > pick) {
           pick = with;
-          pick_sum = with;
           chosen = level_legs_[b + 1];
         }
       }
-      best += pick_sum;
+      best += std::max(pick, 0.0);
       level_legs_[b + 1] = chosen;
     }
   }
