@@ -35,9 +35,12 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", time_limit, "seconds per run")->check(CLI::PositiveNumber);
   app.add_option("--instances", instances, "instances per row")->check(CLI::Range(1, 1000000));
   app.add_option("--density", density, "density D")->check(CLI::Range(0.01, 0.9));
-  app.add_option("--n", sizes, "object counts, comma-separated")->delimiter(',')->check(CLI::Range(1, 100000));
+  app.add_option("--n", sizes, "object counts, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 100000));
   app.add_option("--seed", seed, "base seed");
-  app.add_option("--planners", planners, "planners, comma-separated, each NAME[:OPT=V+OPT=V]")->delimiter(',');
+  app.add_option("--planners", planners, "planners, comma-separated, each NAME[:OPT=V+OPT=V]")
+      ->delimiter(',');
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

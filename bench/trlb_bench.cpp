@@ -192,16 +192,20 @@ int main(int argc, char** argv) {
   std::string robot_name = "stationary";
   CLI::App app{"trlb_bench: TRLB on the public disk suite against the public Python TRLB"};
   app.add_option("--data", data, "the suite's folder (trlb-disks)");
-  app.add_option("--densities", densities, "densities, comma-separated (the suite's folder names)")->delimiter(',');
+  app.add_option("--densities", densities, "densities, comma-separated (the suite's folder names)")
+      ->delimiter(',');
   app.add_option("--objects", objects, "object counts, comma-separated")->delimiter(',');
   app.add_option("--pairs", pairs, "pairs per (density, n)")->check(CLI::Range(1, 1000000));
-  app.add_option("--pair", only, "the pair (A, A+1) alone, a profile of one pair")->check(CLI::Range(0, 1000000));
+  app.add_option("--pair", only, "the pair (A, A+1) alone, a profile of one pair")
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--cap", cap, "seconds per run")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "planner seed");
-  app.add_option("--robot", robot_name, "stationary or mobile")->check(CLI::IsMember({"stationary", "mobile"}));
+  app.add_option("--robot", robot_name, "stationary or mobile")
+      ->check(CLI::IsMember({"stationary", "mobile"}));
   app.add_flag("--itrlb", itrlb, "Iterative TRLB instead of TRLB");
   app.add_flag("--per-pair", per_pair, "one line per pair too: time, actions, counters");
-  app.add_option("--repeat", repeat, "runs per pair, same seed; the fastest is its time")->check(CLI::Range(1, 1000000));
+  app.add_option("--repeat", repeat, "runs per pair, same seed; the fastest is its time")
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--option", overrides, "planner option NAME=VALUE (repeatable)");
   app.add_option("--python", python, "the Python TRLB's times (default: beside the data)");
   app.add_flag("--python-pairs", python_pairs, "only the pairs Python was timed on");

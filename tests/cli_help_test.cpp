@@ -129,7 +129,8 @@ TEST(CliHelp, VersionNamesTheCommitBuilt) {
   ScratchDir dir;
   const std::string head_file = dir.file("head");
   if (std::system(("git -C '" + root.string() + "' log -1 --format='%H %ct' > '" + head_file +
-                   "' 2>/dev/null").c_str()) != 0)
+                   "' 2>/dev/null")
+                      .c_str()) != 0)
     GTEST_SKIP() << "not a git checkout: " << root;
   std::istringstream in(readText(head_file));
   std::string head;

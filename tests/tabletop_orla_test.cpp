@@ -369,7 +369,8 @@ TEST(OrlaOptimal, TheFourAndThreeLegBoundsAreTheLeastSumsOfTravelToThePoints) {
         }
       const double bound3 = threeLegBound(tc, p[0], p[1], p[2]);
       EXPECT_LE(bound3, grid3 + 1e-12) << trial;
-      EXPECT_GE(bound3, std::max({tc(p[0], p[1]), tc(p[0], p[2]), tc(p[1], p[2])}) - 1e-12) << trial;
+      EXPECT_GE(bound3, std::max({tc(p[0], p[1]), tc(p[0], p[2]), tc(p[1], p[2])}) - 1e-12)
+          << trial;
       if (robot == RobotType::kStationary) {
         EXPECT_GE(bound3, grid3 - 3 * 0.5 * std::sqrt(2.0) / kSteps) << trial;
       }

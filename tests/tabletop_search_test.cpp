@@ -251,9 +251,12 @@ TEST(SearchTest, BufferSamplesHaveAFloorOfTenInTheDefaultProfileOnly) {
   const Instance small = randomInstance(5, 0.3, RobotType::kMobile, 4);
   const Plan deflt = runPlanner("strap", small, budget, 5);
   expectSound(small, deflt, "default n = 5");
-  EXPECT_EQ(deflt.stats.counters, runPlanner("strap", small, budget, 5, {"buffer_samples=10"}).stats.counters);
-  const Plan paper = runPlanner("strap", small, budget, 5, {"profile=paper", "goal_attempt_improved=true"});
-  EXPECT_EQ(paper.stats.counters, runPlanner("strap", small, budget, 5, {"buffer_samples=5"}).stats.counters);
+  EXPECT_EQ(deflt.stats.counters,
+            runPlanner("strap", small, budget, 5, {"buffer_samples=10"}).stats.counters);
+  const Plan paper =
+      runPlanner("strap", small, budget, 5, {"profile=paper", "goal_attempt_improved=true"});
+  EXPECT_EQ(paper.stats.counters,
+            runPlanner("strap", small, budget, 5, {"buffer_samples=5"}).stats.counters);
   EXPECT_NE(paper.stats.counters, deflt.stats.counters);
 
   const Instance large = randomInstance(13, 0.3, RobotType::kMobile, 4);

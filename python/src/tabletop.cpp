@@ -209,15 +209,19 @@ void defineTabletop(py::module_& m) {
       "simulate", &simulate, py::arg("instance"), py::arg("plan"), py::arg("tolerance_mm") = 5.0,
       py::arg("render_dir") = py::none(), py::arg("closed_loop") = false,
       "Executes the plan in Bullet and returns the report of `rearrange simulate`. Options:\n"
-      "world_scale (default 0.4; an instance with robot.reach: 0.30 / reach, docs/formats.md), disk_height;\n"
+      "world_scale (default 0.4; an instance with robot.reach: 0.30 / reach, docs/formats.md), "
+      "disk_height;\n"
       "robot_dynamics ('multibody', the default, or 'kinematic': faster, docs/formats.md);\n"
       "perturb (a perturbation file's dict) and seed; faults (a faults file's\n"
       "list: pushes and drops, docs/formats.md); closed_loop=True with\n"
-      "observe ('pixels' or 'physics'), correct_mm, max_corrections, max_replans, place_adjustments,\n"
-      "replan_planner, replan_time_limit; with render_dir the evidence (and report.image_check, evidence):\n"
+      "observe ('pixels' or 'physics'), correct_mm, max_corrections, max_replans, "
+      "place_adjustments,\n"
+      "replan_planner, replan_time_limit; with render_dir the evidence (and report.image_check, "
+      "evidence):\n"
       "width, height, fps, speedup (of animation.gif; default: at most 20 s), id_resolution, view\n"
       "('perspective' or 'top'), azimuth, elevation,\n"
-      "distance, fov; gl ('egl', 'osmesa' or 'auto': EGL when it starts, else OSMesa) for the evidence\n"
+      "distance, fov; gl ('egl', 'osmesa' or 'auto': EGL when it starts, else OSMesa) for the "
+      "evidence\n"
       "and the pixel observer; report.gl says which drew the evidence.");
   m.def("rollout", &rollout, py::arg("instance"), py::arg("plan"), py::arg("episodes") = 10, py::arg("seed") = 1,
         py::arg("jobs") = 1, py::arg("tolerance_mm") = 5.0, py::arg("closed_loop") = false,

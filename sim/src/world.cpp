@@ -62,8 +62,8 @@ btQuaternion btQuat(const Eigen::Matrix3d& r) {
 class EpisodeDynamicsWorld : public btMultiBodyDynamicsWorld {
  public:
   EpisodeDynamicsWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase,
-                       btMultiBodyConstraintSolver* solver, btCollisionConfiguration* config, double padding,
-                       bool skip_sleeping)
+                       btMultiBodyConstraintSolver* solver, btCollisionConfiguration* config,
+                       double padding, bool skip_sleeping)
       : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, config),
         padding_(padding),
         skip_sleeping_(skip_sleeping) {}
@@ -153,7 +153,8 @@ struct World::Impl {
     // gDbvtMargin): the kinematic robot never shakes a disk it left, so its disks may sleep
     // after 0.5 s; the multibody keeps the 2 s its reports were measured with
     gDeactivationTime = def.robot_dynamics == RobotDynamics::kKinematic ? 0.5 : 2.0;
-    world = std::make_unique<EpisodeDynamicsWorld>(&dispatcher, &broadphase, &solver, &config, def.broadphase_padding,
+    world = std::make_unique<EpisodeDynamicsWorld>(&dispatcher, &broadphase, &solver, &config,
+                                                   def.broadphase_padding,
                                                    def.robot_dynamics == RobotDynamics::kKinematic);
     // boxes of sleeping bodies stay as they are
     world->setForceUpdateAllAabbs(false);

@@ -610,7 +610,8 @@ double OrlaPlanner::segmentWalkBound(std::uint32_t ds, bool four_legs) {
         double extra = 0;
         for (std::size_t k = 0; k < n; ++k)
           if (sub >> k & 1) {
-            const Vec2 s = in.disk(k).start, p = in.disk(static_cast<std::size_t>(next_pick[k])).start;
+            const Vec2 s = in.disk(k).start,
+                       p = in.disk(static_cast<std::size_t>(next_pick[k])).start;
             extra += threeLegBound(tc, s, p, in.disk(k).goal) - tc(s, p);
           }
         rest = std::max(rest, extra + tour_->afterStarted(robot, at_start, started & ~sub, sub));

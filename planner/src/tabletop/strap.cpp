@@ -338,7 +338,8 @@ SolveStatus StrapPlanner::doSolve(SolveContext& ctx) {
 
 int StrapParams::samplesPerBlockedObject(std::size_t n) const {
   if (buffer_samples > 0) return buffer_samples;
-  return std::max(buffer_samples_min, buffer_samples_factor * static_cast<int>(std::max<std::size_t>(n, 1)));
+  return std::max(buffer_samples_min,
+                  buffer_samples_factor * static_cast<int>(std::max<std::size_t>(n, 1)));
 }
 
 std::vector<OptionSpec> strapOptionSpecs() {
@@ -351,8 +352,10 @@ std::vector<OptionSpec> strapOptionSpecs() {
        "(false: TRLB as its paper)",
        "false"},
       {"refine", OptionType::kBool, "true", "plan refinement (Algorithm 1) after termination"},
-      {"buffer_samples", OptionType::kInt, "0", "buffer samples per blocked object (0: buffer_samples_factor * n)"},
-      {"buffer_samples_factor", OptionType::kInt, "1", "with buffer_samples 0: samples per blocked object, per object of the instance"},
+      {"buffer_samples", OptionType::kInt, "0",
+       "buffer samples per blocked object (0: buffer_samples_factor * n)"},
+      {"buffer_samples_factor", OptionType::kInt, "1",
+       "with buffer_samples 0: samples per blocked object, per object of the instance"},
       {"buffer_samples_min", OptionType::kInt, std::to_string(d.buffer_samples_min),
        "ours, with buffer_samples 0: at least this many samples per blocked object (0: none, as "
        "its paper)",
@@ -361,9 +364,12 @@ std::vector<OptionSpec> strapOptionSpecs() {
        "buffer poses in one grid cell of this side (fraction of the longer table side) are equal"},
       {"refine_samples", OptionType::kInt, "64", "candidates per buffer pose in the refinement"},
       {"refine_passes", OptionType::kInt, "10", "refinement passes at most"},
-      {"refine_time_s", OptionType::kDouble, "0.01", "refinement time allowed past a time limit [s]"},
-      {"max_open", OptionType::kInt, std::to_string(d.max_open), "open-list budget: beyond it the worst half is pruned"},
-      {"max_closed", OptionType::kInt, std::to_string(d.max_closed), "expanded-state budget: the search ends there"},
+      {"refine_time_s", OptionType::kDouble, "0.01",
+       "refinement time allowed past a time limit [s]"},
+      {"max_open", OptionType::kInt, std::to_string(d.max_open),
+       "open-list budget: beyond it the worst half is pruned"},
+      {"max_closed", OptionType::kInt, std::to_string(d.max_closed),
+       "expanded-state budget: the search ends there"},
       profileOptionSpec(),
   };
 }

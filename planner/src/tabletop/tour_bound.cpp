@@ -71,8 +71,7 @@ double threeLegBound(const TravelModel& tc, const Vec2& a, const Vec2& c, const 
   const Vec2 p[3] = {a, c, d};
   for (int v = 0; v < 3; ++v) {
     const Vec2 u = p[(v + 1) % 3] - p[v], w = p[(v + 2) % 3] - p[v];
-    if (u.dot(w) <= -0.5 * u.norm() * w.norm())
-      return std::max(pairing, u.norm() + w.norm());
+    if (u.dot(w) <= -0.5 * u.norm() * w.norm()) return std::max(pairing, u.norm() + w.norm());
   }
   const double area = 0.5 * std::abs((c - a).x() * (d - a).y() - (c - a).y() * (d - a).x());
   const double fermat =

@@ -10,9 +10,10 @@
 // uniform samples on the table that is collision-free (n samples as the paper's example,
 // profile=paper; buffer_samples_factor k makes it k n; ours, the default profile: at least
 // buffer_samples_min = 10, since with n samples at n = 5 the open list empties within
-// milliseconds and the plan is 10% dearer on the mobile robot, docs/results.md). Redundancy rules: (1) the object moved last is not moved again; (2) an object
-// already in a buffer is re-buffered only to samples where it would have collided with the
-// other objects of the ancestor state from which it was moved into its current buffer.
+// milliseconds and the plan is 10% dearer on the mobile robot, docs/results.md).
+// Redundancy rules: (1) the object moved last is not moved again; (2) an object already in a
+// buffer is re-buffered only to samples where it would have collided with the other objects of
+// the ancestor state from which it was moved into its current buffer.
 // Duplicate states: the same object moved last and every object in the same condition, where
 // "at start" and "at goal" are exact (kPoseTolerance) and buffer poses count as equal when they
 // fall into the same cell of a grid of side duplicate_tolerance * max(W, H) (default 0.001: one
